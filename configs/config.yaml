@@ -1,0 +1,53 @@
+# Root of every pafl experiment. Pick a group option with `group=option`, set a value with
+# `key=value`, pick an experiment with `experiment=<name>` (configs/experiment/*.yaml).
+defaults:
+  - world: columns
+  - quad: planner
+  - dynamics: analytic
+  - reward: pa
+  - curriculum: none
+  - algo: ppo
+  - logger: wandb
+  - path: prm
+  - _self_
+  - experiment: null
+
+run_name: default        # run directories: runs/<run_name>/<timestamp>
+seed: 0                  # seeds torch, the env generator and the planner
+device: cpu              # cpu, or cuda where present
+num_envs: 1024           # vehicles flown in parallel during training
+
+env:
+  case: 0                # index of the world's start/goal case trained on
+  start_spread: 0.25     # m, starts drawn uniformly in a cube of this half-width around the case start
+  clearance: 0.15        # m, contact distance from an obstacle surface (ends the episode)
+  episode_time_s: null   # s, null takes the world's episode_time_s
+  gamma:                 # γ(t): farthest collision-free point on the path
+    clearance: 0.15
+    start: 0.25
+    step: 0.2
+    max_dist: 4.5
+
+train:
+  max_iterations: 1500   # PPO iterations (each num_envs x algo.num_steps_per_env env steps)
+  resume: null           # path of a checkpoint (model_<it>.pt) or run dir to continue from
+  init_at_random_ep_len: false
+
+eval:
+  runs_per_case: 20      # episodes per case from starts drawn uniformly around the case start
+  cases: all             # "all" or a list of case indices
+  checkpoint: null       # model_<it>.pt or a run dir (its newest checkpoint)
+  out_dir: null          # where results go; null: <run dir>/eval
+  plots: true
+
+hydra:
+  run:
+    dir: runs/${run_name}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: runs/multirun/${run_name}/${now:%Y-%m-%d_%H-%M-%S}
+    subdir: ${hydra.job.num}_${hydra.job.override_dirname}
+  job:
+    chdir: false
+    config:
+      override_dirname:
+        exclude_keys: [experiment, train.max_iterations, eval.checkpoint]

@@ -1,0 +1,9 @@
+# Start a share of episodes along the guiding path; the share halves each time success from the
+# case start reaches success_to_advance over `window` episodes.
+name: path_starts
+fraction: 0.5
+decay: 0.5
+min_fraction: 0.05
+success_to_advance: 0.7
+window: 2000
+max_progress: 0.9

@@ -1,0 +1,2 @@
+# No logging service; checkpoints and the resolved config are still written to the run dir.
+type: none

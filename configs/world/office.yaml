@@ -1,0 +1,3 @@
+# Office STAND-IN (the paper's map is not public): four rooms, doors, furniture.
+name: map
+file: office

@@ -1,0 +1,76 @@
+"""Curriculum strategies.
+
+A curriculum decides, for envs being reset, which start from the case start (the task that is
+evaluated) and which from a state along the guiding path, and updates itself from the measured
+success of episodes that started at the case start.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from pafl.registry import CURRICULA
+
+
+class Curriculum:
+    """Interface: ``along_path`` picks resets that start along the path; ``update`` sees outcomes."""
+
+    def along_path(self, n: int, generator: torch.Generator, device: torch.device) -> tuple[torch.Tensor, torch.Tensor]:
+        """For ``n`` resets: a mask ``(n,)`` of those that start along the path, and their path
+        fraction ``(n,)`` in [0, 1)."""
+        return torch.zeros(n, dtype=torch.bool, device=device), torch.zeros(n, device=device)
+
+    def update(self, success: torch.Tensor) -> None:
+        """Outcomes ``(M,)`` bool of episodes that started at the case start and just ended."""
+
+    def state(self) -> dict[str, float]:
+        """Scalars to log under ``Curriculum/``."""
+        return {}
+
+
+@CURRICULA.register("none")
+class NoCurriculum(Curriculum):
+    """Every episode starts around the case start."""
+
+
+@CURRICULA.register("path_starts")
+class PathStarts(Curriculum):
+    """Start a share of episodes at random points along the guiding path, at hover, facing along it.
+
+    The share begins at ``fraction`` and is multiplied by ``decay`` each time the success rate of
+    episodes from the case start, over the last ``window`` of them, reaches ``success_to_advance``;
+    it never goes below ``min_fraction``. Long tracks (Racing MW) learn their later gates early.
+
+    Args:
+        fraction: initial share of resets along the path.
+        decay: factor applied to the share at each advance.
+        min_fraction: floor of the share.
+        success_to_advance: success rate that triggers an advance.
+        window: episodes from the case start per measurement.
+        max_progress: starts are drawn in [0, max_progress) of the path length.
+    """
+
+    def __init__(self, fraction: float = 0.5, decay: float = 0.5, min_fraction: float = 0.05,
+                 success_to_advance: float = 0.7, window: int = 2000, max_progress: float = 0.9):
+        if not 0.0 <= min_fraction <= fraction <= 1.0 or not 0.0 < decay <= 1.0:
+            raise ValueError("path_starts: need 0 <= min_fraction <= fraction <= 1 and 0 < decay <= 1")
+        self.fraction, self.decay, self.min_fraction = fraction, decay, min_fraction
+        self.success_to_advance, self.window, self.max_progress = success_to_advance, window, max_progress
+        self._seen, self._won, self.advances = 0, 0, 0
+
+    def along_path(self, n, generator, device):
+        u = torch.rand(n, generator=generator, device=device)
+        frac = torch.rand(n, generator=generator, device=device) * self.max_progress
+        return u < self.fraction, frac
+
+    def update(self, success: torch.Tensor) -> None:
+        self._seen += int(success.numel())
+        self._won += int(success.sum())
+        if self._seen >= self.window:
+            if self._won / self._seen >= self.success_to_advance and self.fraction > self.min_fraction:
+                self.fraction = max(self.min_fraction, self.fraction * self.decay)
+                self.advances += 1
+            self._seen, self._won = 0, 0
+
+    def state(self):
+        return {"Curriculum/path_start_fraction": self.fraction, "Curriculum/advances": float(self.advances)}

@@ -1,0 +1,64 @@
+"""Analytic quadrotor model in batched torch: rate controller -> allocation -> motors -> rigid body."""
+
+from __future__ import annotations
+
+import math
+
+import torch
+
+from pafl.dynamics.base import GRAVITY, Dynamics, QuadParams
+from pafl.math3d import quat_mul, quat_to_matrix
+from pafl.registry import DYNAMICS
+
+
+@DYNAMICS.register("analytic")
+class AnalyticDynamics(Dynamics):
+    """Rigid body with gravity and linear drag, integrated exactly for constant acceleration per
+    substep (so free fall is exact), motors as exact first-order lags, attitude by the exponential
+    map of the body rate. No Python loop over envs.
+    """
+
+    def __init__(self, quad: QuadParams, num_envs: int, dt: float = 0.02, substeps: int = 4,
+                 device: str | torch.device = "cpu"):
+        super().__init__(quad, num_envs, dt, substeps, device)
+        dev = self.device
+        alloc = quad.allocation()
+        self._alloc_t = alloc.T.contiguous().to(dev)  # motor (N,4) @ -> wrench (N,4)
+        self._alloc_inv_t = torch.linalg.inv(alloc).T.contiguous().to(dev)
+        self._inertia = torch.tensor(quad.inertia, device=dev)
+        self._gain = torch.tensor(quad.rate_gain, device=dev)
+        self._gravity = torch.tensor([0.0, 0.0, -GRAVITY], device=dev)
+        self._h = dt / substeps
+        self._motor_keep = math.exp(-self._h / quad.motor_tau)
+
+    def step(self, thrust: torch.Tensor, rates: torch.Tensor) -> None:
+        s, q, h = self.state, self.quad, self._h
+        J = self._inertia
+        for _ in range(self.substeps):
+            # body-rate controller with gyroscopic feed-forward, then thrust allocation with limits
+            jw = J * s.omega
+            tau_cmd = J * self._gain * (rates - s.omega) + torch.cross(s.omega, jw, dim=-1)
+            wrench = torch.cat((thrust[:, None], tau_cmd), dim=-1)
+            motor_cmd = (wrench @ self._alloc_inv_t).clamp(q.thrust_min, q.thrust_max)
+            # first-order motors, exact for a constant command over the substep
+            s.motor = motor_cmd + (s.motor - motor_cmd) * self._motor_keep
+            w = s.motor @ self._alloc_t  # actual [T, tau]
+            rot = quat_to_matrix(s.quat)
+            acc = self._gravity + rot[..., 2] * (w[:, :1] / q.mass) - (q.drag / q.mass) * s.vel
+            s.pos = s.pos + s.vel * h + 0.5 * acc * h * h
+            s.vel = s.vel + acc * h
+            omega_dot = (w[:, 1:] - torch.cross(s.omega, jw, dim=-1)) / J
+            omega_mid = s.omega + 0.5 * h * omega_dot
+            s.omega = s.omega + h * omega_dot
+            s.quat = _integrate_quat(s.quat, omega_mid, h)
+
+
+def _integrate_quat(quat: torch.Tensor, omega_b: torch.Tensor, h: float) -> torch.Tensor:
+    """Rotate ``quat`` by the body rate ``omega_b`` held for ``h`` seconds (exponential map)."""
+    angle = omega_b.norm(dim=-1, keepdim=True) * h
+    half = 0.5 * angle
+    # sin(x)/x without the 0/0: the series is exact to float32 precision below 1e-4
+    k = torch.where(angle > 1e-4, torch.sin(half) / angle.clamp(min=1e-12), 0.5 - angle * angle / 48.0)
+    dq = torch.cat((torch.cos(half), omega_b * h * k), dim=-1)
+    out = quat_mul(quat, dq)
+    return out / out.norm(dim=-1, keepdim=True)

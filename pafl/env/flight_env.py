@@ -1,0 +1,230 @@
+"""FlightEnv: a batched minimum-time flight task behind rsl-rl's :class:`VecEnv`.
+
+One env instance flies ``num_envs`` vehicles on one world and case. Each control step: actions are
+checked for NaN/inf, mapped to CTBR and applied by the dynamics backend; progress s(p) is measured
+on the guiding path, the next target (waypoint, then goal) is reached when the swept segment of the
+step comes within ``waypoint_radius`` of it; contact is the swept segment coming within
+``clearance`` of an obstacle; γ(t) is updated; the composer computes the reward. Episodes end on
+contact, leaving the bounds, reaching the goal after every waypoint, or the time limit (reported
+as ``time_outs``). Finished envs reset inside :meth:`step`; envs whose state turns non-finite are
+reset too and counted, so NaN never reaches the learner.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import torch
+from rsl_rl.env import VecEnv
+from tensordict import TensorDict
+
+from pafl.curricula import Curriculum
+from pafl.dynamics import Dynamics
+from pafl.math3d import quat_from_yaw, quat_to_matrix, yaw_of
+from pafl.path import GuidingPath
+from pafl.path.guide import GammaConfig
+from pafl.rewards import RewardComposer, RewardState
+from pafl.worlds import World
+
+OBS_GROUP = "teacher"
+
+
+@dataclass
+class EnvConfig:
+    """Task parameters (SI units).
+
+    Attributes:
+        num_envs: vehicles flown in parallel.
+        case: index of the world's start/goal case.
+        start_spread: starts are drawn uniformly in a cube of this half-width around the case start.
+        clearance: contact distance from an obstacle surface (m).
+        episode_time_s: time limit; None takes the world's.
+        seed: seed of the env's generator (starts, curriculum draws).
+        gamma: parameters of γ(t).
+    """
+
+    num_envs: int = 1024
+    case: int = 0
+    start_spread: float = 0.25
+    clearance: float = 0.15
+    episode_time_s: float | None = None
+    seed: int = 0
+    gamma: GammaConfig = field(default_factory=GammaConfig)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+class FlightEnv(VecEnv):
+    """Batched flight env.
+
+    Args:
+        world: obstacles, bounds and cases. path: the case's guiding path (same device).
+        dynamics: a backend with ``num_envs`` envs. rewards: the composer. curriculum: start-state strategy.
+        cfg: task parameters.
+    """
+
+    num_obs = 35
+
+    def __init__(self, world: World, path: GuidingPath, dynamics: Dynamics, rewards: RewardComposer,
+                 curriculum: Curriculum, cfg: EnvConfig):
+        self.world, self.path, self.dyn, self.rewards, self.curriculum = world, path, dynamics, rewards, curriculum
+        self.cfg = cfg
+        self.num_envs = cfg.num_envs
+        self.num_actions = 4
+        self.device = dynamics.device
+        self.dt = dynamics.dt
+        self.case = world.case(cfg.case)
+        t_ep = cfg.episode_time_s or world.episode_time_s
+        self.max_episode_length = int(round(t_ep / self.dt))
+        dev, n = self.device, self.num_envs
+        self.generator = torch.Generator(device=dev).manual_seed(cfg.seed)
+        self.targets = torch.tensor(self.case.targets, device=dev)  # (T, 3)
+        self.target_s = path.target_s.to(dev)
+        self._start = torch.tensor(self.case.start, device=dev)
+        self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
+        self.target_idx = torch.zeros(n, dtype=torch.long, device=dev)
+        self.s = torch.zeros(n, device=dev)
+        self.gamma_s = torch.zeros(n, device=dev)
+        self.last_action = torch.zeros(n, 4, device=dev)
+        self.from_case_start = torch.ones(n, dtype=torch.bool, device=dev)
+        self.nonfinite_resets = 0
+        self._lo = torch.tensor(world.bounds_min, device=dev)
+        self._hi = torch.tensor(world.bounds_max, device=dev)
+        self.reset_envs(torch.arange(n, device=dev))
+
+    # ------------------------------------------------------------------ VecEnv API
+    def get_observations(self) -> TensorDict:
+        return TensorDict({OBS_GROUP: self._teacher_obs()}, batch_size=[self.num_envs], device=self.device)
+
+    def reset(self) -> tuple[TensorDict, dict]:
+        self.reset_envs(torch.arange(self.num_envs, device=self.device))
+        return self.get_observations(), {}
+
+    def step(self, actions: torch.Tensor) -> tuple[TensorDict, torch.Tensor, torch.Tensor, dict]:
+        n, dev = self.num_envs, self.device
+        st = self.dyn.state
+        bad_action = ~torch.isfinite(actions).all(-1)
+        actions = torch.where(bad_action[:, None], self.dyn.hover_action(n), actions).clamp(-1.0, 1.0)
+        p_prev = st.pos.clone()
+        thrust, rates = self.dyn.action_to_ctbr(actions)
+        self.dyn.step(thrust, rates)
+        st = self.dyn.state
+        bad = bad_action | ~(torch.isfinite(st.pos).all(-1) & torch.isfinite(st.vel).all(-1)
+                             & torch.isfinite(st.quat).all(-1) & torch.isfinite(st.omega).all(-1))
+        if bad.any():  # keep non-finite numbers away from everything downstream
+            for t in (st.pos, st.vel, st.omega):
+                t[bad] = 0.0
+            st.pos[bad] = p_prev[bad].nan_to_num(0.0)
+            st.quat[bad] = torch.tensor([1.0, 0.0, 0.0, 0.0], device=dev)
+        p = st.pos
+        self.episode_length_buf += 1
+        self.last_action = actions
+
+        s_prev = self.s
+        self.s, _ = self.path.project(p, s_prev)
+        reached, closest = self._reached_target(p_prev, p)
+        radius = self.world.waypoint_radius
+        wp_reward = torch.where(reached, torch.exp(-closest / radius), torch.zeros_like(closest))
+        self.target_idx = self.target_idx + reached.long()
+        success = self.target_idx >= len(self.targets)
+        out = ~self.world.inside_bounds(p)
+        crashed = self._swept_contact(p_prev, p) | out
+        crashed &= ~success
+        self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma)
+        gamma = self.path.point_at(self.gamma_s)
+        d = gamma - p
+        rs = RewardState(progress=self.s - s_prev, s=self.s, waypoint=wp_reward, collided=crashed.float(),
+                         success=success.float(),
+                         omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)
+        reward = self.rewards(rs)
+        reward = torch.where(bad, torch.zeros_like(reward), reward)
+        time_out = (self.episode_length_buf >= self.max_episode_length) & ~success & ~crashed
+        dones = success | crashed | time_out | bad
+        extras: dict = {"time_outs": time_out | bad}
+        if dones.any():
+            ids = dones.nonzero(as_tuple=False).squeeze(-1)
+            extras["episode"] = self._episode_stats(ids, success, crashed, out, time_out)
+            self.nonfinite_resets += int(bad.sum())
+            self.reset_envs(ids)
+        return self.get_observations(), reward, dones.float(), extras
+
+    # ------------------------------------------------------------------ internals
+    def reset_envs(self, ids: torch.Tensor) -> None:
+        """Reset ``ids``: around the case start, or along the path where the curriculum says."""
+        m, dev, g = len(ids), self.device, self.generator
+        spread = self.cfg.start_spread
+        pos = self._start + (torch.rand(m, 3, generator=g, device=dev) * 2 - 1) * spread
+        yaw = torch.full((m,), self.case.start_yaw, device=dev)
+        along, frac = self.curriculum.along_path(m, g, dev)
+        s0 = torch.zeros(m, device=dev)
+        if along.any():
+            s_along = frac[along] * self.path.length
+            pos[along] = self.path.point_at(s_along)
+            tan = self.path.tangent_at(s_along)
+            yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
+            s0[along] = s_along
+        s0, _ = self.path.project(pos, s0)
+        self.dyn.reset(ids, pos, quat_from_yaw(yaw))
+        self.s[ids] = s0
+        self.gamma_s[ids] = (s0 + self.cfg.gamma.start).clamp(max=self.path.length)
+        self.target_idx[ids] = torch.searchsorted(self.target_s, s0.contiguous(), right=True)
+        self.episode_length_buf[ids] = 0
+        self.last_action[ids] = self.dyn.hover_action(m)
+        self.from_case_start[ids] = ~along
+
+    def _reached_target(self, a: torch.Tensor, b: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        """Whether segment a→b passes within ``waypoint_radius`` of each env's next target."""
+        tgt = self.targets[self.target_idx.clamp(max=len(self.targets) - 1)]
+        ab = b - a
+        t = (((tgt - a) * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
+        closest = (a + t[:, None] * ab - tgt).norm(dim=-1)
+        return closest <= self.world.waypoint_radius, closest
+
+    def _swept_contact(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+        """Contact along the step's segment; exact tests only where the endpoint SDFs cannot rule it out.
+
+        Every point of a→b lies within |b - a| / 2 of an endpoint, and the SDF is 1-Lipschitz, so
+        ``min(sdf(a), sdf(b)) - |b - a| / 2 >= clearance`` proves the segment clear.
+        """
+        c = self.cfg.clearance
+        geo = self.world.geometry
+        sdf_b = geo.sdf(b)
+        d = torch.minimum(geo.sdf(a), sdf_b) - 0.5 * (b - a).norm(dim=-1)
+        hit = sdf_b < c
+        unsure = (d < c) & ~hit
+        if unsure.any():
+            hit[unsure] = ~geo.segment_clear(a[unsure], b[unsure], c)
+        return hit
+
+    def _teacher_obs(self) -> torch.Tensor:
+        """``(N, 35)``: p, v, R(q) (9), omega, last action (4), next target - p, γ - p, path point - p,
+        path tangent at s, progress fraction. World frame, SI units."""
+        st = self.dyn.state
+        p = st.pos
+        tgt = self.targets[self.target_idx.clamp(max=len(self.targets) - 1)]
+        gamma = self.path.point_at(self.gamma_s)
+        on_path = self.path.point_at(self.s)
+        tangent = self.path.tangent_at(self.s)
+        rot = quat_to_matrix(st.quat).reshape(-1, 9)
+        frac = (self.s / self.path.length)[:, None]
+        return torch.cat((p, st.vel, rot, st.omega, self.last_action, tgt - p, gamma - p, on_path - p,
+                          tangent, frac), dim=-1)
+
+    def _episode_stats(self, ids, success, crashed, out, time_out) -> dict[str, torch.Tensor]:
+        stats = self.rewards.pop_episode_sums(ids)
+        from_start = self.from_case_start[ids]
+        self.curriculum.update(success[ids][from_start])
+        stats["Episode/success"] = success[ids].float()
+        stats["Episode/crash"] = crashed[ids].float()
+        stats["Episode/out_of_bounds"] = out[ids].float()
+        stats["Episode/time_out"] = time_out[ids].float()
+        won = ids[success[ids] & from_start]
+        if len(won):
+            stats["Episode/flight_time_s"] = self.episode_length_buf[won].float() * self.dt
+        if from_start.any():
+            stats["Episode/success_from_case_start"] = success[ids][from_start].float()
+        for k, v in self.curriculum.state().items():
+            stats[k] = torch.tensor([v], device=self.device)
+        stats["Env/nonfinite_resets"] = torch.tensor([float(self.nonfinite_resets)], device=self.device)
+        return stats

@@ -1,0 +1,79 @@
+"""Build an experiment's components from a plain config dict (what Hydra composed, resolved).
+
+The library below the CLI does not import Hydra: give it a dict shaped like ``configs/config.yaml``.
+Every component is looked up by registry name and its parameters are checked before anything runs.
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Mapping
+from typing import Any
+
+import torch
+
+from pafl.dynamics import QuadParams
+from pafl.env import EnvConfig, FlightEnv
+from pafl.path.guide import GammaConfig
+from pafl.path.prm import PRMConfig, cached_path
+from pafl.registry import CURRICULA, DYNAMICS, WORLDS, RegistryError
+from pafl.rewards import RewardComposer
+from pafl.worlds import World
+
+_ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
+              "device", "num_envs", "env", "train", "eval"}
+
+
+def split_name(section: Mapping[str, Any], where: str) -> tuple[str, dict[str, Any]]:
+    """``{"name": n, **params}`` -> ``(n, params)`` without touching the caller's mapping."""
+    if not isinstance(section, Mapping) or "name" not in section:
+        raise RegistryError(f"config '{where}' needs a 'name' key (a registered {where})")
+    params = {k: copy.deepcopy(v) for k, v in section.items() if k != "name"}
+    return str(section["name"]), params
+
+
+def check_root(cfg: Mapping[str, Any]) -> None:
+    unknown = set(cfg) - _ROOT_KEYS
+    if unknown:
+        raise RegistryError(f"config: unknown top-level key(s) {sorted(unknown)}; allowed: {sorted(_ROOT_KEYS)}")
+
+
+def resolve_device(device: str) -> str:
+    if device.startswith("cuda") and not torch.cuda.is_available():
+        raise RuntimeError(f"device '{device}' asked for, but no CUDA device is available (use device=cpu)")
+    return device
+
+
+def build_world(cfg: Mapping[str, Any], device: str = "cpu") -> World:
+    name, params = split_name(cfg["world"], "world")
+    return WORLDS.build(name, device=device, **params)
+
+
+def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | None = None,
+              seed: int | None = None, world: World | None = None, dynamics_name: str | None = None,
+              quad: QuadParams | None = None) -> FlightEnv:
+    """Compose a :class:`FlightEnv` from the config; keyword arguments override the config's."""
+    check_root(cfg)
+    device = resolve_device(str(cfg.get("device", "cpu")))
+    n = int(num_envs if num_envs is not None else cfg["num_envs"])
+    seed = int(cfg.get("seed", 0) if seed is None else seed)
+    env_params = dict(copy.deepcopy(cfg.get("env", {})))
+    env_params["gamma"] = GammaConfig(**env_params.get("gamma", {}))
+    if case is not None:
+        env_params["case"] = case
+    env_cfg = EnvConfig(num_envs=n, seed=seed, **env_params)
+    world = world or build_world(cfg, device)
+    quad = quad or QuadParams.from_dict(dict(cfg["quad"]))
+    dyn_name, dyn_params = split_name(cfg["dynamics"], "dynamics")
+    dynamics = DYNAMICS.build(dynamics_name or dyn_name, quad=quad, num_envs=n, device=device, **dyn_params)
+    path = cached_path(world, world.case(env_cfg.case), PRMConfig(**cfg.get("path", {})))
+    rewards = RewardComposer(cfg["reward"]["terms"], n, device)
+    cur_name, cur_params = split_name(cfg["curriculum"], "curriculum")
+    curriculum = CURRICULA.build(cur_name, **cur_params)
+    return FlightEnv(world, path, dynamics, rewards, curriculum, env_cfg)
+
+
+def validate(cfg: Mapping[str, Any]) -> None:
+    """Fail on any unknown name, misspelt parameter or unreadable world before training starts."""
+    check_root(cfg)
+    build_env(cfg, num_envs=2)

@@ -1,0 +1,145 @@
+"""Numba CPU kernels for the two hot queries, ``sdf`` and ``segment_clear``.
+
+Same mathematics as the torch kernels in :mod:`pafl.geometry.primitives` (which stay the
+reference and serve every other device; ``tests/geometry`` holds the two together), but one pass
+per query with early exits and a cheap bounding test per primitive, in parallel over queries.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+_PAR = {"parallel": True, "cache": True, "fastmath": False, "nogil": True}
+
+
+@nb.njit(cache=True, inline="always")
+def _cyl_sdf(px, py, pz, c):
+    dx, dy = px - c[0], py - c[1]
+    dr = math.sqrt(dx * dx + dy * dy) - c[2]
+    dz = abs(pz - 0.5 * (c[3] + c[4])) - 0.5 * (c[4] - c[3])
+    o = math.sqrt(max(dr, 0.0) ** 2 + max(dz, 0.0) ** 2)
+    return o + min(max(dr, dz), 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _box_sdf(px, py, pz, cen, half, yaw):
+    vx, vy, vz = px - cen[0], py - cen[1], pz - cen[2]
+    cs, sn = math.cos(yaw), math.sin(yaw)
+    lx, ly = cs * vx + sn * vy, -sn * vx + cs * vy
+    qx, qy, qz = abs(lx) - half[0], abs(ly) - half[1], abs(vz) - half[2]
+    o = math.sqrt(max(qx, 0.0) ** 2 + max(qy, 0.0) ** 2 + max(qz, 0.0) ** 2)
+    return o + min(max(qx, max(qy, qz)), 0.0)
+
+
+@nb.njit(cache=True, inline="always")
+def _ann_sdf(px, py, pz, a):
+    vx, vy, vz = px - a[0], py - a[1], pz - a[2]
+    cs, sn = math.cos(a[3]), math.sin(a[3])
+    u = cs * vx + sn * vy
+    w = -sn * vx + cs * vy
+    rho = math.sqrt(w * w + vz * vz)
+    qx = abs(rho - 0.5 * (a[4] + a[5])) - 0.5 * (a[5] - a[4])
+    qy = abs(u) - a[6]
+    o = math.sqrt(max(qx, 0.0) ** 2 + max(qy, 0.0) ** 2)
+    return o + min(max(qx, qy), 0.0)
+
+
+@nb.njit(**_PAR)
+def sdf_kernel(p, cyl, box_c, box_h, box_yaw, ann, out):
+    for i in nb.prange(p.shape[0]):
+        px, py, pz = p[i, 0], p[i, 1], p[i, 2]
+        best = np.inf
+        for j in range(cyl.shape[0]):
+            best = min(best, _cyl_sdf(px, py, pz, cyl[j]))
+        for j in range(box_c.shape[0]):
+            best = min(best, _box_sdf(px, py, pz, box_c[j], box_h[j], box_yaw[j]))
+        for j in range(ann.shape[0]):
+            best = min(best, _ann_sdf(px, py, pz, ann[j]))
+        out[i] = best
+
+
+@nb.njit(cache=True, inline="always")
+def _seg_capsule_dist(ax, ay, az, bx, by, bz, c):
+    """Ericson 5.1.9, the axis being (cx, cy, z_min) + t (0, 0, h)."""
+    d1x, d1y, d1z = bx - ax, by - ay, bz - az
+    h = c[4] - c[3]
+    rx, ry, rz = ax - c[0], ay - c[1], az - c[3]
+    aa = d1x * d1x + d1y * d1y + d1z * d1z
+    ee = h * h
+    f = h * rz
+    cc = d1x * rx + d1y * ry + d1z * rz
+    bb = h * d1z
+    denom = aa * ee - bb * bb
+    s = min(max((bb * f - cc * ee) / denom, 0.0), 1.0) if denom > 1e-12 else 0.0
+    t = (bb * s + f) / max(ee, 1e-12)
+    tc = min(max(t, 0.0), 1.0)
+    if t != tc:
+        s = min(max((bb * tc - cc) / max(aa, 1e-12), 0.0), 1.0)
+    if aa <= 1e-12:
+        s = 0.0
+    ex = ax + s * d1x - c[0]
+    ey = ay + s * d1y - c[1]
+    ez = az + s * d1z - (c[3] + tc * h)
+    return math.sqrt(ex * ex + ey * ey + ez * ez) - c[2]
+
+
+@nb.njit(cache=True, inline="always")
+def _slab(la, d, hh, t_enter, t_exit):
+    if abs(d) < 1e-12:
+        d = -1e-12 if d < 0 else 1e-12
+    t1 = (-hh - la) / d
+    t2 = (hh - la) / d
+    return max(t_enter, min(t1, t2)), min(t_exit, max(t1, t2))
+
+
+@nb.njit(cache=True, inline="always")
+def _seg_hits_box(ax, ay, az, bx, by, bz, cen, half, yaw, clearance):
+    cs, sn = math.cos(yaw), math.sin(yaw)
+    vx, vy = ax - cen[0], ay - cen[1]
+    lax, lay, laz = cs * vx + sn * vy, -sn * vx + cs * vy, az - cen[2]
+    wx, wy = bx - cen[0], by - cen[1]
+    dx, dy, dz = cs * wx + sn * wy - lax, -sn * wx + cs * wy - lay, bz - cen[2] - laz
+    t_enter, t_exit = _slab(lax, dx, half[0] + clearance, -np.inf, np.inf)
+    t_enter, t_exit = _slab(lay, dy, half[1] + clearance, t_enter, t_exit)
+    t_enter, t_exit = _slab(laz, dz, half[2] + clearance, t_enter, t_exit)
+    return t_enter <= t_exit and t_exit >= 0.0 and t_enter <= 1.0
+
+
+@nb.njit(**_PAR)
+def segment_clear_kernel(a, b, clearance, cyl, box_c, box_h, box_yaw, ann, step, out):
+    for i in nb.prange(a.shape[0]):
+        ax, ay, az = a[i, 0], a[i, 1], a[i, 2]
+        bx, by, bz = b[i, 0], b[i, 1], b[i, 2]
+        lo_x, hi_x = min(ax, bx), max(ax, bx)
+        lo_y, hi_y = min(ay, by), max(ay, by)
+        ok = True
+        for j in range(cyl.shape[0]):
+            c = cyl[j]
+            m = c[2] + clearance
+            if c[0] + m < lo_x or c[0] - m > hi_x or c[1] + m < lo_y or c[1] - m > hi_y:
+                continue
+            if _seg_capsule_dist(ax, ay, az, bx, by, bz, c) < clearance:
+                ok = False
+                break
+        if ok:
+            for j in range(box_c.shape[0]):
+                if _seg_hits_box(ax, ay, az, bx, by, bz, box_c[j], box_h[j], box_yaw[j], clearance):
+                    ok = False
+                    break
+        if ok and ann.shape[0] > 0:
+            length = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
+            n = max(int(math.ceil(length / step)) + 1, 2)
+            margin = 0.5 * length / (n - 1)
+            for k in range(n):
+                t = k / (n - 1)
+                px, py, pz = ax + t * (bx - ax), ay + t * (by - ay), az + t * (bz - az)
+                for j in range(ann.shape[0]):
+                    if _ann_sdf(px, py, pz, ann[j]) < clearance + margin:
+                        ok = False
+                        break
+                if not ok:
+                    break
+        out[i] = ok

@@ -1,0 +1,243 @@
+"""Primitives as batched tensors, with exact signed distance and segment clearance queries.
+
+Primitives (all in the world frame, z up, metres):
+
+* vertical finite cylinders ``(cx, cy, radius, z_min, z_max)``;
+* boxes, yawed about z: centre, half extents, yaw (slabs with holes and rectangular gates are
+  decomposed into boxes by the map loader, so they are exact boxes here);
+* flat annuli (circular gates): centre, yaw of the normal, inner and outer radius, half thickness.
+
+``sdf`` is exact for every primitive. ``segment_clear`` answers "does the straight segment a→b keep
+at least ``clearance`` from every obstacle"; it is exact for cylinders taken as capsules (the side
+wall, which is all that matters when columns meet floor and roof), conservative for boxes (the box
+inflated by ``clearance`` in each axis, so corners are kept a little wider) and conservative by half
+the sampling step for annuli (sampled every ``ANNULUS_STEP``). Conservative means a segment it
+calls clear is clear.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+
+ANNULUS_STEP = 0.05  # m, sample spacing of segment tests against annuli
+_CHUNK = 1 << 21  # elements per (segments x primitives) block, bounds peak memory
+
+
+@dataclass
+class Geometry:
+    """All obstacles of one world as tensors on one device.
+
+    Attributes:
+        cylinders: ``(C, 5)`` rows ``cx, cy, radius, z_min, z_max``.
+        box_center: ``(B, 3)``; box_half: ``(B, 3)`` half extents; box_yaw: ``(B,)`` rad.
+        annuli: ``(A, 7)`` rows ``cx, cy, cz, yaw, r_in, r_out, half_thickness``.
+    """
+
+    cylinders: torch.Tensor
+    box_center: torch.Tensor
+    box_half: torch.Tensor
+    box_yaw: torch.Tensor
+    annuli: torch.Tensor
+    fast: bool = True  # numba kernels for CPU float32 queries (pafl.geometry.fast); torch otherwise
+
+    def __post_init__(self) -> None:
+        self._np_cache: tuple | None = None
+
+    @classmethod
+    def empty(cls, device: str | torch.device = "cpu") -> Geometry:
+        z = lambda *s: torch.zeros(*s, device=device)  # noqa: E731
+        return cls(z(0, 5), z(0, 3), z(0, 3), z(0), z(0, 7))
+
+    def to(self, device: str | torch.device) -> Geometry:
+        return Geometry(*(t.to(device) for t in self._tensors()), fast=self.fast)
+
+    def _tensors(self) -> tuple[torch.Tensor, ...]:
+        return (self.cylinders, self.box_center, self.box_half, self.box_yaw, self.annuli)
+
+    @property
+    def device(self) -> torch.device:
+        return self.cylinders.device
+
+    def _use_fast(self, x: torch.Tensor) -> bool:
+        return self.fast and x.device.type == "cpu" and x.dtype == torch.float32
+
+    def _np(self) -> tuple:
+        if self._np_cache is None:
+            self._np_cache = tuple(t.detach().cpu().contiguous().numpy() for t in self._tensors())
+        return self._np_cache
+
+    @property
+    def num_primitives(self) -> int:
+        return len(self.cylinders) + len(self.box_center) + len(self.annuli)
+
+    # ------------------------------------------------------------------ signed distance
+    def sdf(self, points: torch.Tensor) -> torch.Tensor:
+        """Signed distance to the nearest obstacle surface (negative inside).
+
+        Args:
+            points: ``(..., 3)`` world positions.
+
+        Returns:
+            ``(...)`` distances in metres; ``+inf`` for a world without obstacles.
+        """
+        shape = points.shape[:-1]
+        p = points.reshape(-1, 3)
+        if self._use_fast(p):
+            from pafl.geometry.fast import sdf_kernel
+
+            out = torch.empty(p.shape[0], dtype=torch.float32)
+            sdf_kernel(p.detach().contiguous().numpy(), *self._np(), out.numpy())
+            return out.reshape(shape)
+        out = torch.full((p.shape[0],), float("inf"), device=p.device, dtype=p.dtype)
+        per_row = max(1, self.num_primitives)
+        step = max(1, _CHUNK // per_row)
+        for i in range(0, p.shape[0], step):
+            q = p[i : i + step]
+            d = out[i : i + step]
+            if len(self.cylinders):
+                d = torch.minimum(d, _cylinder_sdf(q, self.cylinders).amin(-1))
+            if len(self.box_center):
+                d = torch.minimum(d, _box_sdf(q, self.box_center, self.box_half, self.box_yaw).amin(-1))
+            if len(self.annuli):
+                d = torch.minimum(d, _annulus_sdf(q, self.annuli).amin(-1))
+            out[i : i + step] = d
+        return out.reshape(shape)
+
+    # ------------------------------------------------------------------ segments
+    def segment_clear(self, a: torch.Tensor, b: torch.Tensor, clearance: float) -> torch.Tensor:
+        """Whether each segment a→b keeps at least ``clearance`` from every obstacle.
+
+        Args:
+            a: ``(..., 3)`` segment starts; b: ``(..., 3)`` segment ends (broadcast together).
+            clearance: metres.
+
+        Returns:
+            ``(...)`` bool, True where the whole segment is clear (conservative, see module doc).
+        """
+        a, b = torch.broadcast_tensors(a, b)
+        shape = a.shape[:-1]
+        a2, b2 = a.reshape(-1, 3), b.reshape(-1, 3)
+        if self._use_fast(a2):
+            from pafl.geometry.fast import segment_clear_kernel
+
+            res = torch.empty(a2.shape[0], dtype=torch.bool)
+            segment_clear_kernel(a2.detach().contiguous().numpy(), b2.detach().contiguous().numpy(), float(clearance),
+                                 *self._np(), ANNULUS_STEP, res.numpy())
+            return res.reshape(shape)
+        clear = torch.ones(a2.shape[0], dtype=torch.bool, device=a.device)
+        per_row = max(1, len(self.cylinders) + len(self.box_center) + 64 * len(self.annuli))
+        step = max(1, _CHUNK // per_row)
+        for i in range(0, a2.shape[0], step):
+            sa, sb = a2[i : i + step], b2[i : i + step]
+            c = clear[i : i + step]
+            if len(self.cylinders):
+                c &= (_segment_cylinder_distance(sa, sb, self.cylinders) >= clearance).all(-1)
+            if len(self.box_center):
+                c &= ~_segment_hits_inflated_box(sa, sb, self.box_center, self.box_half, self.box_yaw,
+                                                 clearance).any(-1)
+            if len(self.annuli):
+                c &= _segment_clear_of_annuli(sa, sb, self.annuli, clearance)
+            clear[i : i + step] = c
+        return clear.reshape(shape)
+
+
+# ---------------------------------------------------------------------- per-primitive kernels
+def _rotate_into_yaw(v: torch.Tensor, yaw: torch.Tensor) -> torch.Tensor:
+    """Express world vectors ``(N, M, 3)`` in frames yawed by ``yaw`` ``(M,)`` (x along yaw)."""
+    c, s = torch.cos(yaw), torch.sin(yaw)
+    x = c * v[..., 0] + s * v[..., 1]
+    y = -s * v[..., 0] + c * v[..., 1]
+    return torch.stack((x, y, v[..., 2]), dim=-1)
+
+
+def _box_like_sdf(qx: torch.Tensor, qy: torch.Tensor, qz: torch.Tensor | None = None) -> torch.Tensor:
+    """SDF from per-axis excess ``|local| - half`` (2-D when ``qz`` is None)."""
+    qs = (qx, qy) if qz is None else (qx, qy, qz)
+    outside = torch.sqrt(sum(q.clamp(min=0.0) ** 2 for q in qs))
+    inside = torch.stack(qs, -1).amax(-1).clamp(max=0.0)
+    return outside + inside
+
+
+def _cylinder_sdf(p: torch.Tensor, cyl: torch.Tensor) -> torch.Tensor:
+    """``(N, 3)`` x ``(C, 5)`` -> ``(N, C)`` exact SDF of vertical finite cylinders."""
+    dx = p[:, None, 0] - cyl[:, 0]
+    dy = p[:, None, 1] - cyl[:, 1]
+    dr = torch.sqrt(dx * dx + dy * dy) - cyl[:, 2]
+    zc = 0.5 * (cyl[:, 3] + cyl[:, 4])
+    dz = (p[:, None, 2] - zc).abs() - 0.5 * (cyl[:, 4] - cyl[:, 3])
+    return _box_like_sdf(dr, dz)
+
+
+def _box_sdf(p: torch.Tensor, center: torch.Tensor, half: torch.Tensor, yaw: torch.Tensor) -> torch.Tensor:
+    """``(N, 3)`` -> ``(N, B)`` exact SDF of yawed boxes."""
+    local = _rotate_into_yaw(p[:, None, :] - center, yaw)
+    q = local.abs() - half
+    return _box_like_sdf(q[..., 0], q[..., 1], q[..., 2])
+
+
+def _annulus_sdf(p: torch.Tensor, ann: torch.Tensor) -> torch.Tensor:
+    """``(N, 3)`` -> ``(N, A)`` exact SDF of flat annuli (normal = yaw direction, horizontal)."""
+    local = _rotate_into_yaw(p[:, None, :] - ann[:, 0:3], ann[:, 3])
+    u = local[..., 0]  # along the normal
+    rho = torch.sqrt(local[..., 1] ** 2 + local[..., 2] ** 2)
+    mid = 0.5 * (ann[:, 4] + ann[:, 5])
+    half_w = 0.5 * (ann[:, 5] - ann[:, 4])
+    return _box_like_sdf((rho - mid).abs() - half_w, u.abs() - ann[:, 6])
+
+
+def _segment_cylinder_distance(a: torch.Tensor, b: torch.Tensor, cyl: torch.Tensor) -> torch.Tensor:
+    """``(N, 3)`` segments x ``(C, 5)`` cylinders -> ``(N, C)`` distance to the capsule surface.
+
+    Closest points between segment ``a + s d1`` and the axis ``p2 + t d2`` (both params in [0, 1])
+    following the clamped solution of Ericson, Real-Time Collision Detection, 5.1.9.
+    """
+    d1 = (b - a)[:, None, :]  # (N, 1, 3)
+    p2 = torch.stack((cyl[:, 0], cyl[:, 1], cyl[:, 3]), -1)  # (C, 3)
+    h = (cyl[:, 4] - cyl[:, 3])  # axis direction is (0, 0, h)
+    r = a[:, None, :] - p2  # (N, C, 3)
+    aa = (d1 * d1).sum(-1)  # (N, 1)
+    ee = h * h  # (C,)
+    f = h * r[..., 2]  # d2 . r
+    c = (d1 * r).sum(-1)  # d1 . r
+    bb = h * d1[..., 2]  # d1 . d2
+    denom = aa * ee - bb * bb
+    s = torch.where(denom > 1e-12, ((bb * f - c * ee) / denom.clamp(min=1e-12)).clamp(0, 1), torch.zeros_like(c))
+    t = (bb * s + f) / ee.clamp(min=1e-12)
+    t_cl = t.clamp(0, 1)
+    s = torch.where(t != t_cl, ((bb * t_cl - c) / aa.clamp(min=1e-12)).clamp(0, 1), s)
+    s = torch.where(aa > 1e-12, s, torch.zeros_like(s))
+    c1 = a[:, None, :] + s[..., None] * d1
+    c2x, c2y = cyl[:, 0], cyl[:, 1]
+    c2z = cyl[:, 3] + t_cl * h
+    dist = torch.sqrt((c1[..., 0] - c2x) ** 2 + (c1[..., 1] - c2y) ** 2 + (c1[..., 2] - c2z) ** 2)
+    return dist - cyl[:, 2]
+
+
+def _segment_hits_inflated_box(a: torch.Tensor, b: torch.Tensor, center: torch.Tensor, half: torch.Tensor,
+                               yaw: torch.Tensor, clearance: float) -> torch.Tensor:
+    """``(N, 3)`` segments -> ``(N, B)`` bool: the segment meets the box grown by ``clearance``."""
+    la = _rotate_into_yaw(a[:, None, :] - center, yaw)
+    lb = _rotate_into_yaw(b[:, None, :] - center, yaw)
+    d = lb - la
+    hh = half + clearance
+    tiny = torch.full_like(d, 1e-12)
+    d_safe = torch.where(d.abs() < 1e-12, torch.where(d < 0, -tiny, tiny), d)
+    t1 = (-hh - la) / d_safe
+    t2 = (hh - la) / d_safe
+    t_enter = torch.minimum(t1, t2).amax(-1)
+    t_exit = torch.maximum(t1, t2).amin(-1)
+    return (t_enter <= t_exit) & (t_exit >= 0.0) & (t_enter <= 1.0)
+
+
+def _segment_clear_of_annuli(a: torch.Tensor, b: torch.Tensor, ann: torch.Tensor, clearance: float) -> torch.Tensor:
+    """``(N, 3)`` segments -> ``(N,)`` bool, sampled every ``ANNULUS_STEP`` with a Lipschitz margin."""
+    length = (b - a).norm(dim=-1)
+    n = int(torch.ceil(length.max() / ANNULUS_STEP).item()) + 1 if len(a) else 1
+    n = max(n, 2)
+    t = torch.linspace(0.0, 1.0, n, device=a.device, dtype=a.dtype)
+    pts = a[:, None, :] + t[None, :, None] * (b - a)[:, None, :]  # (N, n, 3)
+    d = _annulus_sdf(pts.reshape(-1, 3), ann).amin(-1).reshape(len(a), n).amin(-1)
+    margin = 0.5 * length / (n - 1)
+    return d >= clearance + margin

@@ -1,0 +1,52 @@
+"""Log writers for rsl-rl's runner beyond its own: none, and wandb that knows pafl's config."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from rsl_rl.utils.wandb_log_writer import WandbLogWriter
+
+
+class NullWriter:
+    """Writes nothing (the runner still saves checkpoints)."""
+
+    def __init__(self, log_dir: str, **_: object) -> None:
+        self.log_dir = log_dir
+
+    def add_scalar(self, *args, **kwargs) -> None:  # noqa: D102
+        pass
+
+    def flush(self) -> None:  # noqa: D102
+        pass
+
+    def close(self) -> None:  # noqa: D102
+        pass
+
+
+class PaflWandbWriter(WandbLogWriter):
+    """rsl-rl's wandb writer, offline unless ``WANDB_MODE`` says otherwise, files in the run dir,
+    the run id kept in ``<run dir>/wandb_run.json`` so that ``pafl-eval`` adds its tables to it."""
+
+    def __init__(self, log_dir: str, project_name: str, mode: str = "offline") -> None:
+        os.environ.setdefault("WANDB_MODE", mode)
+        os.environ.setdefault("WANDB_DIR", log_dir)
+        os.environ.setdefault("WANDB_SILENT", "true")
+        super().__init__(log_dir, project_name)
+        import wandb
+
+        Path(log_dir, "wandb_run.json").write_text(json.dumps({"id": wandb.run.id, "project": project_name}))
+
+
+def runner_logger_cfg(logger: dict) -> dict | str:
+    """pafl's ``logger`` config -> rsl-rl's ``cfg["logger"]``."""
+    kind = logger.get("type", "none")
+    if kind == "wandb":
+        return {"class_name": "pafl.logging:PaflWandbWriter", "project_name": logger.get("project", "pafl"),
+                "mode": logger.get("mode", "offline")}
+    if kind == "tensorboard":
+        return "tensorboard"
+    if kind == "none":
+        return {"class_name": "pafl.logging:NullWriter"}
+    raise ValueError(f"logger.type '{kind}' is not one of: wandb, tensorboard, none")

@@ -1,0 +1,225 @@
+"""Topological PRM (after Penicka & Scaramuzza): the guiding path of a world and case.
+
+Per leg (start -> waypoint 1 -> ... -> goal): collision-free samples (clearance >= ``clearance``)
+in a prolate ellipsoid around the two ends, ``neighbours`` nearest neighbours joined by straight
+edges tested with :meth:`Geometry.segment_clear`, Dijkstra; distinct paths by removing the
+lowest-clearance node of the last path and searching again; greedy line-of-sight shortening; paths
+no longer than ``max_ratio`` x the shortest are kept as the leg's topological alternatives, the
+shortest is the guide. Where no path is found the ellipsoid grows and the samples double, a few
+times, before :class:`PathError`. Deterministic for a seed; cached on disk (:func:`cached_path`).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import heapq
+import json
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import torch
+
+from pafl.geometry import Geometry
+from pafl.path.guide import GuidingPath
+from pafl.worlds.world import Case, World
+
+CACHE_VERSION = 1
+
+
+class PathError(RuntimeError):
+    """No collision-free guiding path exists (or none was found) for a case."""
+
+
+@dataclass(frozen=True)
+class PRMConfig:
+    """Planner parameters (metres unless noted)."""
+
+    clearance: float = 0.3
+    samples: int = 300
+    neighbours: int = 14
+    ellipse_ratio: float = 1.3  # major axis / focal distance of the sampling ellipsoid
+    max_ratio: float = 1.05
+    alternatives: int = 6
+    attempts: int = 5
+    seed: int = 0
+
+
+def plan_path(world: World, case: Case, cfg: PRMConfig = PRMConfig()) -> tuple[GuidingPath, list[torch.Tensor]]:
+    """Plan the guide for ``case``.
+
+    Returns:
+        The guiding path (on the world's device) and, per leg, its alternative shortened paths.
+    """
+    geo = world.geometry.to("cpu")
+    g = torch.Generator().manual_seed(cfg.seed)
+    lo, hi = torch.tensor(world.bounds_min), torch.tensor(world.bounds_max)
+    points = [torch.tensor(case.start), *(torch.tensor(w) for w in case.waypoints), torch.tensor(case.goal)]
+    for i, p in enumerate(points):
+        d = float(geo.sdf(p[None])[0])
+        if d < cfg.clearance:
+            what = "start" if i == 0 else "goal" if i == len(points) - 1 else f"waypoint {i}"
+            raise PathError(f"{world.name}/{case.name}: the {what} {p.tolist()} is {d:.3f} m from an obstacle, "
+                            f"less than the planning clearance {cfg.clearance} m")
+    verts, legs, target_s, total = [points[0]], [], [], 0.0
+    for i, (a, b) in enumerate(zip(points, points[1:])):
+        alts = _plan_leg(geo, a, b, lo, hi, cfg, g, f"{world.name}/{case.name} leg {i} ({a.tolist()} -> {b.tolist()})")
+        legs.append(alts)
+        best = alts[0]
+        verts += list(best[1:])
+        total += float((best[1:] - best[:-1]).norm(dim=-1).sum())
+        target_s.append(total)
+    path = GuidingPath(torch.stack(verts).float(), torch.tensor(target_s))
+    return path.to(world.geometry.device), legs
+
+
+def cached_path(world: World, case: Case, cfg: PRMConfig = PRMConfig(), cache_dir: str | None = None) -> GuidingPath:
+    """:func:`plan_path` through an on-disk cache keyed by the world's geometry, the case and ``cfg``."""
+    root = Path(cache_dir or os.environ.get("PAFL_CACHE", Path.home() / ".cache" / "pafl")) / "paths"
+    geo = world.geometry.to("cpu")
+    h = hashlib.sha256()
+    for t in geo._tensors():
+        h.update(t.numpy().tobytes())
+    h.update(json.dumps([CACHE_VERSION, asdict(case), asdict(cfg), world.bounds_min, world.bounds_max],
+                        default=str).encode())
+    f = root / f"{world.name}-{case.name}-{h.hexdigest()[:16]}.pt"
+    if f.is_file():
+        d = torch.load(f)
+        return GuidingPath(d["vertices"], d["target_s"]).to(world.geometry.device)
+    path, _ = plan_path(world, case, cfg)
+    root.mkdir(parents=True, exist_ok=True)
+    tmp = f.with_suffix(".tmp")
+    torch.save({"vertices": path.vertices.cpu(), "target_s": path.target_s.cpu()}, tmp)
+    tmp.replace(f)
+    return path
+
+
+# ---------------------------------------------------------------------- one leg
+def _plan_leg(geo: Geometry, a: torch.Tensor, b: torch.Tensor, lo: torch.Tensor, hi: torch.Tensor,
+              cfg: PRMConfig, g: torch.Generator, what: str) -> list[torch.Tensor]:
+    if bool(geo.segment_clear(a[None], b[None], cfg.clearance)[0]):
+        return [torch.stack((a, b))]
+    n, ratio = cfg.samples, cfg.ellipse_ratio
+    for _ in range(cfg.attempts):
+        nodes = torch.cat((a[None], b[None], _sample_free(geo, a, b, lo, hi, n, ratio, cfg.clearance, g)))
+        adj = _roadmap(geo, nodes, cfg)
+        paths = _distinct_paths(geo, nodes, adj, cfg)
+        if paths:
+            short = [_shorten(geo, p, cfg.clearance) for p in paths]
+            lengths = torch.tensor([float((p[1:] - p[:-1]).norm(dim=-1).sum()) for p in short])
+            order = lengths.argsort()
+            keep = [short[i] for i in order if lengths[i] <= cfg.max_ratio * lengths[order[0]]]
+            return keep
+        n, ratio = 2 * n, ratio * 1.6
+    raise PathError(f"{what}: no collision-free path with clearance {cfg.clearance} m after "
+                    f"{cfg.attempts} attempts (up to {n // 2} samples); is the goal reachable?")
+
+
+def _sample_free(geo: Geometry, a: torch.Tensor, b: torch.Tensor, lo: torch.Tensor, hi: torch.Tensor, n: int,
+                 ratio: float, clearance: float, g: torch.Generator) -> torch.Tensor:
+    """Up to ``n`` free points uniformly in the prolate ellipsoid with foci a, b, clipped to bounds."""
+    c, d = 0.5 * (a + b), (b - a).norm()
+    major = 0.5 * ratio * d
+    minor = torch.sqrt((major**2 - (0.5 * d) ** 2).clamp(min=1e-6)) + 1.0
+    ex = (b - a) / d
+    helper = torch.tensor([0.0, 0.0, 1.0]) if abs(float(ex[2])) < 0.9 else torch.tensor([1.0, 0.0, 0.0])
+    ey = torch.linalg.cross(ex, helper)
+    ey = ey / ey.norm()
+    ez = torch.linalg.cross(ex, ey)
+    out = []
+    for _ in range(20):
+        u = torch.randn(8 * n, 3, generator=g)
+        u = u / u.norm(dim=-1, keepdim=True) * torch.rand(8 * n, 1, generator=g) ** (1 / 3)
+        pts = c + u[:, :1] * major * ex + u[:, 1:2] * minor * ey + u[:, 2:] * minor * ez
+        inside = ((pts >= lo + clearance) & (pts <= hi - clearance)).all(-1)
+        pts = pts[inside]
+        pts = pts[geo.sdf(pts) >= clearance]
+        out.append(pts)
+        if sum(len(o) for o in out) >= n:
+            break
+    return torch.cat(out)[:n]
+
+
+def _roadmap(geo: Geometry, nodes: torch.Tensor, cfg: PRMConfig) -> list[dict[int, float]]:
+    """k-nearest-neighbour graph with collision-free straight edges (symmetric)."""
+    dist = torch.cdist(nodes, nodes)
+    k = min(cfg.neighbours + 1, len(nodes))
+    nn = dist.topk(k, largest=False).indices[:, 1:]
+    i = torch.arange(len(nodes))[:, None].expand_as(nn).reshape(-1)
+    j = nn.reshape(-1)
+    ok = geo.segment_clear(nodes[i], nodes[j], cfg.clearance)
+    adj: list[dict[int, float]] = [{} for _ in range(len(nodes))]
+    for u, v, good in zip(i.tolist(), j.tolist(), ok.tolist()):
+        if good:
+            w = float(dist[u, v])
+            adj[u][v] = w
+            adj[v][u] = w
+    return adj
+
+
+def _dijkstra(adj: list[dict[int, float]], banned: set[int], src: int = 0, dst: int = 1) -> list[int] | None:
+    best = {src: 0.0}
+    prev: dict[int, int] = {}
+    heap = [(0.0, src)]
+    while heap:
+        d, u = heapq.heappop(heap)
+        if u == dst:
+            out = [dst]
+            while out[-1] != src:
+                out.append(prev[out[-1]])
+            return out[::-1]
+        if d > best.get(u, float("inf")):
+            continue
+        for v, w in adj[u].items():
+            if v in banned:
+                continue
+            nd = d + w
+            if nd < best.get(v, float("inf")):
+                best[v], prev[v] = nd, u
+                heapq.heappush(heap, (nd, v))
+    return None
+
+
+def _distinct_paths(geo: Geometry, nodes: torch.Tensor, adj: list[dict[int, float]], cfg: PRMConfig) -> list[torch.Tensor]:
+    clearance = geo.sdf(nodes)
+    banned: set[int] = set()
+    paths = []
+    for _ in range(cfg.alternatives):
+        idx = _dijkstra(adj, banned)
+        if idx is None:
+            break
+        paths.append(nodes[idx])
+        inner = idx[1:-1]
+        if not inner:
+            break
+        banned.add(min(inner, key=lambda n: float(clearance[n])))
+    return paths
+
+
+def _shorten(geo: Geometry, path: torch.Tensor, clearance: float, rounds: int = 3, spacing: float = 0.2) -> torch.Tensor:
+    """Greedy line-of-sight shortening, repeated on the path subdivided every ``spacing`` m so that
+    vertices can slide along the edges (the path tightens around obstacles, not only at nodes)."""
+    for _ in range(rounds):
+        path = _line_of_sight(geo, _subdivide(path, spacing), clearance)
+    return path
+
+
+def _subdivide(path: torch.Tensor, spacing: float) -> torch.Tensor:
+    pts = [path[:1]]
+    for a, b in zip(path[:-1], path[1:]):
+        n = max(1, int(torch.ceil((b - a).norm() / spacing)))
+        t = torch.arange(1, n + 1, dtype=path.dtype)[:, None] / n
+        pts.append(a + t * (b - a))
+    return torch.cat(pts)
+
+
+def _line_of_sight(geo: Geometry, path: torch.Tensor, clearance: float) -> torch.Tensor:
+    """From each kept vertex jump to the farthest vertex it sees."""
+    keep, i = [0], 0
+    while i < len(path) - 1:
+        ahead = path[i + 1 :]
+        ok = geo.segment_clear(path[i].expand_as(ahead), ahead, clearance)
+        ok[0] = True  # the roadmap edge itself is clear
+        i = i + 1 + int(torch.nonzero(ok).max())
+        keep.append(i)
+    return path[keep]

@@ -1,0 +1,123 @@
+"""One small registry class, one instance per kind of swappable component.
+
+Components are chosen by name from YAML (``dynamics: analytic``); their parameters sit beside the
+name and are checked against the signature of the registered callable before anything runs, so a
+typo fails at construction time with a message that names the key and the allowed ones.
+
+External packages add entries by declaring the entry-point group ``pafl.plugins``; importing the
+entry point runs their ``register`` decorators (see ``docs/plugins.md``).
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Callable, Iterator, Mapping
+from importlib.metadata import entry_points
+from typing import Any
+
+PLUGIN_GROUP = "pafl.plugins"
+
+
+class RegistryError(KeyError):
+    """An unknown name or a parameter that does not fit the registered callable."""
+
+    def __str__(self) -> str:  # KeyError quotes its message; keep it readable.
+        return str(self.args[0])
+
+
+class Registry:
+    """A name -> callable map for one kind of component.
+
+    Args:
+        kind: What the entries are, used in error messages (``"dynamics"``, ``"reward"``...).
+    """
+
+    def __init__(self, kind: str) -> None:
+        self.kind = kind
+        self._entries: dict[str, Callable[..., Any]] = {}
+
+    def register(self, name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+        """Decorator that registers a class or function under ``name``."""
+
+        def deco(obj: Callable[..., Any]) -> Callable[..., Any]:
+            if name in self._entries and self._entries[name] is not obj:
+                raise RegistryError(f"{self.kind} '{name}' is registered twice")
+            self._entries[name] = obj
+            return obj
+
+        return deco
+
+    def get(self, name: str) -> Callable[..., Any]:
+        """The callable registered under ``name``; the error lists the registered names."""
+        load_plugins()
+        if name not in self._entries:
+            raise RegistryError(
+                f"unknown {self.kind} '{name}'; registered: {', '.join(sorted(self._entries)) or '(none)'}"
+            )
+        return self._entries[name]
+
+    def check_params(self, name: str, params: Mapping[str, Any], provided: tuple[str, ...] = ()) -> None:
+        """Fail unless ``params`` (plus the ``provided`` names the caller passes) fit ``name``'s signature."""
+        sig = inspect.signature(self.get(name))
+        accepted = [
+            p for p in sig.parameters.values()
+            if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and p.name != "self"
+        ]
+        names = {p.name for p in accepted}
+        unknown = sorted(set(params) - names)
+        if unknown:
+            raise RegistryError(
+                f"{self.kind} '{name}' has no parameter(s) {unknown}; it takes: {sorted(names - set(provided))}"
+            )
+        missing = sorted(
+            p.name for p in accepted
+            if p.default is p.empty and p.name not in params and p.name not in provided
+        )
+        if missing:
+            raise RegistryError(f"{self.kind} '{name}' is missing parameter(s) {missing}")
+
+    def build(self, name: str, /, **params: Any) -> Any:
+        """Check ``params`` against the signature, then call the entry with them."""
+        self.check_params(name, params)
+        return self.get(name)(**params)
+
+    def parameters(self, name: str) -> dict[str, Any]:
+        """Parameter name -> default (``inspect.Parameter.empty`` when required)."""
+        sig = inspect.signature(self.get(name))
+        return {k: p.default for k, p in sig.parameters.items() if k != "self"}
+
+    def names(self) -> list[str]:
+        load_plugins()
+        return sorted(self._entries)
+
+    def __contains__(self, name: str) -> bool:
+        load_plugins()
+        return name in self._entries
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.names())
+
+
+_plugins_loaded = False
+
+
+def load_plugins() -> None:
+    """Import every entry point of the group ``pafl.plugins`` once (runs their decorators)."""
+    global _plugins_loaded
+    if _plugins_loaded:
+        return
+    _plugins_loaded = True
+    for ep in entry_points(group=PLUGIN_GROUP):
+        ep.load()
+
+
+DYNAMICS = Registry("dynamics")
+REWARDS = Registry("reward term")
+CURRICULA = Registry("curriculum")
+ENCODERS = Registry("encoder")
+DISTILLERS = Registry("distiller")
+WORLDS = Registry("world")
+
+ALL: dict[str, Registry] = {
+    r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS)
+}

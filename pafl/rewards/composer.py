@@ -1,0 +1,92 @@
+"""The reward composer: ``r = sum_i k_i * term_i(state, **params_i)``, weights only from config.
+
+Each term is a pure function of a narrow :class:`RewardState`, registered in
+:data:`pafl.registry.REWARDS`. The composer checks every term's params against its signature at
+construction, skips terms of weight 0 (the ablation ``reward.terms.perception_aware.weight=0``),
+and keeps per-env episode sums of every weighted term for logging as ``Episode_Reward/<name>``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import torch
+
+from pafl.registry import REWARDS, RegistryError
+
+
+@dataclass
+class RewardState:
+    """What reward terms may read, one row per env.
+
+    Attributes:
+        progress: ``(N,)`` m, s(p_t) - s(p_{t-1}) along the guiding path.
+        s: ``(N,)`` m, arc length reached, s(p_t).
+        waypoint: ``(N,)`` in [0, 1]: ``exp(-d / radius)`` on the step a target is reached at closest
+            approach ``d``, else 0.
+        collided: ``(N,)`` 1.0 on the step the vehicle hits an obstacle or leaves the bounds.
+        success: ``(N,)`` 1.0 on the step the goal is reached after every waypoint.
+        omega: ``(N, 3)`` rad/s, body rates.
+        yaw: ``(N,)`` rad, heading of the camera (body x axis).
+        dir_yaw: ``(N,)`` rad, heading of γ(t) - p(t).
+        dt: control period, s.
+    """
+
+    progress: torch.Tensor
+    s: torch.Tensor
+    waypoint: torch.Tensor
+    collided: torch.Tensor
+    success: torch.Tensor
+    omega: torch.Tensor
+    yaw: torch.Tensor
+    dir_yaw: torch.Tensor
+    dt: float
+
+
+class RewardComposer:
+    """Weighted sum of registered terms.
+
+    Args:
+        terms: name -> ``{"weight": k, "params": {...}, "func": registered name (default: the key)}``.
+        num_envs, device: size and place of the episode sums.
+    """
+
+    def __init__(self, terms: Mapping[str, Mapping[str, Any]], num_envs: int, device: str | torch.device):
+        self.terms: list[tuple[str, Any, float, dict]] = []
+        for name, spec in terms.items():
+            unknown = set(spec) - {"weight", "params", "func"}
+            if unknown:
+                raise RegistryError(f"reward.terms.{name}: unknown key(s) {sorted(unknown)}; "
+                                    f"allowed: func, params, weight")
+            if "weight" not in spec:
+                raise RegistryError(f"reward.terms.{name}: missing 'weight'")
+            func_name = spec.get("func", name)
+            params = dict(spec.get("params") or {})
+            REWARDS.check_params(func_name, params, provided=("state",))
+            weight = float(spec["weight"])
+            if weight != 0.0:
+                self.terms.append((name, REWARDS.get(func_name), weight, params))
+        self.episode_sums = {n: torch.zeros(num_envs, device=device) for n, *_ in self.terms}
+
+    @property
+    def names(self) -> list[str]:
+        return [n for n, *_ in self.terms]
+
+    def __call__(self, state: RewardState) -> torch.Tensor:
+        """Total reward ``(N,)``; adds each weighted term to its episode sum."""
+        total = torch.zeros_like(state.s)
+        for name, fn, weight, params in self.terms:
+            r = weight * fn(state, **params)
+            self.episode_sums[name] += r
+            total += r
+        return total
+
+    def pop_episode_sums(self, env_ids: torch.Tensor) -> dict[str, torch.Tensor]:
+        """Episode sums of the finished ``env_ids`` (keyed ``Episode_Reward/<name>``), then zeroed."""
+        out = {}
+        for name, buf in self.episode_sums.items():
+            out[f"Episode_Reward/{name}"] = buf[env_ids].clone()
+            buf[env_ids] = 0.0
+        return out

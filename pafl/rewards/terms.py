@@ -1,0 +1,67 @@
+"""The six terms of the paper's stage reward (Song et al., ICRA 2023, eq. 2):
+
+``r = k_p r_p + k_s s(p) + k_wp r_wp + k_obs r_obs + k_omega ||omega|| + k_pa r_pa``.
+
+plus ``success``, a terminal reward that is not among the paper's six (see its docstring).
+Each returns the unweighted term ``(N,)``; the weights ``k`` live in ``configs/reward/*.yaml``.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from pafl.math3d import wrap_angle
+from pafl.registry import REWARDS
+from pafl.rewards.composer import RewardState
+
+
+@REWARDS.register("progress")
+def progress(state: RewardState) -> torch.Tensor:
+    """r_p: progress along the guiding path this step, s(p_t) - s(p_{t-1}) (m)."""
+    return state.progress
+
+
+@REWARDS.register("reached_distance")
+def reached_distance(state: RewardState) -> torch.Tensor:
+    """s(p): the arc length reached along the guiding path (m)."""
+    return state.s
+
+
+@REWARDS.register("waypoint")
+def waypoint(state: RewardState) -> torch.Tensor:
+    """r_wp: ``exp(-d / radius)`` when the next target is reached (d: closest approach), else 0."""
+    return state.waypoint
+
+
+@REWARDS.register("obstacle")
+def obstacle(state: RewardState, penalty: float = 10.0) -> torch.Tensor:
+    """r_obs: ``penalty`` on the step of a collision or of leaving the bounds (the episode ends).
+
+    The paper's k_obs = -0.5 multiplies it; ``penalty = 10`` follows the third-party reading's crash
+    value of -10 (shared/reference), so a crash costs 5 reward units with the paper's weight.
+    """
+    return penalty * state.collided
+
+
+@REWARDS.register("body_rate")
+def body_rate(state: RewardState) -> torch.Tensor:
+    """||omega||: norm of the body rates (rad/s)."""
+    return state.omega.norm(dim=-1)
+
+
+@REWARDS.register("perception_aware")
+def perception_aware(state: RewardState) -> torch.Tensor:
+    """r_pa = exp(-|theta_yaw - theta_dir|), angle difference wrapped to (-pi, pi]."""
+    return torch.exp(-wrap_angle(state.yaw - state.dir_yaw).abs())
+
+
+@REWARDS.register("success")
+def success(state: RewardState) -> torch.Tensor:
+    """1 on the step the goal is reached after every waypoint (a pafl addition, not in the paper).
+
+    Why: the paper's s(p) and r_pa terms are positive every step, so a vehicle that hovers just
+    short of the goal collects about (k_s s + k_pa) / (1 - gamma) ~ 18 reward units, more than the
+    5.5 that reaching the goal pays; with time-outs bootstrapped, loitering then beats arriving.
+    A terminal success reward larger than that removes the incentive; weight 0 removes the term.
+    """
+    return state.success

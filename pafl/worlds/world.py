@@ -1,0 +1,272 @@
+"""Map files -> :class:`World` (bounds, cases, and a :class:`~pafl.geometry.Geometry`).
+
+A map file is YAML (``pafl/worlds/maps/*.yaml`` ship with the package; ``docs/worlds.md`` gives the
+format). Slabs with holes and rectangular gates are decomposed into boxes here, so that the
+geometry module deals only with cylinders, yawed boxes and annuli. Every malformed entry fails with
+a :class:`WorldError` that names the file and the key.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import torch
+import yaml
+
+from pafl.geometry import Geometry
+from pafl.registry import WORLDS
+
+MAPS_DIR = Path(__file__).parent / "maps"
+_TOP_KEYS = {"name", "description", "bounds", "waypoint_radius", "episode_time_s", "obstacles", "cases"}
+_GROUPS = ("cylinders", "boxes", "slabs", "rect_gates", "circle_gates")
+
+
+class WorldError(ValueError):
+    """A map file that cannot be read as a world; the message names the file and key."""
+
+
+@dataclass(frozen=True)
+class Case:
+    """One start/goal task: the vehicle must pass every waypoint in order, then reach the goal."""
+
+    name: str
+    start: tuple[float, float, float]
+    goal: tuple[float, float, float]
+    waypoints: tuple[tuple[float, float, float], ...] = ()
+    start_yaw: float = 0.0  # rad
+    source: str = ""
+
+    @property
+    def targets(self) -> list[tuple[float, float, float]]:
+        """Waypoints then the goal: what the vehicle must reach, in order."""
+        return [*self.waypoints, self.goal]
+
+
+@dataclass
+class World:
+    """A world: obstacles, flight volume and its cases.
+
+    Attributes:
+        bounds_min, bounds_max: corners of the flight volume, metres; leaving it ends an episode.
+        waypoint_radius: metres within which a waypoint or the goal counts as reached.
+        episode_time_s: time limit of an episode, seconds.
+    """
+
+    name: str
+    geometry: Geometry
+    bounds_min: tuple[float, float, float]
+    bounds_max: tuple[float, float, float]
+    cases: list[Case]
+    waypoint_radius: float = 0.3
+    episode_time_s: float = 4.0
+    description: str = ""
+    source_file: str = ""
+    spec: dict[str, Any] = field(default_factory=dict, repr=False)
+
+    def case(self, index: int) -> Case:
+        if not 0 <= index < len(self.cases):
+            raise WorldError(f"{self.source_file or self.name}: case {index} does not exist "
+                             f"(the world has {len(self.cases)}: 0..{len(self.cases) - 1})")
+        return self.cases[index]
+
+    def inside_bounds(self, p: torch.Tensor) -> torch.Tensor:
+        """``(..., 3)`` -> ``(...)`` bool, True inside the flight volume."""
+        lo = torch.tensor(self.bounds_min, device=p.device, dtype=p.dtype)
+        hi = torch.tensor(self.bounds_max, device=p.device, dtype=p.dtype)
+        return ((p >= lo) & (p <= hi)).all(-1)
+
+
+def map_path(name_or_path: str) -> Path:
+    """A shipped map name (``columns``) or a path to a YAML file -> the file's path."""
+    p = Path(name_or_path)
+    if p.suffix in (".yaml", ".yml"):
+        if not p.is_file():
+            raise WorldError(f"map file {p} does not exist")
+        return p
+    shipped = MAPS_DIR / f"{name_or_path}.yaml"
+    if not shipped.is_file():
+        names = sorted(f.stem for f in MAPS_DIR.glob("*.yaml"))
+        raise WorldError(f"no shipped map '{name_or_path}'; shipped: {', '.join(names)} (or give a .yaml path)")
+    return shipped
+
+
+@WORLDS.register("map")
+def load_world(file: str, device: str = "cpu") -> World:
+    """Read a map file (shipped name or path) into a :class:`World`."""
+    path = map_path(file)
+    try:
+        spec = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise WorldError(f"{path}: not valid YAML: {e}") from None
+    return world_from_spec(spec, str(path), device)
+
+
+def world_from_spec(spec: Any, where: str, device: str = "cpu") -> World:
+    """Validate a parsed map (dict) and build the world; ``where`` names it in errors."""
+    if not isinstance(spec, dict):
+        raise WorldError(f"{where}: a map file must be a mapping with keys {sorted(_TOP_KEYS)}")
+    unknown = set(spec) - _TOP_KEYS
+    if unknown:
+        raise WorldError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
+    for key in ("name", "bounds", "obstacles", "cases"):
+        if key not in spec:
+            raise WorldError(f"{where}: missing key '{key}'")
+    bounds = _mapping(spec["bounds"], f"{where}: bounds", {"min", "max"})
+    lo, hi = _vec(bounds.get("min"), 3, f"{where}: bounds.min"), _vec(bounds.get("max"), 3, f"{where}: bounds.max")
+    if any(a >= b for a, b in zip(lo, hi)):
+        raise WorldError(f"{where}: bounds.min {lo} must be below bounds.max {hi} on every axis")
+    obstacles = _mapping(spec["obstacles"], f"{where}: obstacles", set(_GROUPS))
+    geometry = _geometry(obstacles, where, device)
+    cases_raw = spec["cases"]
+    if not isinstance(cases_raw, list) or not cases_raw:
+        raise WorldError(f"{where}: cases must be a non-empty list")
+    cases = [_case(c, f"{where}: cases[{i}]", lo, hi) for i, c in enumerate(cases_raw)]
+    return World(
+        name=str(spec["name"]), geometry=geometry, bounds_min=lo, bounds_max=hi, cases=cases,
+        waypoint_radius=_positive(spec.get("waypoint_radius", 0.3), f"{where}: waypoint_radius"),
+        episode_time_s=_positive(spec.get("episode_time_s", 4.0), f"{where}: episode_time_s"),
+        description=str(spec.get("description", "")).strip(), source_file=where, spec=spec,
+    )
+
+
+def geometry_from_lists(cylinders: list, boxes: list, annuli: list, device: str = "cpu") -> Geometry:
+    """Rows as plain lists (see :class:`Geometry`) -> tensors; boxes rows are ``cx,cy,cz,hx,hy,hz,yaw``."""
+    t = lambda rows, n: torch.tensor(rows, dtype=torch.float32, device=device).reshape(-1, n)  # noqa: E731
+    b = t(boxes, 7)
+    return Geometry(t(cylinders, 5), b[:, 0:3].contiguous(), b[:, 3:6].contiguous(), b[:, 6].contiguous(), t(annuli, 7))
+
+
+# ---------------------------------------------------------------------- parsing helpers
+def _geometry(obs: dict, where: str, device: str) -> Geometry:
+    cyl, boxes, ann = [], [], []
+    for i, row in enumerate(_list(obs.get("cylinders", []), f"{where}: obstacles.cylinders")):
+        cx, cy, r, z0, z1 = _vec(row, 5, f"{where}: obstacles.cylinders[{i}] ([cx, cy, radius, z_min, z_max])")
+        if r <= 0 or z1 <= z0:
+            raise WorldError(f"{where}: obstacles.cylinders[{i}] needs radius > 0 and z_max > z_min")
+        cyl.append([cx, cy, r, z0, z1])
+    for i, b in enumerate(_list(obs.get("boxes", []), f"{where}: obstacles.boxes")):
+        k = f"{where}: obstacles.boxes[{i}]"
+        b = _mapping(b, k, {"name", "center", "size", "yaw_deg"})
+        c, s = _vec(b.get("center"), 3, f"{k}.center"), _vec(b.get("size"), 3, f"{k}.size")
+        if min(s) <= 0:
+            raise WorldError(f"{k}.size must be positive")
+        boxes.append([*c, *(0.5 * v for v in s), math.radians(float(b.get("yaw_deg", 0.0)))])
+    for i, sl in enumerate(_list(obs.get("slabs", []), f"{where}: obstacles.slabs")):
+        boxes += _slab_boxes(_mapping(sl, f"{where}: obstacles.slabs[{i}]", {"name", "x", "y", "z", "holes"}),
+                             f"{where}: obstacles.slabs[{i}]")
+    for i, g in enumerate(_list(obs.get("rect_gates", []), f"{where}: obstacles.rect_gates")):
+        k = f"{where}: obstacles.rect_gates[{i}]"
+        boxes += _rect_gate_boxes(_mapping(g, k, {"name", "center", "yaw_deg", "width", "height", "post"}), k)
+    for i, g in enumerate(_list(obs.get("circle_gates", []), f"{where}: obstacles.circle_gates")):
+        k = f"{where}: obstacles.circle_gates[{i}]"
+        g = _mapping(g, k, {"name", "center", "yaw_deg", "inner_radius", "outer_radius", "thickness"})
+        c = _vec(g.get("center"), 3, f"{k}.center")
+        r0 = _positive(g.get("inner_radius"), f"{k}.inner_radius")
+        r1 = _positive(g.get("outer_radius"), f"{k}.outer_radius")
+        if r1 <= r0:
+            raise WorldError(f"{k}: outer_radius must exceed inner_radius")
+        ann.append([*c, math.radians(float(g.get("yaw_deg", 0.0))), r0, r1,
+                    0.5 * _positive(g.get("thickness"), f"{k}.thickness")])
+    return geometry_from_lists(cyl, boxes, ann, device)
+
+
+def _slab_boxes(sl: dict, where: str) -> list[list[float]]:
+    """A plate with axis-aligned rectangular holes -> boxes that tile the plate minus the holes."""
+    x0, x1 = _vec(sl.get("x"), 2, f"{where}.x")
+    y0, y1 = _vec(sl.get("y"), 2, f"{where}.y")
+    z0, z1 = _vec(sl.get("z"), 2, f"{where}.z")
+    holes = []
+    for j, h in enumerate(_list(sl.get("holes", []), f"{where}.holes")):
+        h = _mapping(h, f"{where}.holes[{j}]", {"x", "y", "name"})
+        hx, hy = _vec(h.get("x"), 2, f"{where}.holes[{j}].x"), _vec(h.get("y"), 2, f"{where}.holes[{j}].y")
+        if not (x0 <= hx[0] < hx[1] <= x1 and y0 <= hy[0] < hy[1] <= y1):
+            raise WorldError(f"{where}.holes[{j}] must lie inside the slab")
+        holes.append((hx, hy))
+    xs = sorted({x0, x1, *(v for h in holes for v in h[0])})
+    ys = sorted({y0, y1, *(v for h in holes for v in h[1])})
+    cells = []  # grid cells not inside a hole, merged along x per row of y
+    for ya, yb in zip(ys, ys[1:]):
+        run = None
+        for xa, xb in zip(xs, xs[1:]):
+            cx, cy = 0.5 * (xa + xb), 0.5 * (ya + yb)
+            solid = not any(h[0][0] <= cx <= h[0][1] and h[1][0] <= cy <= h[1][1] for h in holes)
+            if solid:
+                run = (run[0], xb) if run else (xa, xb)
+            elif run:
+                cells.append((run, (ya, yb)))
+                run = None
+        if run:
+            cells.append((run, (ya, yb)))
+    return [[0.5 * (a + b), 0.5 * (c + d), 0.5 * (z0 + z1), 0.5 * (b - a), 0.5 * (d - c), 0.5 * (z1 - z0), 0.0]
+            for (a, b), (c, d) in cells]
+
+
+def _rect_gate_boxes(g: dict, where: str) -> list[list[float]]:
+    """Two square posts at ±width/2 across the traversal direction plus a top bar (open bottom)."""
+    cx, cy, cz = _vec(g.get("center"), 3, f"{where}.center")
+    yaw = math.radians(float(g.get("yaw_deg", 0.0)))
+    w = _positive(g.get("width", 2.0), f"{where}.width")
+    h = _positive(g.get("height", 2.0), f"{where}.height")
+    t = _positive(g.get("post", 0.03), f"{where}.post")
+    lat = (-math.sin(yaw), math.cos(yaw))  # across the gate
+    posts = [[cx + s * 0.5 * w * lat[0], cy + s * 0.5 * w * lat[1], cz, 0.5 * t, 0.5 * t, 0.5 * h, yaw]
+             for s in (-1.0, 1.0)]
+    bar = [cx, cy, cz + 0.5 * h - 0.5 * t, 0.5 * t, 0.5 * (w + t), 0.5 * t, yaw]
+    return [*posts, bar]
+
+
+def _case(c: Any, where: str, lo: tuple, hi: tuple) -> Case:
+    c = _mapping(c, where, {"name", "start", "goal", "waypoints", "start_yaw_deg", "source"})
+    for key in ("start", "goal"):
+        if key not in c:
+            raise WorldError(f"{where}: missing key '{key}'")
+    start, goal = _vec(c["start"], 3, f"{where}.start"), _vec(c["goal"], 3, f"{where}.goal")
+    wps = tuple(_vec(w, 3, f"{where}.waypoints[{j}]") for j, w in enumerate(_list(c.get("waypoints", []),
+                                                                                  f"{where}.waypoints")))
+    for label, p in [("start", start), ("goal", goal), *((f"waypoints[{j}]", w) for j, w in enumerate(wps))]:
+        if not all(a <= v <= b for a, v, b in zip(lo, p, hi)):
+            raise WorldError(f"{where}.{label} {list(p)} lies outside the bounds {list(lo)}..{list(hi)}")
+    return Case(name=str(c.get("name", where)), start=start, goal=goal, waypoints=wps,
+                start_yaw=math.radians(float(c.get("start_yaw_deg", 0.0))), source=str(c.get("source", "")))
+
+
+def _mapping(v: Any, where: str, allowed: set[str]) -> dict:
+    if not isinstance(v, dict):
+        raise WorldError(f"{where} must be a mapping with keys {sorted(allowed)}")
+    unknown = set(v) - allowed
+    if unknown:
+        raise WorldError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+    return v
+
+
+def _list(v: Any, where: str) -> list:
+    if v is None:
+        return []
+    if not isinstance(v, list):
+        raise WorldError(f"{where} must be a list")
+    return v
+
+
+def _vec(v: Any, n: int, where: str) -> tuple[float, ...]:
+    if not isinstance(v, (list, tuple)) or len(v) != n:
+        raise WorldError(f"{where} must be a list of {n} numbers, got {v!r}")
+    try:
+        out = tuple(float(x) for x in v)
+    except (TypeError, ValueError):
+        raise WorldError(f"{where} must be a list of {n} numbers, got {v!r}") from None
+    if not all(math.isfinite(x) for x in out):
+        raise WorldError(f"{where} must be finite, got {v!r}")
+    return out
+
+
+def _positive(v: Any, where: str) -> float:
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise WorldError(f"{where} must be a positive number, got {v!r}") from None
+    if not x > 0 or not math.isfinite(x):
+        raise WorldError(f"{where} must be a positive number, got {v!r}")
+    return x
