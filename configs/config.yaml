@@ -1,6 +1,7 @@
 # Root of every pafl experiment. Pick a group option with `group=option`, set a value with
 # `key=value`, pick an experiment with `experiment=<name>` (configs/experiment/*.yaml).
 defaults:
+  - path: prm              # before world: a world file may tune its planner (office doors)
   - world: columns
   - quad: planner
   - dynamics: analytic
@@ -8,7 +9,6 @@ defaults:
   - curriculum: none
   - algo: ppo
   - logger: wandb
-  - path: prm
   - _self_
   - experiment: null
 
@@ -32,6 +32,8 @@ train:
   max_iterations: 1500   # PPO iterations (each num_envs x algo.num_steps_per_env env steps)
   resume: null           # path of a checkpoint (model_<it>.pt) or run dir to continue from
   init_at_random_ep_len: false
+  evaluate: false        # evaluate the last checkpoint after training (eval.* settings, <run dir>/eval)
+  label: null            # policy label in evaluation tables (null: run_name)
 
 eval:
   runs_per_case: 20      # episodes per case from starts drawn uniformly around the case start

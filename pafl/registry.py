@@ -107,6 +107,8 @@ def load_plugins() -> None:
     if _plugins_loaded:
         return
     _plugins_loaded = True
+    import pafl.components  # noqa: F401  (built-ins first, so plugins can extend them)
+
     for ep in entry_points(group=PLUGIN_GROUP):
         ep.load()
 

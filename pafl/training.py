@@ -59,4 +59,17 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
     runner.learn(int(cfg["train"]["max_iterations"]), init_at_random_ep_len=bool(cfg["train"]["init_at_random_ep_len"]))
-    return latest_checkpoint(run_dir)
+    ckpt = latest_checkpoint(run_dir)
+    if cfg["train"].get("evaluate", False):
+        from pafl.eval.evaluate import evaluate, log_to_wandb
+
+        label = cfg["train"].get("label") or str(cfg.get("run_name", "teacher"))
+        rows = evaluate(cfg, ckpt, run_dir / "eval", label=label)
+        print((run_dir / "eval" / "table.md").read_text())
+        if cfg.get("logger", {}).get("type") == "wandb":
+            import wandb
+
+            if wandb.run is not None:
+                wandb.run.finish()
+            log_to_wandb(run_dir, rows)
+    return ckpt

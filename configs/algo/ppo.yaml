@@ -12,7 +12,7 @@ algorithm:
   clip_param: 0.2
   gamma: 0.99
   lam: 0.95
-  entropy_coef: 0.002
+  entropy_coef: 0.005
   value_loss_coef: 1.0
   max_grad_norm: 1.0
 actor:

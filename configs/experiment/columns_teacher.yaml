@@ -4,7 +4,7 @@ defaults:
   - override /world: columns
   - override /quad: planner
   - override /reward: pa
-  - override /curriculum: none
+  - override /curriculum: path_starts
 run_name: columns_teacher
 num_envs: 1024
 env: {case: 0}

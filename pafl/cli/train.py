@@ -15,17 +15,16 @@ def _main(cfg: DictConfig) -> None:
     from pafl.training import train
 
     run_dir = HydraConfig.get().runtime.output_dir
-    ckpt = train(to_plain(cfg), run_dir)
+    try:
+        ckpt = train(to_plain(cfg), run_dir)
+    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
+        print(f"pafl-train: error: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
     print(f"pafl-train: done; last checkpoint {ckpt}")
 
 
 def main() -> None:
-    app = hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(_main)
-    try:
-        app()
-    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
-        print(f"pafl-train: error: {e}", file=sys.stderr)
-        raise SystemExit(2) from None
+    hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(_main)()
 
 
 if __name__ == "__main__":

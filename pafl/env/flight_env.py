@@ -89,6 +89,7 @@ class FlightEnv(VecEnv):
         self.last_action = torch.zeros(n, 4, device=dev)
         self.from_case_start = torch.ones(n, dtype=torch.bool, device=dev)
         self.nonfinite_resets = 0
+        self.terminal_pos = torch.zeros(n, 3, device=dev)  # where each env's last episode ended
         self._lo = torch.tensor(world.bounds_min, device=dev)
         self._hi = torch.tensor(world.bounds_max, device=dev)
         self.reset_envs(torch.arange(n, device=dev))
@@ -122,7 +123,7 @@ class FlightEnv(VecEnv):
         self.last_action = actions
 
         s_prev = self.s
-        self.s, _ = self.path.project(p, s_prev)
+        self.s, path_dist = self.path.project(p, s_prev)
         reached, closest = self._reached_target(p_prev, p)
         radius = self.world.waypoint_radius
         wp_reward = torch.where(reached, torch.exp(-closest / radius), torch.zeros_like(closest))
@@ -134,7 +135,7 @@ class FlightEnv(VecEnv):
         self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma)
         gamma = self.path.point_at(self.gamma_s)
         d = gamma - p
-        rs = RewardState(progress=self.s - s_prev, s=self.s, waypoint=wp_reward, collided=crashed.float(),
+        rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist, waypoint=wp_reward, collided=crashed.float(),
                          success=success.float(),
                          omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)
         reward = self.rewards(rs)
@@ -146,6 +147,7 @@ class FlightEnv(VecEnv):
             ids = dones.nonzero(as_tuple=False).squeeze(-1)
             extras["episode"] = self._episode_stats(ids, success, crashed, out, time_out)
             self.nonfinite_resets += int(bad.sum())
+            self.terminal_pos[ids] = p[ids]
             self.reset_envs(ids)
         return self.get_observations(), reward, dones.float(), extras
 

@@ -3,15 +3,22 @@
 Same mathematics as the torch kernels in :mod:`pafl.geometry.primitives` (which stay the
 reference and serve every other device; ``tests/geometry`` holds the two together), but one pass
 per query with early exits and a cheap bounding test per primitive, in parallel over queries.
+
+Threads: ``PAFL_NUMBA_THREADS`` (default 1). Each call is short (~1 ms for 4096 queries), and on a
+2-core machine shared with torch's own thread pool, numba's parallel workers spin against torch's:
+measured here, 32 steps of 1024 envs took 4.4 s with 2 numba threads beside another busy process
+and 0.16 s with 1 thread.
 """
 
 from __future__ import annotations
 
 import math
+import os
 
 import numba as nb
 import numpy as np
 
+nb.set_num_threads(min(nb.config.NUMBA_NUM_THREADS, int(os.environ.get("PAFL_NUMBA_THREADS", "1"))))
 _PAR = {"parallel": True, "cache": True, "fastmath": False, "nogil": True}
 
 

@@ -35,7 +35,7 @@ class PathError(RuntimeError):
 class PRMConfig:
     """Planner parameters (metres unless noted)."""
 
-    clearance: float = 0.3
+    clearance: float = 0.45
     samples: int = 300
     neighbours: int = 14
     ellipse_ratio: float = 1.3  # major axis / focal distance of the sampling ellipsoid

@@ -15,16 +15,28 @@ from pafl.registry import REWARDS
 from pafl.rewards.composer import RewardState
 
 
+def path_scale(state: RewardState, dmax: float | None) -> torch.Tensor:
+    """``exp(dmax - d)`` where the distance d to the guiding path exceeds ``dmax``, else 1.
+
+    The paper is silent on how far from the path progress still counts; this follows the third-party
+    reading (shared/reference: ``s_gd``). ``dmax = None`` turns the scaling off.
+    """
+    if dmax is None:
+        return torch.ones_like(state.path_dist)
+    return torch.exp((dmax - state.path_dist).clamp(max=0.0))
+
+
 @REWARDS.register("progress")
-def progress(state: RewardState) -> torch.Tensor:
-    """r_p: progress along the guiding path this step, s(p_t) - s(p_{t-1}) (m)."""
-    return state.progress
+def progress(state: RewardState, dmax: float | None = None) -> torch.Tensor:
+    """r_p: progress along the guiding path this step, s(p_t) - s(p_{t-1}) (m), times
+    :func:`path_scale`."""
+    return state.progress * path_scale(state, dmax)
 
 
 @REWARDS.register("reached_distance")
-def reached_distance(state: RewardState) -> torch.Tensor:
-    """s(p): the arc length reached along the guiding path (m)."""
-    return state.s
+def reached_distance(state: RewardState, dmax: float | None = None) -> torch.Tensor:
+    """s(p): the arc length reached along the guiding path (m), times :func:`path_scale`."""
+    return state.s * path_scale(state, dmax)
 
 
 @REWARDS.register("waypoint")

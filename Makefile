@@ -1,0 +1,51 @@
+# pafl: every target installs what it needs into .venv on a fresh machine.
+PY        ?= python3
+VENV      := .venv
+BIN       := $(VENV)/bin
+STAMP     := $(VENV)/.installed
+PROFILE   ?= full
+export WANDB_MODE ?= offline
+export PAFL_CACHE ?= $(CURDIR)/.cache/pafl
+
+.PHONY: install test test-all demo train train-racing-mw bench ablation lint clean
+
+$(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
+	test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/pip install -q --upgrade pip
+	$(BIN)/pip install -q torch==2.13.0
+	$(BIN)/pip install -q -r requirements.lock
+	$(BIN)/pip install -q --no-deps -e . -e plugins/pafl-example-plugin
+	touch $(STAMP)
+
+install: $(STAMP)
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+test-all: $(STAMP)
+	$(BIN)/python -m pytest -q -m ""
+
+# The main job: evaluate the shipped Columns teacher, write the table and plots.
+demo: $(STAMP)
+	$(BIN)/pafl-eval assets/columns_teacher --out runs/demo --no-wandb
+
+# Reproduce the shipped teacher (Columns case 0, planner's drone).
+train: $(STAMP)
+	$(BIN)/pafl-train experiment=columns_teacher
+
+train-racing-mw: $(STAMP)
+	$(BIN)/pafl-train experiment=racing_mw_teacher
+
+bench: $(STAMP)
+	$(BIN)/pafl-bench
+
+# PA teacher vs k_pa = 0 teacher on Racing MW, one Hydra multirun, then a comparison table.
+# PROFILE=smoke shrinks the budget to minutes.
+ablation: $(STAMP)
+	$(BIN)/pafl-ablation --profile $(PROFILE)
+
+lint: $(STAMP)
+	$(BIN)/ruff check pafl tests plugins
+
+clean:
+	rm -rf runs .cache .pytest_cache

@@ -1,0 +1,8 @@
+# @package _global_
+# Ablation: the Racing MW teacher without the perception-aware reward (k_pa = 0), Table III.
+defaults:
+  - racing_mw_teacher
+run_name: racing_mw_nopa
+reward:
+  terms:
+    perception_aware: {weight: 0.0}

@@ -1,0 +1,12 @@
+# @package _global_
+# The perception-aware teacher on Racing MW (7 gates, two storeys), k_pa = 0.1 (Table I last row).
+# The ablation (Table III) is `reward.terms.perception_aware.weight=0`; `make ablation` runs both.
+defaults:
+  - override /world: racing_mw
+  - override /quad: planner
+  - override /reward: pa_racing_mw
+  - override /curriculum: path_starts
+run_name: racing_mw_teacher
+num_envs: 1024
+curriculum: {fraction: 0.8, min_fraction: 0.2, window: 1000}
+train: {max_iterations: 3000, evaluate: true}

@@ -1,0 +1,35 @@
+"""``pafl-list``: every registry with its entries and their parameters (plugins included)."""
+
+from __future__ import annotations
+
+import inspect
+
+import pafl.components  # noqa: F401  (registers the built-in entries)
+from pafl.registry import ALL
+
+
+def describe() -> str:
+    lines = []
+    for kind, reg in ALL.items():
+        lines.append(f"{kind}:")
+        names = reg.names()
+        if not names:
+            lines.append("  (none registered)")
+        for name in names:
+            obj = reg.get(name)
+            params = []
+            for p, default in reg.parameters(name).items():
+                if p in ("state",):
+                    continue
+                params.append(p if default is inspect.Parameter.empty else f"{p}={default!r}")
+            doc = (inspect.getdoc(obj) or "").splitlines()
+            lines.append(f"  {name}({', '.join(params)})" + (f"  -- {doc[0]}" if doc else ""))
+    return "\n".join(lines)
+
+
+def main() -> None:
+    print(describe())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,115 @@
+"""``evaluate``: fly a checkpoint on every case, write results.json, a Table I-shaped Markdown
+table, trajectory plots, and (with the wandb logger) a wandb Table and images in the training run."""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any
+
+from pafl.dynamics import QuadParams
+from pafl.eval.flights import CaseResult, evaluation_env, fly_case
+from pafl.experiment import build_world
+from pafl.path.prm import PRMConfig, cached_path
+
+PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
+
+
+def load_policy(cfg: dict[str, Any], checkpoint: str | Path, env):
+    """The deterministic actor of a PPO checkpoint, through rsl-rl's runner (no logging)."""
+    from rsl_rl.runners import OnPolicyRunner
+
+    from pafl.training import runner_config
+
+    runner = OnPolicyRunner(env, runner_config(cfg, "eval") | {"logger": "tensorboard"}, log_dir=None,
+                            device=str(cfg.get("device", "cpu")))
+    runner.load(str(checkpoint), map_location=str(cfg.get("device", "cpu")))
+    return runner.get_inference_policy()
+
+
+def paper_rows() -> dict[tuple[str, int], dict[str, str]]:
+    with PAPER_TABLE.open() as f:
+        return {(r["world"], int(r["case"])): r for r in csv.DictReader(f)}
+
+
+def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, label: str = "teacher",
+             progress: bool = True) -> list[dict[str, Any]]:
+    """Fly ``cfg["eval"]["runs_per_case"]`` episodes per case; returns one summary per case."""
+    from pafl.eval.plots import plot_trajectories
+    from pafl.eval.pmm import pmm_bound_for_case
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    ev = cfg.get("eval", {})
+    runs = int(ev.get("runs_per_case", 20))
+    world = build_world(cfg, str(cfg.get("device", "cpu")))
+    cases = range(len(world.cases)) if ev.get("cases", "all") == "all" else [int(c) for c in ev["cases"]]
+    quad = QuadParams.from_dict(dict(cfg["quad"]))
+    paper = paper_rows()
+    summaries, policy = [], None
+    bar = _progress(len(cases), progress, f"eval {world.name}")
+    for c in cases:
+        env = evaluation_env(cfg, c, runs, world=world)
+        if policy is None:
+            policy = load_policy(cfg, checkpoint, env)
+        res = CaseResult(world.name, c, world.case(c).name, fly_case(env, policy))
+        s = res.summary()
+        s["label"] = label
+        s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
+        s["path_length_m"] = env.path.length
+        ref = paper.get((world.name, c))
+        s["paper_teacher_pa"] = f"{ref['teacher_pa_time_s']} ± {ref['teacher_pa_std']}" if ref else None
+        if ev.get("plots", True):
+            path = cached_path(world, world.case(c), PRMConfig(**cfg.get("path", {})))
+            trajs = [{"pos": f.pos.numpy(), "vel": f.vel.numpy(), "success": f.success} for f in res.flights]
+            s["plots"] = [str(p) for p in plot_trajectories(
+                world, trajs, path=path.vertices.cpu().numpy(),
+                title=f"{world.name} {world.case(c).name} ({label}): {100 * res.success_rate:.0f} % success",
+                out_png_prefix=str(out / f"{world.name}_case{c}_{label}"))]
+        summaries.append(s)
+        bar.update(1)
+    bar.close()
+    (out / "results.json").write_text(json.dumps({"checkpoint": str(checkpoint), "cases": summaries}, indent=2))
+    (out / "table.md").write_text(markdown_table(summaries))
+    return summaries
+
+
+def markdown_table(rows: list[dict[str, Any]]) -> str:
+    """Rows shaped like the paper's Table I: success and flight time per world and case."""
+    lines = ["| World | Case | Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper PA teacher [s] |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
+        lines.append(f"| {r['world']} | {r['case']} | {r.get('label', '')} | {100 * r['success_rate']:.0f} | {t} | "
+                     f"{r['pmm_bound_s']:.2f} | {r.get('paper_teacher_pa') or '–'} |")
+    return "\n".join(lines) + "\n"
+
+
+def log_to_wandb(run_dir: Path, rows: list[dict[str, Any]]) -> bool:
+    """Add the table and plots to the training run's wandb run, when it had one."""
+    info = run_dir / "wandb_run.json"
+    if not info.is_file():
+        return False
+    import os
+
+    import wandb
+
+    meta = json.loads(info.read_text())
+    os.environ.setdefault("WANDB_MODE", "offline")
+    os.environ.setdefault("WANDB_SILENT", "true")
+    run = wandb.init(project=meta["project"], id=meta["id"], resume="allow", dir=str(run_dir))
+    cols = ["world", "case", "label", "runs", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s"]
+    run.log({"eval/table_I": wandb.Table(columns=cols, data=[[r.get(c) for c in cols] for r in rows])})
+    for r in rows:
+        for p in r.get("plots", []):
+            run.log({f"eval/{Path(p).stem}": wandb.Image(p)})
+    run.finish()
+    return True
+
+
+def _progress(total: int, enabled: bool, desc: str):
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, disable=not enabled, leave=False)
+

@@ -1,0 +1,98 @@
+"""Fly a policy: ``runs`` episodes per case from starts drawn uniformly around the case start."""
+
+from __future__ import annotations
+
+import copy
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import torch
+
+from pafl.env import FlightEnv
+from pafl.experiment import build_env
+
+Policy = Callable[[Any], torch.Tensor]
+
+
+@dataclass
+class Flight:
+    """One evaluated episode. ``pos``/``vel``: ``(T, 3)`` from start to where it ended."""
+
+    success: bool
+    outcome: str  # success | crash | out_of_bounds | time_out
+    time_s: float
+    pos: torch.Tensor
+    vel: torch.Tensor
+
+
+@dataclass
+class CaseResult:
+    world: str
+    case: int
+    case_name: str
+    flights: list[Flight] = field(default_factory=list)
+
+    @property
+    def success_rate(self) -> float:
+        return sum(f.success for f in self.flights) / max(1, len(self.flights))
+
+    def times(self) -> torch.Tensor:
+        return torch.tensor([f.time_s for f in self.flights if f.success])
+
+    def summary(self) -> dict[str, Any]:
+        t = self.times()
+        outcomes = [f.outcome for f in self.flights]
+        return {
+            "world": self.world, "case": self.case, "case_name": self.case_name, "runs": len(self.flights),
+            "success_rate": self.success_rate,
+            "time_mean_s": float(t.mean()) if len(t) else None,
+            "time_std_s": float(t.std(unbiased=False)) if len(t) else None,
+            **{f"{o}_count": outcomes.count(o) for o in ("crash", "out_of_bounds", "time_out")},
+        }
+
+
+def fly_case(env: FlightEnv, policy: Policy) -> list[Flight]:
+    """Fly each of ``env.num_envs`` vehicles through its first episode (no curriculum)."""
+    n = env.num_envs
+    obs, _ = env.reset()
+    alive = torch.ones(n, dtype=torch.bool, device=env.device)
+    pos = [env.dyn.state.pos.clone()]
+    vel = [env.dyn.state.vel.clone()]
+    length = torch.zeros(n, dtype=torch.long, device=env.device)
+    outcome = ["time_out"] * n
+    for _ in range(env.max_episode_length + 1):
+        with torch.no_grad():
+            action = policy(obs)
+        obs, _, done, extras = env.step(action)
+        done = done.bool()
+        p = torch.where(done[:, None], env.terminal_pos, env.dyn.state.pos)
+        pos.append(torch.where(alive[:, None], p, pos[-1]))
+        vel.append(torch.where(alive[:, None], env.dyn.state.vel, vel[-1]))
+        length += alive.long()
+        ended = done & alive
+        if ended.any():
+            ep = extras["episode"]
+            ids = done.nonzero().squeeze(-1).tolist()
+            for k, i in enumerate(ids):
+                if alive[i]:
+                    for key in ("success", "out_of_bounds", "crash", "time_out"):
+                        if float(ep[f"Episode/{key}"][k]) > 0:
+                            outcome[i] = key
+                            break
+        alive &= ~done
+        if not alive.any():
+            break
+    P, V = torch.stack(pos, 1).cpu(), torch.stack(vel, 1).cpu()
+    flights = []
+    for i in range(n):
+        steps = int(length[i])
+        flights.append(Flight(success=outcome[i] == "success", outcome=outcome[i], time_s=steps * env.dt,
+                              pos=P[i, : steps + 1], vel=V[i, : steps + 1]))
+    return flights
+
+
+def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) -> FlightEnv:
+    """An env for evaluation: no curriculum, its own seed per case, ``runs`` vehicles."""
+    cfg = copy.deepcopy(cfg)
+    cfg["curriculum"] = {"name": "none"}
+    return build_env(cfg, num_envs=runs, case=case, seed=int(cfg.get("seed", 0)) + 1000 + case, **overrides)

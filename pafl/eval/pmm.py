@@ -1,0 +1,260 @@
+"""Point-mass-model (PMM) lower bound on the flight time through a case's waypoints.
+
+The model (after Teissing, Novosad, Penicka, Saska, "Real-time planning of minimum-time trajectories
+for agile UAV flight", RA-L 2024): a point mass ``p'' = u + g_w`` with ``g_w = (0, 0, -g)`` and the
+thrust acceleration bounded in norm, ``||u|| <= a_max`` (so ``||p'' - g_w|| <= a_max``). It starts at
+the first point with velocity ``v0``, must pass every following point in order (at free times, with
+free velocity) and ends at the last one with free velocity. Rotational dynamics, motor lag and drag
+only slow a quadrotor down, so the PMM optimum bounds its flight time from below.
+
+How the bound is computed. The route is split into legs between consecutive points; with the
+velocity ``v_k`` at every inner point fixed, the legs are independent, and the PMM optimum is the
+minimum over those velocities of the sum of leg times. Each leg time is replaced by a quantity that
+is never larger (a relaxation of that leg), namely the largest of
+
+* ``ball``: the exact minimum time with the leg's end velocity left free. From rest or any ``v0``,
+  the positions reachable at time T form the ball of radius ``a_max T^2 / 2`` around
+  ``p0 + v0 T + g_w T^2 / 2`` (a constant thrust direction reaches its surface), so the time is the
+  first root of a quartic. The same bound run backwards in time (start velocity free) also applies.
+* ``velocity``: the thrust impulse must supply the velocity change, ``||v1 - v0 - g_w T|| <= a_max T``.
+* ``axes``: the per-axis bang-bang minimum time of the projected double integrator, slowest axis
+  (the "synchronise to the slowest axis" step). Along a unit axis e the projected thrust-plus-gravity
+  acceleration lies in ``[-a_max - g e_z, a_max - g e_z]``: the whole ball fits in that slab, so each
+  axis is a relaxation (it is also where gravity enters: up along z only ``a_max - g``, down
+  ``a_max + g``). The axes are those of the world frame and of a frame along the leg.
+
+The last leg (free end velocity) uses ``ball``, which is its exact time. The inner velocities are
+then optimised by a deterministic pattern search (26 directions per point, one point at a time,
+halving steps) from two starts (at rest; along the bisector of the adjacent legs).
+
+Is it a strict lower bound? For one segment (two points) the result is the exact PMM optimum, with
+the full norm bound: ``sqrt(2 d / sqrt(a_max^2 - g^2))`` horizontally from rest, ``sqrt(2 d /
+(a_max - g))`` straight up. With waypoints, every relaxed leg time is a true lower bound of that
+leg, so the global minimum over waypoint velocities of their sum is a true lower bound of the PMM
+optimum; the search, however, is local and could stop above that global minimum, and the relaxation
+can lie a few per cent below the PMM optimum (axes are treated as independent where the norm couples
+them). Also note what the bound is not: it passes each point exactly (a flight may count a waypoint
+within ``waypoint_radius``, so may cut up to that much per point), it ignores obstacles and it
+starts from the nominal case start at ``v0``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from pafl.dynamics.base import GRAVITY
+
+if TYPE_CHECKING:
+    from pafl.dynamics.base import QuadParams
+    from pafl.worlds.world import Case, World
+
+_OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)], dtype=float)  # (27, 3)
+_COARSE_SPEEDS = (0.25, 0.5, 0.75, 1.0)  # fractions of the top speed tried by the coarse search
+_STEP0 = 0.125  # first search step, as a fraction of sqrt(a_max * median leg length) (a speed), m/s
+_EXPAND = 1.5  # step growth after a successful round of the local search
+_MIN_STEP = 1e-3  # m/s, the search stops below this step
+
+
+@dataclass(frozen=True)
+class PMMResult:
+    """The bound and what produced it.
+
+    Attributes:
+        time: the bound, s. leg_times: ``(K-1,)`` relaxed time of each leg, s.
+        velocities: ``(K, 3)`` m/s at each point (the last one is the free end's, not optimised: NaN).
+    """
+
+    time: float
+    leg_times: np.ndarray
+    velocities: np.ndarray
+
+
+def pmm_min_time(points: Sequence, a_max: float, v0: Sequence[float] = (0.0, 0.0, 0.0), g: float = GRAVITY) -> float:
+    """PMM lower bound on the time from ``points[0]`` through ``points[1:-1]`` in order to ``points[-1]``.
+
+    Args:
+        points: ``(K, 3)`` m, K >= 2: start, waypoints, goal.
+        a_max: bound on the thrust acceleration norm, m/s^2; must exceed ``g``.
+        v0: ``(3,)`` start velocity, m/s. g: gravity, m/s^2.
+
+    Returns:
+        Seconds (see the module docstring for how strict a bound it is).
+    """
+    return pmm_solve(points, a_max, v0, g).time
+
+
+def pmm_bound_for_case(world: World, case: Case, quad: QuadParams) -> float:
+    """The bound for start -> waypoints -> goal at the quad's ``a_max``, from rest (``world`` is unused
+    beyond naming errors: the bound ignores obstacles and takes the straight polyline)."""
+    points = [case.start, *case.waypoints, case.goal]
+    if quad.a_max <= GRAVITY:
+        raise ValueError(f"{world.name}/{case.name}: quad '{quad.name}' cannot hover (a_max {quad.a_max:.2f} m/s^2)")
+    return pmm_min_time(points, quad.a_max)
+
+
+def pmm_solve(points: Sequence, a_max: float, v0: Sequence[float] = (0.0, 0.0, 0.0),
+              g: float = GRAVITY) -> PMMResult:
+    """:func:`pmm_min_time` with the leg times and the waypoint velocities found."""
+    p = np.asarray(points, dtype=float)
+    v = np.asarray(v0, dtype=float)
+    if p.ndim != 2 or p.shape[1] != 3 or len(p) < 2 or v.shape != (3,):
+        raise ValueError(f"pmm: points must be (K>=2, 3) and v0 (3,), got {p.shape} and {v.shape}")
+    if not (np.isfinite(p).all() and np.isfinite(v).all()):
+        raise ValueError("pmm: points and v0 must be finite")
+    if not a_max > g >= 0:
+        raise ValueError(f"pmm: need a_max > g >= 0 (got a_max {a_max}, g {g})")
+    legs = _Legs(p, float(a_max), float(g))
+    vel = np.zeros_like(p)
+    vel[0] = v
+    if len(p) > 2:
+        vel = _dp(legs, vel, _coarse_candidates(p, float(a_max), float(g)))[0]
+        vel = _refine(legs, vel)
+    times = _leg_times(legs, vel)
+    vel[-1] = np.nan
+    return PMMResult(float(times.sum()), times, vel)
+
+
+# ---------------------------------------------------------------------- relaxed leg times
+class _Legs:
+    """Relaxed minimum times of the legs ``points[k] -> points[k+1]`` for batches of boundary velocities."""
+
+    def __init__(self, p: np.ndarray, a: float, g: float):
+        self.delta = p[1:] - p[:-1]  # (K-1, 3)
+        self.a, self.g = a, g
+        self.axes = [np.concatenate((np.eye(3), _leg_frame(d))) for d in self.delta]  # (6, 3) per leg
+
+    def time(self, k: int, v_start: np.ndarray, v_end: np.ndarray | None) -> np.ndarray:
+        """Leg k for ``(M, 3)`` start and ``(M', 3)`` end velocities -> ``(M, M')`` s (``None``: free end, ``(M,)``)."""
+        d, a, g = self.delta[k], self.a, self.g
+        t = _free_end_time(d, v_start, a, g)
+        if v_end is None:
+            return t
+        t = np.maximum(t[:, None], _free_end_time(-d, -v_end, a, g)[None, :])
+        t = np.maximum(t, _velocity_time(v_end[None] - v_start[:, None], a, g))
+        e = self.axes[k]
+        u0, u1 = (v_start @ e.T)[:, None], (v_end @ e.T)[None]
+        t_axes = _bang_bang_time(e @ d, u0, u1, a - g * e[:, 2], -a - g * e[:, 2])  # (M, M', 6)
+        return np.maximum(t, t_axes.max(axis=-1))
+
+
+def _leg_frame(d: np.ndarray) -> np.ndarray:
+    """``(3, 3)`` orthonormal rows: along d, horizontal across it, and their cross product."""
+    n = np.linalg.norm(d)
+    e1 = d / n if n > 0 else np.array([1.0, 0.0, 0.0])
+    e2 = np.cross([0.0, 0.0, 1.0], e1)
+    e2 = e2 / np.linalg.norm(e2) if np.linalg.norm(e2) > 1e-9 else np.array([0.0, 1.0, 0.0])
+    return np.stack((e1, e2, np.cross(e1, e2)))
+
+
+def _free_end_time(d: np.ndarray, v0: np.ndarray, a: float, g: float) -> np.ndarray:
+    """Exact PMM time over displacement ``d`` (3,) from velocity ``v0`` (N, 3), end velocity free -> (N,).
+
+    First root of ``q(T) = a^2 T^4 / 4 - ||d - v0 T + g T^2 z / 2||^2`` (q(0) < 0), from the eigenvalues
+    of the companion matrices; a root counts if q is non-negative at its real part (this keeps real
+    double roots that rounding split into a close complex pair).
+    """
+    v0 = np.atleast_2d(v0)
+    dd = float(d @ d)
+    if dd < 1e-24:
+        return np.zeros(len(v0))
+    c4 = 0.25 * (a * a - g * g)
+    coef = np.stack(np.broadcast_arrays(g * v0[:, 2], -((v0 * v0).sum(1) + g * d[2]), 2.0 * v0 @ d, -dd), 1) / c4
+    comp = np.zeros((len(v0), 4, 4))
+    comp[:, 0, :] = -coef
+    comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
+    re = np.linalg.eigvals(comp).real  # (N, 4)
+    q = ((re + coef[:, :1]) * re + coef[:, 1:2]) * re + coef[:, 2:3]
+    q = q * re + coef[:, 3:4]  # q(re) / c4, monic
+    ok = (re > 0) & (q >= -1e-9 * dd / c4)
+    return np.where(ok, re, np.inf).min(axis=1)
+
+
+def _velocity_time(dv: np.ndarray, a: float, g: float) -> np.ndarray:
+    """Least T with ``||dv + g T z|| <= a T`` (thrust impulse supplies the velocity change), ``(..., 3)`` -> (...)."""
+    c = a * a - g * g
+    return (g * dv[..., 2] + np.sqrt((g * dv[..., 2]) ** 2 + c * (dv * dv).sum(-1))) / c
+
+
+def _bang_bang_time(d: np.ndarray, u0: np.ndarray, u1: np.ndarray, ap: np.ndarray, am: np.ndarray) -> np.ndarray:
+    """Minimum time of ``x'' in [am, ap]`` (am < 0 < ap) from ``(0, u0)`` to ``(d, u1)``, elementwise.
+
+    Two profiles: full ``a1`` up to the switch velocity ``vs`` then full ``a2``, with
+    ``vs^2 = (2 d a1 a2 + u0^2 a2 - u1^2 a1) / (a2 - a1)``; (+, -) needs ``vs >= max(u0, u1)``, (-, +)
+    ``vs <= min(u0, u1)``. The least valid one is the optimum.
+    """
+    best = np.full(np.broadcast(d, u0, u1, ap).shape, np.inf)
+    fallback = np.full_like(best, np.inf)
+    tol = 1e-9 * (1.0 + np.abs(u0) + np.abs(u1))
+    for a1, a2, sign in ((ap, am, 1.0), (am, ap, -1.0)):
+        vs = sign * np.sqrt(np.maximum((2 * d * a1 * a2 + u0 * u0 * a2 - u1 * u1 * a1) / (a2 - a1), 0.0))
+        t = np.maximum((vs - u0) / a1, 0.0) + np.maximum((u1 - vs) / a2, 0.0)
+        valid = (sign * (vs - u0) >= -tol) & (sign * (vs - u1) >= -tol)
+        best = np.where(valid, np.minimum(best, t), best)
+        fallback = np.minimum(fallback, t)
+    return np.where(np.isfinite(best), best, fallback)
+
+
+# ---------------------------------------------------------------------- waypoint velocities
+def _coarse_candidates(p: np.ndarray, a: float, g: float) -> np.ndarray:
+    """``(K-2, M, 3)`` velocities to try at each inner point: rest, and 4 speeds up to what full
+    horizontal thrust reaches over the median leg, along the 26 directions of ``{-1, 0, 1}^3`` and the
+    bisector of the point's two legs."""
+    top = math.sqrt(2.0 * math.sqrt(a * a - g * g) * float(np.median(np.linalg.norm(p[1:] - p[:-1], axis=1))))
+    dirs = _OFFSETS[np.any(_OFFSETS != 0, axis=1)]
+    dirs = dirs / np.linalg.norm(dirs, axis=1, keepdims=True)
+    out = []
+    for k in range(1, len(p) - 1):
+        d0, d1 = p[k] - p[k - 1], p[k + 1] - p[k]
+        b = d0 / max(np.linalg.norm(d0), 1e-9) + d1 / max(np.linalg.norm(d1), 1e-9)
+        b = b / np.linalg.norm(b) if np.linalg.norm(b) > 1e-9 else dirs[0]
+        unit = np.concatenate((dirs, b[None]))
+        out.append(np.concatenate([np.zeros((1, 3))] + [s * top * unit for s in _COARSE_SPEEDS]))
+    return np.stack(out)
+
+
+def _dp(legs: _Legs, vel: np.ndarray, cand: np.ndarray) -> tuple[np.ndarray, float]:
+    """Best choice of ``cand[k-1]`` (``(K-2, M, 3)``) as velocity of each inner point k, all points at
+    once, by dynamic programming along the chain of legs; ``vel`` ``(K, 3)`` gives the start's."""
+    n = len(legs.delta)
+    cost = legs.time(0, vel[:1], cand[0])[0]  # (M,) best time up to point 1
+    back = []
+    for k in range(1, n - 1):
+        c = cost[:, None] + legs.time(k, cand[k - 1], cand[k])
+        back.append(c.argmin(axis=0))
+        cost = c.min(axis=0)
+    cost = cost + legs.time(n - 1, cand[-1], None)
+    j = int(cost.argmin())
+    out, total = vel.copy(), float(cost[j])
+    for k in range(n - 1, 0, -1):  # point k takes cand[k-1][j]
+        out[k] = cand[k - 1, j]
+        if k > 1:
+            j = int(back[k - 2][j])
+    return out, total
+
+
+def _refine(legs: _Legs, vel: np.ndarray) -> np.ndarray:
+    """Local search: every inner point may move by ``step`` times an offset of ``{-1, 0, 1}^3`` (all
+    points jointly, through :func:`_dp`, so that coupled moves of neighbours are found where
+    one-point-at-a-time moves stall at the kinks of the max); the step halves when a round gains nothing."""
+    total = float(_leg_times(legs, vel).sum())
+    step = _STEP0 * math.sqrt(legs.a * float(np.median(np.linalg.norm(legs.delta, axis=1))))
+    while step >= _MIN_STEP:
+        new, t = _dp(legs, vel, vel[1:-1, None, :] + step * _OFFSETS)
+        if t < total - 1e-12:
+            vel, total = new, t
+            step *= _EXPAND
+        else:
+            step *= 0.5
+    return vel
+
+
+def _leg_times(legs: _Legs, vel: np.ndarray) -> np.ndarray:
+    """``(K-1,)`` relaxed leg times for the velocities ``vel`` ``(K, 3)`` at the points."""
+    n = len(legs.delta)
+    return np.array([float(legs.time(k, vel[k][None], None if k == n - 1 else vel[k + 1][None]).ravel()[0])
+                     for k in range(n)])

@@ -1,0 +1,37 @@
+"""Shared fixtures: a session-wide temporary path cache and the shipped worlds' guiding paths."""
+
+from __future__ import annotations
+
+import functools
+import os
+from pathlib import Path
+
+import pytest
+
+from pafl.path.prm import PRMConfig, cached_path
+from tests.helpers import shipped_world
+
+
+@pytest.fixture(scope="session", autouse=True)
+def path_cache(tmp_path_factory) -> Path:
+    """Every test plans into one temporary cache (``PAFL_CACHE``), never into ``~/.cache/pafl``."""
+    root = tmp_path_factory.mktemp("pafl_cache")
+    old = os.environ.get("PAFL_CACHE")
+    os.environ["PAFL_CACHE"] = str(root)
+    yield root
+    if old is None:
+        os.environ.pop("PAFL_CACHE", None)
+    else:
+        os.environ["PAFL_CACHE"] = old
+
+
+@pytest.fixture(scope="session")
+def guide(path_cache):
+    """``guide(world_name, case_index)`` -> that case's guiding path (default planner settings)."""
+
+    @functools.cache
+    def get(name: str, case: int = 0):
+        w = shipped_world(name)
+        return cached_path(w, w.case(case), PRMConfig(), cache_dir=str(path_cache))
+
+    return get
