@@ -58,6 +58,9 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
     n = int(num_envs if num_envs is not None else cfg["num_envs"])
     seed = int(cfg.get("seed", 0) if seed is None else seed)
     env_params = dict(copy.deepcopy(cfg.get("env", {})))
+    allowed = set(EnvConfig.__dataclass_fields__) - {"num_envs", "seed"}
+    if set(env_params) - allowed:
+        raise RegistryError(f"env: unknown key(s) {sorted(set(env_params) - allowed)}; allowed: {sorted(allowed)}")
     env_params["gamma"] = GammaConfig(**env_params.get("gamma", {}))
     if case is not None:
         env_params["case"] = case
@@ -65,6 +68,10 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
     world = world or build_world(cfg, device)
     quad = quad or QuadParams.from_dict(dict(cfg["quad"]))
     dyn_name, dyn_params = split_name(cfg["dynamics"], "dynamics")
+    provided = {"quad", "num_envs", "device"}
+    if provided & set(dyn_params):
+        clash = sorted(provided & set(dyn_params))
+        raise RegistryError(f"dynamics: {clash} are set by pafl, not in the dynamics config")
     dynamics = DYNAMICS.build(dynamics_name or dyn_name, quad=quad, num_envs=n, device=device, **dyn_params)
     path = cached_path(world, world.case(env_cfg.case), PRMConfig(**cfg.get("path", {})))
     rewards = RewardComposer(cfg["reward"]["terms"], n, device)

@@ -46,5 +46,5 @@ def yaw_of(q: torch.Tensor) -> torch.Tensor:
 
 
 def wrap_angle(a: torch.Tensor) -> torch.Tensor:
-    """Wrap angles to ``(-pi, pi]``."""
+    """Wrap angles to ``[-pi, pi)``."""
     return torch.remainder(a + torch.pi, 2 * torch.pi) - torch.pi

@@ -64,7 +64,7 @@ class Registry:
             if p.kind in (p.POSITIONAL_OR_KEYWORD, p.KEYWORD_ONLY) and p.name != "self"
         ]
         names = {p.name for p in accepted}
-        unknown = sorted(set(params) - names)
+        unknown = sorted((set(params) - names) | (set(params) & set(provided)))
         if unknown:
             raise RegistryError(
                 f"{self.kind} '{name}' has no parameter(s) {unknown}; it takes: {sorted(names - set(provided))}"
@@ -110,7 +110,11 @@ def load_plugins() -> None:
     import pafl.components  # noqa: F401  (built-ins first, so plugins can extend them)
 
     for ep in entry_points(group=PLUGIN_GROUP):
-        ep.load()
+        try:
+            ep.load()
+        except Exception as e:  # a broken plugin must not vanish silently
+            _plugins_loaded = False
+            raise RegistryError(f"plugin '{ep.name}' ({ep.value}) of group {PLUGIN_GROUP} failed to import: {e}") from e
 
 
 DYNAMICS = Registry("dynamics")

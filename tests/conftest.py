@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
-from pafl.path.prm import PRMConfig, cached_path
-from tests.helpers import shipped_world
+from pafl.path.prm import cached_path
+from tests.helpers import prm_config, shipped_world
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -27,11 +27,12 @@ def path_cache(tmp_path_factory) -> Path:
 
 @pytest.fixture(scope="session")
 def guide(path_cache):
-    """``guide(world_name, case_index)`` -> that case's guiding path (default planner settings)."""
+    """``guide(world_name, case_index)`` -> that case's guiding path, planned with the world's configured
+    planner settings (what ``build_env`` uses, so the env tests hit the same cache entries)."""
 
     @functools.cache
     def get(name: str, case: int = 0):
         w = shipped_world(name)
-        return cached_path(w, w.case(case), PRMConfig(), cache_dir=str(path_cache))
+        return cached_path(w, w.case(case), prm_config(name), cache_dir=str(path_cache))
 
     return get

@@ -25,3 +25,18 @@ def quad_params(name: str = "planner", **overrides) -> QuadParams:
     d = yaml.safe_load((CONFIGS / "quad" / f"{name}.yaml").read_text())
     d.update(overrides)
     return QuadParams.from_dict(d)
+
+
+@functools.cache
+def composed(*overrides: str) -> dict:
+    """``configs/config.yaml`` composed with ``overrides`` (cached; deep-copy before mutating)."""
+    from pafl.cli.common import compose
+
+    return compose(list(overrides))
+
+
+def prm_config(world_name: str):
+    """The planner settings the configs give a shipped world (``configs/world/<name>.yaml`` may tune them)."""
+    from pafl.path.prm import PRMConfig
+
+    return PRMConfig(**composed(f"world={world_name}")["path"])

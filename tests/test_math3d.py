@@ -91,6 +91,5 @@ def test_wrap_angle_values():
     torch.testing.assert_close(torch.cos(w), torch.cos(big), atol=1e-4, rtol=0)
 
 
-@pytest.mark.xfail(strict=True, reason="wrap_angle documents (-pi, pi] but returns [-pi, pi): wrap_angle(pi) == -pi")
 def test_wrap_angle_half_open_interval_as_documented():
-    assert float(wrap_angle(torch.tensor(math.pi, dtype=torch.float64))) == pytest.approx(math.pi)
+    assert float(wrap_angle(torch.tensor(math.pi, dtype=torch.float64))) == pytest.approx(-math.pi)

@@ -9,4 +9,4 @@ defaults:
 run_name: racing_mw_teacher
 num_envs: 1024
 curriculum: {fraction: 0.8, min_fraction: 0.2, window: 1000}
-train: {max_iterations: 3000, evaluate: true}
+train: {max_iterations: 2000, evaluate: true}

@@ -20,7 +20,7 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--out", default=None, help="output folder (default: <run dir>/eval)")
     ap.add_argument("--label", default="teacher", help="policy label in the table")
     ap.add_argument("--no-wandb", action="store_true", help="do not add results to the run's wandb run")
-    args = ap.parse_args(argv)
+    args = ap.parse_intermixed_args(argv)
     try:
         from pafl.cli.common import load_run_config
         from pafl.eval.evaluate import evaluate, log_to_wandb

@@ -135,7 +135,8 @@ class FlightEnv(VecEnv):
         self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma)
         gamma = self.path.point_at(self.gamma_s)
         d = gamma - p
-        rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist, waypoint=wp_reward, collided=crashed.float(),
+        rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist, waypoint=wp_reward,
+                         collided=crashed.float(),
                          success=success.float(),
                          omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)
         reward = self.rewards(rs)
@@ -145,8 +146,8 @@ class FlightEnv(VecEnv):
         extras: dict = {"time_outs": time_out | bad}
         if dones.any():
             ids = dones.nonzero(as_tuple=False).squeeze(-1)
-            extras["episode"] = self._episode_stats(ids, success, crashed, out, time_out)
             self.nonfinite_resets += int(bad.sum())
+            extras["episode"] = self._episode_stats(ids, success, crashed, out, time_out)
             self.terminal_pos[ids] = p[ids]
             self.reset_envs(ids)
         return self.get_observations(), reward, dones.float(), extras

@@ -5,7 +5,9 @@ for agile UAV flight", RA-L 2024): a point mass ``p'' = u + g_w`` with ``g_w = (
 thrust acceleration bounded in norm, ``||u|| <= a_max`` (so ``||p'' - g_w|| <= a_max``). It starts at
 the first point with velocity ``v0``, must pass every following point in order (at free times, with
 free velocity) and ends at the last one with free velocity. Rotational dynamics, motor lag and drag
-only slow a quadrotor down, so the PMM optimum bounds its flight time from below.
+only slow a quadrotor down, so the PMM optimum bounds its flight time from below. (Their planner
+finds a near-optimal *feasible* PMM trajectory, which approaches the optimum from above; this module
+relaxes the problem instead, so that it stays below.)
 
 How the bound is computed. The route is split into legs between consecutive points; with the
 velocity ``v_k`` at every inner point fixed, the legs are independent, and the PMM optimum is the
@@ -20,22 +22,28 @@ is never larger (a relaxation of that leg), namely the largest of
 * ``axes``: the per-axis bang-bang minimum time of the projected double integrator, slowest axis
   (the "synchronise to the slowest axis" step). Along a unit axis e the projected thrust-plus-gravity
   acceleration lies in ``[-a_max - g e_z, a_max - g e_z]``: the whole ball fits in that slab, so each
-  axis is a relaxation (it is also where gravity enters: up along z only ``a_max - g``, down
-  ``a_max + g``). The axes are those of the world frame and of a frame along the leg.
+  axis is a relaxation (this is where gravity enters per axis: up along z only ``a_max - g``, down
+  ``a_max + g``). Any axis is valid; used are the world axes and, for this leg and its neighbours,
+  the frame along the leg (along it, horizontal across it, their cross product). More directions
+  tighten the bound a little more (under 1 % on Racing MW) at a cost in time.
 
-The last leg (free end velocity) uses ``ball``, which is its exact time. The inner velocities are
-then optimised by a deterministic pattern search (26 directions per point, one point at a time,
-halving steps) from two starts (at rest; along the bisector of the adjacent legs).
+The last leg (free end velocity) uses ``ball``, its exact time. The inner velocities are optimised
+jointly: a dynamic programme along the chain of legs over a coarse set per point (rest, 4 speeds
+along 27 directions), then a local search of the same kind with halving steps (see :func:`_refine`).
+Deterministic; about 0.3 s for 9 points.
 
-Is it a strict lower bound? For one segment (two points) the result is the exact PMM optimum, with
+Is it a strict lower bound? For one segment (two points) the result is the exact PMM optimum with
 the full norm bound: ``sqrt(2 d / sqrt(a_max^2 - g^2))`` horizontally from rest, ``sqrt(2 d /
-(a_max - g))`` straight up. With waypoints, every relaxed leg time is a true lower bound of that
-leg, so the global minimum over waypoint velocities of their sum is a true lower bound of the PMM
-optimum; the search, however, is local and could stop above that global minimum, and the relaxation
-can lie a few per cent below the PMM optimum (axes are treated as independent where the norm couples
-them). Also note what the bound is not: it passes each point exactly (a flight may count a waypoint
-within ``waypoint_radius``, so may cut up to that much per point), it ignores obstacles and it
-starts from the nominal case start at ``v0``.
+(a_max - g))`` straight up. With waypoints, each relaxed leg time is a true lower bound of that leg,
+so the global minimum over the waypoint velocities of their sum is a true lower bound of the PMM
+optimum. The search is local; from random starts it reached the same value to within 2e-5
+(relative) on Racing MW and random tracks, so it may sit about that much above the global minimum.
+The relaxation is not tight through sharp turns (the norm couples what it treats separately): for
+Racing MW (planner quad) it gives 5.91 s, while the best PMM-feasible leg durations found by a convex
+feasibility check (outside this module) take 6.45 s: the PMM optimum lies in between. What the
+bound leaves out: a flight counts a waypoint within ``waypoint_radius`` (it may cut up to that much
+per point, where the bound passes each point exactly), the evaluation may start away from the
+nominal start, and obstacles are ignored (which only lowers the bound).
 """
 
 from __future__ import annotations
@@ -56,8 +64,7 @@ if TYPE_CHECKING:
 _OFFSETS = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)], dtype=float)  # (27, 3)
 _COARSE_SPEEDS = (0.25, 0.5, 0.75, 1.0)  # fractions of the top speed tried by the coarse search
 _STEP0 = 0.125  # first search step, as a fraction of sqrt(a_max * median leg length) (a speed), m/s
-_EXPAND = 1.5  # step growth after a successful round of the local search
-_MIN_STEP = 1e-3  # m/s, the search stops below this step
+_MIN_STEP = 3e-3  # m/s, the search stops below this step
 
 
 @dataclass(frozen=True)
@@ -126,7 +133,8 @@ class _Legs:
     def __init__(self, p: np.ndarray, a: float, g: float):
         self.delta = p[1:] - p[:-1]  # (K-1, 3)
         self.a, self.g = a, g
-        self.axes = [np.concatenate((np.eye(3), _leg_frame(d))) for d in self.delta]  # (6, 3) per leg
+        frames = [_leg_frame(d) for d in self.delta]
+        self.axes = [np.concatenate([np.eye(3), *frames[max(k - 1, 0):k + 2]]) for k in range(len(frames))]  # (<=12, 3)
 
     def time(self, k: int, v_start: np.ndarray, v_end: np.ndarray | None) -> np.ndarray:
         """Leg k for ``(M, 3)`` start and ``(M', 3)`` end velocities -> ``(M, M')`` s (``None``: free end, ``(M,)``)."""
@@ -138,7 +146,7 @@ class _Legs:
         t = np.maximum(t, _velocity_time(v_end[None] - v_start[:, None], a, g))
         e = self.axes[k]
         u0, u1 = (v_start @ e.T)[:, None], (v_end @ e.T)[None]
-        t_axes = _bang_bang_time(e @ d, u0, u1, a - g * e[:, 2], -a - g * e[:, 2])  # (M, M', 6)
+        t_axes = _bang_bang_time(e @ d, u0, u1, a - g * e[:, 2], -a - g * e[:, 2])  # (M, M', axes)
         return np.maximum(t, t_axes.max(axis=-1))
 
 
@@ -183,20 +191,15 @@ def _velocity_time(dv: np.ndarray, a: float, g: float) -> np.ndarray:
 def _bang_bang_time(d: np.ndarray, u0: np.ndarray, u1: np.ndarray, ap: np.ndarray, am: np.ndarray) -> np.ndarray:
     """Minimum time of ``x'' in [am, ap]`` (am < 0 < ap) from ``(0, u0)`` to ``(d, u1)``, elementwise.
 
-    Two profiles: full ``a1`` up to the switch velocity ``vs`` then full ``a2``, with
-    ``vs^2 = (2 d a1 a2 + u0^2 a2 - u1^2 a1) / (a2 - a1)``; (+, -) needs ``vs >= max(u0, u1)``, (-, +)
-    ``vs <= min(u0, u1)``. The least valid one is the optimum.
+    Full ``a1`` up to the switch velocity ``vs``, then full ``a2``, with ``vs^2 = (2 d a1 a2 + u0^2 a2 -
+    u1^2 a1) / (a2 - a1)``. It is (+, -) when ``d`` is at least the distance of changing ``u0`` into
+    ``u1`` at full acceleration (``ap`` speeding up, ``am`` slowing down), else (-, +).
     """
-    best = np.full(np.broadcast(d, u0, u1, ap).shape, np.inf)
-    fallback = np.full_like(best, np.inf)
-    tol = 1e-9 * (1.0 + np.abs(u0) + np.abs(u1))
-    for a1, a2, sign in ((ap, am, 1.0), (am, ap, -1.0)):
-        vs = sign * np.sqrt(np.maximum((2 * d * a1 * a2 + u0 * u0 * a2 - u1 * u1 * a1) / (a2 - a1), 0.0))
-        t = np.maximum((vs - u0) / a1, 0.0) + np.maximum((u1 - vs) / a2, 0.0)
-        valid = (sign * (vs - u0) >= -tol) & (sign * (vs - u1) >= -tol)
-        best = np.where(valid, np.minimum(best, t), best)
-        fallback = np.minimum(fallback, t)
-    return np.where(np.isfinite(best), best, fallback)
+    plus_first = d >= (u1 * u1 - u0 * u0) / (2.0 * np.where(u1 >= u0, ap, am))
+    a1, a2 = np.where(plus_first, ap, am), np.where(plus_first, am, ap)
+    vs = np.sqrt(np.maximum((2.0 * d * a1 * a2 + u0 * u0 * a2 - u1 * u1 * a1) / (a2 - a1), 0.0))
+    vs = np.where(plus_first, vs, -vs)
+    return np.maximum((vs - u0) / a1, 0.0) + np.maximum((u1 - vs) / a2, 0.0)
 
 
 # ---------------------------------------------------------------------- waypoint velocities
@@ -238,19 +241,34 @@ def _dp(legs: _Legs, vel: np.ndarray, cand: np.ndarray) -> tuple[np.ndarray, flo
 
 
 def _refine(legs: _Legs, vel: np.ndarray) -> np.ndarray:
-    """Local search: every inner point may move by ``step`` times an offset of ``{-1, 0, 1}^3`` (all
-    points jointly, through :func:`_dp`, so that coupled moves of neighbours are found where
-    one-point-at-a-time moves stall at the kinks of the max); the step halves when a round gains nothing."""
+    """Local search from ``vel`` ``(K, 3)``: each round every inner point may move by ``step`` times one
+    of 27 offsets, chosen for all points jointly by :func:`_dp` (so coupled moves of neighbours are
+    found). Rounds alternate between the grid ``{-1, 0, 1}^3`` and that grid turned by a random
+    rotation per point (seeded: the result is deterministic), so that descent directions off the
+    grid's axes are found at the kinks of the max; the step halves after two rounds without gain."""
+    rng = np.random.default_rng(0)
     total = float(_leg_times(legs, vel).sum())
     step = _STEP0 * math.sqrt(legs.a * float(np.median(np.linalg.norm(legs.delta, axis=1))))
+    fails, rounds = 0, 0
     while step >= _MIN_STEP:
-        new, t = _dp(legs, vel, vel[1:-1, None, :] + step * _OFFSETS)
+        rounds += 1
+        offsets = _OFFSETS[None] if rounds % 2 else _OFFSETS @ _random_rotations(rng, len(vel) - 2).transpose(0, 2, 1)
+        new, t = _dp(legs, vel, vel[1:-1, None, :] + step * offsets)
         if t < total - 1e-12:
-            vel, total = new, t
-            step *= _EXPAND
+            vel, total, fails = new, t, 0
         else:
-            step *= 0.5
+            fails += 1
+            if fails == 2:
+                step, fails = 0.5 * step, 0
     return vel
+
+
+def _random_rotations(rng: np.random.Generator, n: int) -> np.ndarray:
+    """``(n, 3, 3)`` rotation matrices from uniformly random unit quaternions."""
+    w, x, y, z = (lambda q: (q / np.linalg.norm(q, axis=1, keepdims=True)).T)(rng.normal(size=(n, 4)))
+    return np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w),
+                     2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w),
+                     2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=1).reshape(n, 3, 3)
 
 
 def _leg_times(legs: _Legs, vel: np.ndarray) -> np.ndarray:

@@ -120,6 +120,7 @@ class GuidingPath:
         cand = self.point_at(cand_s)
         ok = geometry.segment_clear(p[:, None, :], cand, cfg.clearance)
         ok &= (cand - p[:, None, :]).norm(dim=-1) <= cfg.max_dist
+        ok[:, 0] |= cand_s[:, 0] <= first + 1e-6  # the first candidate counts as visible, as in gamma()
         run = torch.cumprod(ok.to(torch.int32), dim=1)
         n_ok = run.sum(1)
         ahead = cand_s[torch.arange(len(p), device=p.device), (n_ok - 1).clamp(min=0)]

@@ -88,7 +88,7 @@ def cached_path(world: World, case: Case, cfg: PRMConfig = PRMConfig(), cache_di
         return GuidingPath(d["vertices"], d["target_s"]).to(world.geometry.device)
     path, _ = plan_path(world, case, cfg)
     root.mkdir(parents=True, exist_ok=True)
-    tmp = f.with_suffix(".tmp")
+    tmp = f.with_suffix(f".{os.getpid()}.tmp")  # unique per process; the rename is atomic
     torch.save({"vertices": path.vertices.cpu(), "target_s": path.target_s.cpu()}, tmp)
     tmp.replace(f)
     return path
@@ -180,7 +180,8 @@ def _dijkstra(adj: list[dict[int, float]], banned: set[int], src: int = 0, dst: 
     return None
 
 
-def _distinct_paths(geo: Geometry, nodes: torch.Tensor, adj: list[dict[int, float]], cfg: PRMConfig) -> list[torch.Tensor]:
+def _distinct_paths(geo: Geometry, nodes: torch.Tensor, adj: list[dict[int, float]],
+                    cfg: PRMConfig) -> list[torch.Tensor]:
     clearance = geo.sdf(nodes)
     banned: set[int] = set()
     paths = []
@@ -196,7 +197,8 @@ def _distinct_paths(geo: Geometry, nodes: torch.Tensor, adj: list[dict[int, floa
     return paths
 
 
-def _shorten(geo: Geometry, path: torch.Tensor, clearance: float, rounds: int = 3, spacing: float = 0.2) -> torch.Tensor:
+def _shorten(geo: Geometry, path: torch.Tensor, clearance: float, rounds: int = 3,
+             spacing: float = 0.2) -> torch.Tensor:
     """Greedy line-of-sight shortening, repeated on the path subdivided every ``spacing`` m so that
     vertices can slide along the edges (the path tightens around obstacles, not only at nodes)."""
     for _ in range(rounds):

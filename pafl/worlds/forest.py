@@ -34,15 +34,20 @@ def forest(seed: int = 0, num_columns: int = 60, half_size: float = 10.0, height
     ]
     ends = torch.tensor([c.start[:2] for c in cases] + [c.goal[:2] for c in cases])
     cyl: list[list[float]] = []
-    while len(cyl) < num_columns:
+    for _ in range(1000 * max(1, num_columns)):
+        if len(cyl) == num_columns:
+            break
         xy = (torch.rand(2, generator=g) * 2 - 1) * (half_size - 0.5)
         r = radius[0] + (radius[1] - radius[0]) * torch.rand(1, generator=g).item()
         if ((ends - xy).norm(dim=-1) - r).min() < keep_out:
             continue
         cyl.append([xy[0].item(), xy[1].item(), r, 0.0, height])
+    if len(cyl) < num_columns:
+        raise ValueError(f"forest: could place only {len(cyl)} of {num_columns} columns with keep_out={keep_out}")
     s = half_size
     boxes = [[0.0, 0.0, 0.05, s, s, 0.05, 0.0], [0.0, 0.0, height - 0.05, s, s, 0.05, 0.0]]
     return World(name=f"forest-{seed}", geometry=geometry_from_lists(cyl, boxes, [], device),
                  bounds_min=(-s, -s, 0.0), bounds_max=(s, s, height), cases=cases,
                  waypoint_radius=0.3, episode_time_s=4.0,
-                 description=f"procedural forest, seed {seed}, {num_columns} columns", source_file=f"forest(seed={seed})")
+                 description=f"procedural forest, seed {seed}, {num_columns} columns",
+                 source_file=f"forest(seed={seed})")

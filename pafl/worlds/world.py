@@ -153,7 +153,7 @@ def _geometry(obs: dict, where: str, device: str) -> Geometry:
         c, s = _vec(b.get("center"), 3, f"{k}.center"), _vec(b.get("size"), 3, f"{k}.size")
         if min(s) <= 0:
             raise WorldError(f"{k}.size must be positive")
-        boxes.append([*c, *(0.5 * v for v in s), math.radians(float(b.get("yaw_deg", 0.0)))])
+        boxes.append([*c, *(0.5 * v for v in s), math.radians(_number(b.get("yaw_deg", 0.0), f"{k}.yaw_deg"))])
     for i, sl in enumerate(_list(obs.get("slabs", []), f"{where}: obstacles.slabs")):
         boxes += _slab_boxes(_mapping(sl, f"{where}: obstacles.slabs[{i}]", {"name", "x", "y", "z", "holes"}),
                              f"{where}: obstacles.slabs[{i}]")
@@ -168,7 +168,7 @@ def _geometry(obs: dict, where: str, device: str) -> Geometry:
         r1 = _positive(g.get("outer_radius"), f"{k}.outer_radius")
         if r1 <= r0:
             raise WorldError(f"{k}: outer_radius must exceed inner_radius")
-        ann.append([*c, math.radians(float(g.get("yaw_deg", 0.0))), r0, r1,
+        ann.append([*c, math.radians(_number(g.get("yaw_deg", 0.0), f"{k}.yaw_deg")), r0, r1,
                     0.5 * _positive(g.get("thickness"), f"{k}.thickness")])
     return geometry_from_lists(cyl, boxes, ann, device)
 
@@ -207,7 +207,7 @@ def _slab_boxes(sl: dict, where: str) -> list[list[float]]:
 def _rect_gate_boxes(g: dict, where: str) -> list[list[float]]:
     """Two square posts at ±width/2 across the traversal direction plus a top bar (open bottom)."""
     cx, cy, cz = _vec(g.get("center"), 3, f"{where}.center")
-    yaw = math.radians(float(g.get("yaw_deg", 0.0)))
+    yaw = math.radians(_number(g.get("yaw_deg", 0.0), f"{where}.yaw_deg"))
     w = _positive(g.get("width", 2.0), f"{where}.width")
     h = _positive(g.get("height", 2.0), f"{where}.height")
     t = _positive(g.get("post", 0.03), f"{where}.post")
@@ -230,7 +230,8 @@ def _case(c: Any, where: str, lo: tuple, hi: tuple) -> Case:
         if not all(a <= v <= b for a, v, b in zip(lo, p, hi)):
             raise WorldError(f"{where}.{label} {list(p)} lies outside the bounds {list(lo)}..{list(hi)}")
     return Case(name=str(c.get("name", where)), start=start, goal=goal, waypoints=wps,
-                start_yaw=math.radians(float(c.get("start_yaw_deg", 0.0))), source=str(c.get("source", "")))
+                start_yaw=math.radians(_number(c.get("start_yaw_deg", 0.0), f"{where}.start_yaw_deg")),
+                source=str(c.get("source", "")))
 
 
 def _mapping(v: Any, where: str, allowed: set[str]) -> dict:
@@ -260,6 +261,16 @@ def _vec(v: Any, n: int, where: str) -> tuple[float, ...]:
     if not all(math.isfinite(x) for x in out):
         raise WorldError(f"{where} must be finite, got {v!r}")
     return out
+
+
+def _number(v: Any, where: str) -> float:
+    try:
+        x = float(v)
+    except (TypeError, ValueError):
+        raise WorldError(f"{where} must be a number, got {v!r}") from None
+    if not math.isfinite(x):
+        raise WorldError(f"{where} must be finite, got {v!r}")
+    return x
 
 
 def _positive(v: Any, where: str) -> float:

@@ -197,3 +197,43 @@ def test_segment_clear_is_conservative(name):
     clear = world.geometry.segment_clear(a, b, 0.15)
     d = _dense_sdf(world.geometry, a[clear], b[clear], 150)
     assert (d >= 0.15 - 1e-5).all()
+
+
+def _random_geometry(seed: int) -> Geometry:
+    g = torch.Generator().manual_seed(seed)
+    u = lambda *s: torch.rand(*s, generator=g)  # noqa: E731
+    cyl = torch.cat((u(8, 2) * 8 - 4, 0.05 + 0.3 * u(8, 1), u(8, 1), 1.5 + u(8, 1)), 1)
+    boxes = torch.cat((u(6, 3) * 8 - 4, 0.05 + 0.8 * u(6, 3), (u(6, 1) * 2 - 1) * math.pi), 1)
+    r_in = 0.3 + 0.5 * u(4, 1)
+    ann = torch.cat((u(4, 3) * 8 - 4, (u(4, 1) * 2 - 1) * math.pi, r_in, r_in + 0.05 + 0.3 * u(4, 1),
+                     0.01 + 0.05 * u(4, 1)), 1)
+    return geometry_from_lists(cyl.tolist(), boxes.tolist(), ann.tolist())
+
+
+@pytest.mark.parametrize("seed", [0, 1])
+def test_numba_matches_torch_for_arbitrary_yaws(seed):
+    """Random cylinders, boxes and annuli at any yaw (the shipped maps have annuli at 0 and 180 deg only)."""
+    fast = _random_geometry(seed)
+    ref = _torch(fast)
+    g = torch.Generator().manual_seed(100 + seed)
+    a = torch.rand(2000, 3, generator=g) * 10 - 5
+    b = a + torch.randn(2000, 3, generator=g)
+    torch.testing.assert_close(fast.sdf(a), ref.sdf(a), atol=1e-5, rtol=0)
+    assert (ref.sdf(a) < 0).any() and (ref.sdf(a) > 0).any()
+    got, want = fast.segment_clear(a, b, 0.1), ref.segment_clear(a, b, 0.1)
+    assert (got != want).float().mean() < 0.005  # differences only at the annuli's sampling band
+    # a zero-length segment is clear exactly where its point keeps the clearance; capsules equal the
+    # cylinders beside their side walls, so only heights every cylinder spans (z_min <= 1, z_max >= 1.5)
+    pts = a[(a[:, 2] > 1.0) & (a[:, 2] < 1.5)]
+    assert len(pts) > 100
+    for geo in (fast, ref):
+        side = Geometry(geo.cylinders, geo.box_center[:0], geo.box_half[:0], geo.box_yaw[:0], geo.annuli[:0],
+                        fast=geo.fast)
+        d = side.sdf(pts)
+        sure = (d - 0.1).abs() > 1e-4
+        assert torch.equal(side.segment_clear(pts, pts, 0.1)[sure], (d >= 0.1)[sure])
+        boxes = Geometry(geo.cylinders[:0], geo.box_center, geo.box_half, geo.box_yaw, geo.annuli[:0],
+                         fast=geo.fast)
+        d = boxes.sdf(pts)
+        # inflated boxes are conservative: blocked wherever the point is within the clearance
+        assert not boxes.segment_clear(pts, pts, 0.1)[d < 0.1 - 1e-4].any()

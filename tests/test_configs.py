@@ -1,0 +1,95 @@
+"""Every experiment and every world option composes and builds an env that steps without NaN."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+import torch
+
+from pafl.env.flight_env import OBS_GROUP
+from pafl.experiment import build_env, check_root
+from pafl.registry import RegistryError
+from tests.helpers import CONFIGS, composed
+
+EXPERIMENTS = sorted(p.stem for p in (CONFIGS / "experiment").glob("*.yaml"))
+WORLDS = sorted(p.stem for p in (CONFIGS / "world").glob("*.yaml"))
+N = 4
+
+
+def _build_and_step(cfg: dict):
+    env = build_env(copy.deepcopy(cfg), num_envs=N)
+    obs, rew, done, extras = env.step(torch.zeros(N, env.num_actions))
+    o = obs[OBS_GROUP]
+    assert o.shape == (N, env.num_obs) and torch.isfinite(o).all()
+    assert rew.shape == (N,) and torch.isfinite(rew).all()
+    assert done.shape == (N,) and extras["time_outs"].shape == (N,)
+    assert env.get_observations()[OBS_GROUP].shape == (N, env.num_obs)
+    return env
+
+
+def test_there_are_experiments_and_worlds():
+    assert "columns_teacher" in EXPERIMENTS
+    assert {"columns", "office", "racing", "racing_mw", "forest"} <= set(WORLDS)
+
+
+@pytest.mark.parametrize("name", EXPERIMENTS)
+def test_experiment_composes_and_builds(name):
+    cfg = composed(f"experiment={name}")
+    check_root(cfg)
+    assert cfg["run_name"] == name
+    _build_and_step(cfg)
+
+
+@pytest.mark.parametrize("name", WORLDS)
+def test_world_option_composes_and_builds(name):
+    cfg = composed(f"world={name}")
+    env = _build_and_step(cfg)
+    assert env.world.name.startswith(name if name != "forest" else "forest-")
+
+
+def test_default_config_is_the_columns_pa_teacher():
+    cfg = composed()
+    assert cfg["world"] == {"name": "map", "file": "columns"}
+    assert cfg["dynamics"]["name"] == "analytic" and cfg["quad"]["name"] == "planner"
+    w = {k: v["weight"] for k, v in cfg["reward"]["terms"].items()}
+    # the paper's coefficients for sparse worlds
+    assert (w["progress"], w["reached_distance"], w["waypoint"], w["obstacle"], w["body_rate"],
+            w["perception_aware"]) == (5.0, 0.01, 5.5, -0.5, -0.02, 0.05)
+
+
+def test_racing_mw_reward_doubles_k_pa():
+    terms = composed("experiment=racing_mw_teacher")["reward"]["terms"]
+    assert terms["perception_aware"]["weight"] == 0.1 and terms["progress"]["weight"] == 5.0
+
+
+def test_pa_ablation_removes_the_term():
+    cfg = composed("reward.terms.perception_aware.weight=0")
+    env = build_env(copy.deepcopy(cfg), num_envs=2)
+    assert "perception_aware" not in env.rewards.names
+    assert "progress" in env.rewards.names
+    full = build_env(copy.deepcopy(composed()), num_envs=2)
+    assert "perception_aware" in full.rewards.names
+    if "racing_mw_nopa" in EXPERIMENTS:
+        nopa = composed("experiment=racing_mw_nopa")
+        assert nopa["reward"]["terms"]["perception_aware"]["weight"] == 0.0
+
+
+def test_unknown_keys_and_names_fail_before_running():
+    cfg = copy.deepcopy(composed())
+    cfg["reward"]["terms"]["obstacle"]["params"] = {"penalti": 1.0}
+    with pytest.raises(RegistryError, match="penalti"):
+        build_env(cfg, num_envs=2)
+    cfg = copy.deepcopy(composed())
+    cfg["dynamics"]["name"] = "warp_drive"
+    with pytest.raises(RegistryError, match="analytic"):
+        build_env(cfg, num_envs=2)
+    with pytest.raises(RegistryError, match="'nmu_envs'"):
+        check_root({**composed(), "nmu_envs": 3})
+
+
+def test_build_does_not_mutate_the_config():
+    cfg = copy.deepcopy(composed())
+    before = copy.deepcopy(cfg)
+    build_env(cfg, num_envs=2)
+    assert cfg == before
