@@ -123,7 +123,7 @@ env:
     step: 0.2
     max_dist: 4.5
 train:
-  max_iterations: 500
+  max_iterations: 501
   resume: null
   init_at_random_ep_len: false
   evaluate: false

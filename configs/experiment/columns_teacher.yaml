@@ -8,4 +8,4 @@ defaults:
 run_name: columns_teacher
 num_envs: 1024
 env: {case: 0}
-train: {max_iterations: 500}   # 12 min here; iteration 500 is the shipped teacher
+train: {max_iterations: 501}   # iterations 0..500, ~12 min here; model_500.pt is the shipped teacher

@@ -135,7 +135,8 @@ class FlightEnv(VecEnv):
         self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma)
         gamma = self.path.point_at(self.gamma_s)
         d = gamma - p
-        rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist, waypoint=wp_reward,
+        rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist,
+                         path_length=self.path.length, waypoint=wp_reward,
                          collided=crashed.float(),
                          success=success.float(),
                          omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)

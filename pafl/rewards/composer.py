@@ -25,6 +25,7 @@ class RewardState:
         progress: ``(N,)`` m, s(p_t) - s(p_{t-1}) along the guiding path.
         s: ``(N,)`` m, arc length reached, s(p_t).
         path_dist: ``(N,)`` m, distance from p_t to the guiding path.
+        path_length: m, total length of the guiding path.
         waypoint: ``(N,)`` in [0, 1]: ``exp(-d / radius)`` on the step a target is reached at closest
             approach ``d``, else 0.
         collided: ``(N,)`` 1.0 on the step the vehicle hits an obstacle or leaves the bounds.
@@ -38,6 +39,7 @@ class RewardState:
     progress: torch.Tensor
     s: torch.Tensor
     path_dist: torch.Tensor
+    path_length: float
     waypoint: torch.Tensor
     collided: torch.Tensor
     success: torch.Tensor

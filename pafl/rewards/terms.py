@@ -34,9 +34,15 @@ def progress(state: RewardState, dmax: float | None = None) -> torch.Tensor:
 
 
 @REWARDS.register("reached_distance")
-def reached_distance(state: RewardState, dmax: float | None = None) -> torch.Tensor:
-    """s(p): the arc length reached along the guiding path (m), times :func:`path_scale`."""
-    return state.s * path_scale(state, dmax)
+def reached_distance(state: RewardState, dmax: float | None = None, normalized: bool = False) -> torch.Tensor:
+    """s(p): the arc length reached along the guiding path (m; a fraction of the path length when
+    ``normalized``), times :func:`path_scale`.
+
+    On long tracks the metre form pays more per step for hovering far along than finishing pays
+    (Racing MW: 0.01 x 80 m = 0.8 per step); ``normalized`` keeps it below k_s per step.
+    """
+    s = state.s / state.path_length if normalized else state.s
+    return s * path_scale(state, dmax)
 
 
 @REWARDS.register("waypoint")

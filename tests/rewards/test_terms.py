@@ -21,6 +21,8 @@ def _state(**kw) -> RewardState:
     for f in dataclasses.fields(RewardState):
         if f.name == "dt":
             vals[f.name] = kw.pop("dt", 0.02)
+        elif f.name == "path_length":
+            vals[f.name] = kw.pop("path_length", 10.0)
         elif f.name == "omega":
             vals[f.name] = torch.as_tensor(kw.pop("omega", torch.zeros(N, 3)), dtype=torch.float32)
         else:
@@ -133,3 +135,9 @@ def test_episode_sums_accumulate_and_pop():
 def test_param_named_state_is_rejected_at_construction():
     with pytest.raises(RegistryError, match="state"):
         RewardComposer({"progress": {"weight": 1.0, "params": {"state": 0.0}}}, N, "cpu")
+
+
+def test_reached_distance_normalized_by_path_length():
+    st = _state(s=[0.0, 5.0, 10.0], path_length=10.0)
+    torch.testing.assert_close(REWARDS.get("reached_distance")(st, normalized=True), torch.tensor([0.0, 0.5, 1.0]))
+    torch.testing.assert_close(REWARDS.get("reached_distance")(st), torch.tensor([0.0, 5.0, 10.0]))

@@ -1,0 +1,124 @@
+"""CLI smoke tests at tiny budgets: train, resume, repeat from a resolved config, evaluate, list,
+bench, and the bad-input messages that must stop a run before training starts."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+BIN = Path(sys.executable).parent
+REPO = Path(__file__).resolve().parents[1]
+TINY = ["logger=none", "num_envs=16", "algo.num_steps_per_env=8", "train.max_iterations=2", "algo.save_interval=1"]
+
+
+def run(cmd: list[str], cwd: Path, check: bool = True) -> subprocess.CompletedProcess:
+    env = {**os.environ, "WANDB_MODE": "offline", "PAFL_CONFIG_DIR": str(REPO / "configs")}
+    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
+    if check and p.returncode != 0:
+        raise AssertionError(f"{cmd} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
+    return p
+
+
+@pytest.fixture(scope="module")
+def tiny_run(tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("train") / "run"
+    run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY, f"hydra.run.dir={d}"], cwd=d.parent)
+    return d
+
+
+def test_train_writes_resolved_config_and_checkpoints(tiny_run):
+    assert (tiny_run / "config.yaml").is_file()
+    assert sorted(p.name for p in tiny_run.glob("model_*.pt")) == ["model_0.pt", "model_1.pt"]  # iterations 0, 1
+
+
+def test_resume_continues_from_checkpoint(tiny_run, tmp_path):
+    d = tmp_path / "resumed"
+    run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY, f"train.resume={tiny_run}",
+         f"hydra.run.dir={d}"], cwd=tmp_path)
+    assert sorted(p.name for p in d.glob("model_*.pt")) == ["model_1.pt", "model_2.pt"]  # goes on from iteration 1
+
+
+def test_run_repeats_from_its_resolved_config(tiny_run, tmp_path):
+    d = tmp_path / "again"
+    run([str(BIN / "pafl-train"), "--config-path", str(tiny_run), "--config-name", "config",
+         "train.max_iterations=1", f"hydra.run.dir={d}"], cwd=tmp_path)
+    assert (d / "model_0.pt").is_file()
+
+
+def test_eval_writes_results_table_and_plots(tiny_run, tmp_path):
+    out = tmp_path / "eval"
+    p = run([str(BIN / "pafl-eval"), str(tiny_run), "eval.runs_per_case=3", "eval.cases=[0]", "--out", str(out)],
+            cwd=tmp_path)
+    res = json.loads((out / "results.json").read_text())["cases"]
+    assert [r["case"] for r in res] == [0] and res[0]["runs"] == 3
+    assert res[0]["pmm_bound_s"] == pytest.approx(0.927, abs=0.01)
+    assert "| columns | 0 |" in (out / "table.md").read_text() and "| columns | 0 |" in p.stdout
+    assert len(list(out.glob("*.png"))) == 2
+
+
+def test_wandb_logger_runs_offline(tmp_path):
+    d = tmp_path / "wb"
+    run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY[1:], "logger=wandb", "train.max_iterations=1",
+         f"hydra.run.dir={d}"], cwd=tmp_path)
+    assert json.loads((d / "wandb_run.json").read_text())["id"]
+    assert list((d / "wandb").glob("offline-run-*"))
+
+
+def test_plugin_experiment_trains(tmp_path):
+    d = tmp_path / "plugin"
+    run([str(BIN / "pafl-train"), "experiment=plugin_demo", *TINY, "train.max_iterations=1", f"hydra.run.dir={d}"],
+        cwd=tmp_path)
+    assert (d / "model_0.pt").is_file()
+
+
+def test_list_prints_every_registry_with_params(tmp_path):
+    out = run([str(BIN / "pafl-list")], cwd=tmp_path).stdout
+    for kind in ("dynamics:", "reward term:", "curriculum:", "encoder:", "distiller:", "world:"):
+        assert kind in out
+    assert "analytic(quad, num_envs, dt=0.02, substeps=4" in out
+    assert "yaw_rate(deadband=0.0)" in out  # the example plugin, through its entry point
+
+
+def test_bench_prints_json_lines(tmp_path):
+    out = run([str(BIN / "pafl-bench"), "--num-envs", "64", "--steps", "2", "--repeats", "1"], cwd=tmp_path).stdout
+    rows = [json.loads(line) for line in out.splitlines() if line.startswith("{")]
+    metrics = {r["metric"] for r in rows}
+    assert {"env_steps_per_s", "dynamics_steps_per_s"} <= metrics
+    assert all({"metric", "value", "unit"} <= set(r) and r["value"] > 0 for r in rows)
+
+
+@pytest.mark.parametrize("override, message", [
+    ("world.file={bad}", "obstacles.cylinders[0]"),
+    ("world.file=nosuch", "no shipped map 'nosuch'"),
+    ("dynamics.name=analytik", "unknown dynamics 'analytik'; registered: analytic"),
+    ("+dynamics.substepz=3", "has no parameter(s) ['substepz']"),
+    ("+reward.terms.progress.params.dmaxx=1", "reward term 'progress' has no parameter(s) ['dmaxx']"),
+    ("train.resume={missing}", "does not exist"),
+    ("world.file={walled}", "no collision-free path"),
+])
+def test_bad_input_stops_before_training(tmp_path, override, message):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nbounds: {min: [0,0,0], max: [1,1,1]}\nobstacles:\n  cylinders:\n    - [1, 2, 3]\n"
+                   "cases: [{start: [0.5,0.5,0.5], goal: [0.6,0.6,0.6]}]\n")
+    walled = tmp_path / "walled.yaml"  # the goal sits in a closed box of walls
+    walls = [{"name": f"w{i}", "center": c, "size": s, "yaw_deg": 0.0} for i, (c, s) in enumerate([
+        ([5, 4, 1.5], [2.4, 0.2, 3]), ([5, 6, 1.5], [2.4, 0.2, 3]), ([4, 5, 1.5], [0.2, 2.4, 3]),
+        ([6, 5, 1.5], [0.2, 2.4, 3]), ([5, 5, 0.05], [2.4, 2.4, 0.1]), ([5, 5, 2.95], [2.4, 2.4, 0.1])])]
+    walled.write_text(json.dumps({"name": "walled", "bounds": {"min": [0, 0, 0], "max": [10, 10, 3]},
+                                  "obstacles": {"boxes": walls},
+                                  "cases": [{"start": [1, 1, 1.5], "goal": [5, 5, 1.5]}]}))
+    o = override.format(bad=bad, missing=tmp_path / "nope.pt", walled=walled)
+    p = run([str(BIN / "pafl-train"), *TINY, o, f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
+    assert p.returncode != 0
+    assert message in p.stderr + p.stdout
+    assert not list((tmp_path / "run").glob("model_*.pt"))  # nothing trained
+
+
+def test_eval_missing_checkpoint_is_a_clear_error(tmp_path):
+    p = run([str(BIN / "pafl-eval"), str(tmp_path / "nothing_here")], cwd=tmp_path, check=False)
+    assert p.returncode == 2 and "does not exist" in p.stderr
