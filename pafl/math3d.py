@@ -32,6 +32,12 @@ def quat_to_matrix(q: torch.Tensor) -> torch.Tensor:
     ), dim=-1).reshape(*q.shape[:-1], 3, 3)
 
 
+def body_z(q: torch.Tensor) -> torch.Tensor:
+    """Third column of ``R(q)``: the body z (thrust) axis in the world frame, ``(..., 4)`` -> ``(..., 3)``."""
+    w, x, y, z = q.unbind(-1)
+    return torch.stack((2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)), dim=-1)
+
+
 def quat_from_yaw(yaw: torch.Tensor) -> torch.Tensor:
     """``(...)`` yaw angles (rad, about world z) -> ``(..., 4)`` quaternions."""
     h = 0.5 * yaw

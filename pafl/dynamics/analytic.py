@@ -7,7 +7,7 @@ import math
 import torch
 
 from pafl.dynamics.base import GRAVITY, Dynamics, QuadParams
-from pafl.math3d import quat_mul, quat_to_matrix
+from pafl.math3d import body_z, quat_mul
 from pafl.registry import DYNAMICS
 
 
@@ -36,18 +36,17 @@ class AnalyticDynamics(Dynamics):
         J = self._inertia
         for _ in range(self.substeps):
             # body-rate controller with gyroscopic feed-forward, then thrust allocation with limits
-            jw = J * s.omega
-            tau_cmd = J * self._gain * (rates - s.omega) + torch.cross(s.omega, jw, dim=-1)
+            gyro = torch.cross(s.omega, J * s.omega, dim=-1)
+            tau_cmd = J * self._gain * (rates - s.omega) + gyro
             wrench = torch.cat((thrust[:, None], tau_cmd), dim=-1)
             motor_cmd = (wrench @ self._alloc_inv_t).clamp(q.thrust_min, q.thrust_max)
             # first-order motors, exact for a constant command over the substep
             s.motor = motor_cmd + (s.motor - motor_cmd) * self._motor_keep
             w = s.motor @ self._alloc_t  # actual [T, tau]
-            rot = quat_to_matrix(s.quat)
-            acc = self._gravity + rot[..., 2] * (w[:, :1] / q.mass) - (q.drag / q.mass) * s.vel
+            acc = self._gravity + body_z(s.quat) * (w[:, :1] / q.mass) - (q.drag / q.mass) * s.vel
             s.pos = s.pos + s.vel * h + 0.5 * acc * h * h
             s.vel = s.vel + acc * h
-            omega_dot = (w[:, 1:] - torch.cross(s.omega, jw, dim=-1)) / J
+            omega_dot = (w[:, 1:] - gyro) / J
             omega_mid = s.omega + 0.5 * h * omega_dot
             s.omega = s.omega + h * omega_dot
             s.quat = _integrate_quat(s.quat, omega_mid, h)

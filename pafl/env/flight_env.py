@@ -90,6 +90,7 @@ class FlightEnv(VecEnv):
         self.from_case_start = torch.ones(n, dtype=torch.bool, device=dev)
         self.nonfinite_resets = 0
         self.terminal_pos = torch.zeros(n, 3, device=dev)  # where each env's last episode ended
+        self._sdf_pos = torch.zeros(n, device=dev)  # clearance of the current positions
         self._lo = torch.tensor(world.bounds_min, device=dev)
         self._hi = torch.tensor(world.bounds_max, device=dev)
         self.reset_envs(torch.arange(n, device=dev))
@@ -170,6 +171,7 @@ class FlightEnv(VecEnv):
             s0[along] = s_along
         s0, _ = self.path.project(pos, s0)
         self.dyn.reset(ids, pos, quat_from_yaw(yaw))
+        self._sdf_pos[ids] = self.world.geometry.sdf(pos)
         self.s[ids] = s0
         self.gamma_s[ids] = (s0 + self.cfg.gamma.start).clamp(max=self.path.length)
         self.target_idx[ids] = torch.searchsorted(self.target_s, s0.contiguous(), right=True)
@@ -194,7 +196,8 @@ class FlightEnv(VecEnv):
         c = self.cfg.clearance
         geo = self.world.geometry
         sdf_b = geo.sdf(b)
-        d = torch.minimum(geo.sdf(a), sdf_b) - 0.5 * (b - a).norm(dim=-1)
+        d = torch.minimum(self._sdf_pos, sdf_b) - 0.5 * (b - a).norm(dim=-1)  # _sdf_pos = sdf(a)
+        self._sdf_pos = sdf_b
         hit = sdf_b < c
         unsure = (d < c) & ~hit
         if unsure.any():

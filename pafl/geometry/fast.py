@@ -59,10 +59,15 @@ def sdf_kernel(p, cyl, box_c, box_h, box_yaw, ann, out):
     for i in nb.prange(p.shape[0]):
         px, py, pz = p[i, 0], p[i, 1], p[i, 2]
         best = np.inf
-        for j in range(cyl.shape[0]):
-            best = min(best, _cyl_sdf(px, py, pz, cyl[j]))
-        for j in range(box_c.shape[0]):
+        for j in range(box_c.shape[0]):  # boxes first: floors and walls bound the search early
             best = min(best, _box_sdf(px, py, pz, box_c[j], box_h[j], box_yaw[j]))
+        for j in range(cyl.shape[0]):
+            c = cyl[j]
+            dx, dy = px - c[0], py - c[1]
+            reach = best + c[2]  # the side wall is at least sqrt(d2) - r away
+            if reach > 0.0 and dx * dx + dy * dy >= reach * reach:
+                continue
+            best = min(best, _cyl_sdf(px, py, pz, c))
         for j in range(ann.shape[0]):
             best = min(best, _ann_sdf(px, py, pz, ann[j]))
         out[i] = best
@@ -117,13 +122,17 @@ def _seg_hits_box(ax, ay, az, bx, by, bz, cen, half, yaw, clearance):
 
 @nb.njit(**_PAR)
 def segment_clear_kernel(a, b, clearance, cyl, box_c, box_h, box_yaw, ann, step, out):
+    r_reach = (cyl[:, 2].max() if cyl.shape[0] else 0.0) + clearance
     for i in nb.prange(a.shape[0]):
         ax, ay, az = a[i, 0], a[i, 1], a[i, 2]
         bx, by, bz = b[i, 0], b[i, 1], b[i, 2]
         lo_x, hi_x = min(ax, bx), max(ax, bx)
         lo_y, hi_y = min(ay, by), max(ay, by)
         ok = True
-        for j in range(cyl.shape[0]):
+        # cylinders arrive sorted by cx: only those whose x-range can reach the segment's are tested
+        j0 = np.searchsorted(cyl[:, 0], lo_x - r_reach) if cyl.shape[0] else 0
+        j1 = np.searchsorted(cyl[:, 0], hi_x + r_reach, side="right") if cyl.shape[0] else 0
+        for j in range(j0, j1):
             c = cyl[j]
             m = c[2] + clearance
             if c[0] + m < lo_x or c[0] - m > hi_x or c[1] + m < lo_y or c[1] - m > hi_y:

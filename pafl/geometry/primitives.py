@@ -65,7 +65,9 @@ class Geometry:
 
     def _np(self) -> tuple:
         if self._np_cache is None:
-            self._np_cache = tuple(t.detach().cpu().contiguous().numpy() for t in self._tensors())
+            arrays = [t.detach().cpu().contiguous().numpy() for t in self._tensors()]
+            arrays[0] = arrays[0][arrays[0][:, 0].argsort(kind="stable")].copy()  # cylinders sorted by cx
+            self._np_cache = tuple(arrays)
         return self._np_cache
 
     @property
