@@ -9,6 +9,11 @@ defaults:
   - curriculum: none
   - algo: ppo
   - logger: wandb
+  - transfer: none         # evaluation perturbations (delay, mismatch, noise)
+  - guard: none            # safety guard during evaluation
+  - sensor: none           # depth camera (only runs that need images)
+  - encoder: none          # image encoder of the vision student
+  - distill: none          # teacher -> student distillation
   - _self_
   - experiment: null
 

@@ -21,7 +21,8 @@ from pafl.rewards import RewardComposer
 from pafl.worlds import World
 
 _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
-              "device", "num_envs", "env", "train", "eval"}
+              "device", "num_envs", "env", "train", "eval", "transfer", "guard", "sensor", "encoder", "distill",
+              "student"}
 
 
 def split_name(section: Mapping[str, Any], where: str) -> tuple[str, dict[str, Any]]:

@@ -123,7 +123,10 @@ CURRICULA = Registry("curriculum")
 ENCODERS = Registry("encoder")
 DISTILLERS = Registry("distiller")
 WORLDS = Registry("world")
+GUARDS = Registry("guard")
+SENSORS = Registry("sensor")
+BENCHMARKS = Registry("benchmark")
 
 ALL: dict[str, Registry] = {
-    r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS)
+    r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS)
 }

@@ -1,0 +1,2 @@
+# Distillation strategy (teacher -> vision student): none.
+name: none

@@ -1,0 +1,2 @@
+# Image encoder (for the vision student): none.
+name: none

@@ -1,0 +1,63 @@
+"""Benchmarks behind ``pafl-bench``: each prints JSON lines through :func:`emit`."""
+
+from __future__ import annotations
+
+import json
+import statistics
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import torch
+
+from pafl.registry import BENCHMARKS
+
+
+@dataclass(frozen=True)
+class BenchArgs:
+    num_envs: int = 4096
+    steps: int = 50
+    repeats: int = 5
+    world: str = "columns"
+
+
+def median_rate(fn: Callable[[], object], items_per_call: int, calls: int, repeats: int) -> tuple[float, list[float]]:
+    """Items per second of ``fn``: median over ``repeats`` blocks of ``calls`` calls, after one warm-up call."""
+    fn()
+    rates = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            fn()
+        rates.append(items_per_call * calls / (time.perf_counter() - t0))
+    return statistics.median(rates), rates
+
+
+def emit(metric: str, value: float, unit: str, **extra) -> None:
+    print(json.dumps({"metric": metric, "value": round(value, 1), "unit": unit, **extra}), flush=True)
+
+
+@BENCHMARKS.register("env")
+def bench_env(args: BenchArgs) -> None:
+    """Full teacher env (analytic backend, teacher observations and the PA reward), then its parts."""
+    from pafl.cli.common import compose
+    from pafl.experiment import build_env
+
+    n = args.num_envs
+    env = build_env(compose([f"world={args.world}", "logger=none"]), num_envs=n)
+    g = torch.Generator().manual_seed(0)
+    actions = env.dyn.hover_action(n) + 0.2 * torch.randn(n, 4, generator=g)
+    rate, rates = median_rate(lambda: env.step(actions), n, args.steps, args.repeats)
+    emit("env_steps_per_s", rate, "env-steps/s", backend="analytic", world=args.world, num_envs=n,
+         obs="teacher", reward="pa", threads=torch.get_num_threads(), runs=[round(r) for r in rates])
+    thrust, rates_cmd = env.dyn.action_to_ctbr(actions)
+    rate, rates = median_rate(lambda: env.dyn.step(thrust, rates_cmd), n, args.steps, args.repeats)
+    emit("dynamics_steps_per_s", rate, "env-steps/s", backend="analytic", num_envs=n,
+         substeps=env.dyn.substeps, runs=[round(r) for r in rates])
+    geo = env.world.geometry
+    pts = env.dyn.state.pos + torch.randn(n, 3, generator=g)
+    rate, _ = median_rate(lambda: geo.sdf(pts), n, args.steps, args.repeats)
+    emit("sdf_queries_per_s", rate, "points/s", world=args.world, primitives=geo.num_primitives)
+    ends = pts + 3.0 * torch.randn(n, 3, generator=g)
+    rate, _ = median_rate(lambda: geo.segment_clear(pts, ends, 0.15), n, args.steps, args.repeats)
+    emit("segment_queries_per_s", rate, "segments/s", world=args.world, primitives=geo.num_primitives)
