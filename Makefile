@@ -5,7 +5,6 @@ BIN       := $(VENV)/bin
 STAMP     := $(VENV)/.installed
 PROFILE   ?= full
 export WANDB_MODE ?= offline
-export PAFL_CACHE ?= $(CURDIR)/.cache/pafl
 
 .PHONY: install test test-all demo train train-racing-mw bench ablation lint clean
 
@@ -48,4 +47,4 @@ lint: $(STAMP)
 	$(BIN)/ruff check pafl tests plugins
 
 clean:
-	rm -rf runs .cache .pytest_cache
+	rm -rf runs .pytest_cache

@@ -18,7 +18,7 @@ defaults:
   - experiment: null
 
 run_name: default        # run directories: runs/<run_name>/<timestamp>
-seed: 0                  # seeds torch, the env generator and the planner
+seed: 0                  # seeds torch and the env generator (the planner has its own path.seed)
 device: cpu              # cpu, or cuda where present
 num_envs: 1024           # vehicles flown in parallel during training
 
@@ -43,8 +43,7 @@ train:
 eval:
   runs_per_case: 20      # episodes per case from starts drawn uniformly around the case start
   cases: all             # "all" or a list of case indices
-  checkpoint: null       # model_<it>.pt or a run dir (its newest checkpoint)
-  out_dir: null          # where results go; null: <run dir>/eval
+  out_dir: null          # where pafl-eval writes results; null: <run dir>/eval (train.evaluate: always there)
   plots: true
 
 hydra:
@@ -57,4 +56,4 @@ hydra:
     chdir: false
     config:
       override_dirname:
-        exclude_keys: [experiment, train.max_iterations, eval.checkpoint]
+        exclude_keys: [experiment, train.max_iterations]

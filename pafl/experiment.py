@@ -33,10 +33,26 @@ def split_name(section: Mapping[str, Any], where: str) -> tuple[str, dict[str, A
     return str(section["name"]), params
 
 
-def check_root(cfg: Mapping[str, Any]) -> None:
-    unknown = set(cfg) - _ROOT_KEYS
+_SECTION_KEYS = {
+    "train": {"max_iterations", "resume", "init_at_random_ep_len", "evaluate", "label"},
+    "eval": {"runs_per_case", "cases", "out_dir", "plots"},
+    "logger": {"type", "project", "mode"},
+}
+
+
+def _check_keys(section: Mapping[str, Any] | None, allowed: set[str], where: str) -> None:
+    unknown = set(section or {}) - allowed
     if unknown:
-        raise RegistryError(f"config: unknown top-level key(s) {sorted(unknown)}; allowed: {sorted(_ROOT_KEYS)}")
+        raise RegistryError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+
+
+def check_root(cfg: Mapping[str, Any]) -> None:
+    """Reject unknown keys at the top level and in the sections that no registry checks."""
+    _check_keys(cfg, _ROOT_KEYS, "config")
+    for name, allowed in _SECTION_KEYS.items():
+        _check_keys(cfg.get(name), allowed, name)
+    _check_keys(cfg.get("path"), set(PRMConfig.__dataclass_fields__), "path")
+    _check_keys((cfg.get("env") or {}).get("gamma"), set(GammaConfig.__dataclass_fields__), "env.gamma")
 
 
 def resolve_device(device: str) -> str:
@@ -47,6 +63,7 @@ def resolve_device(device: str) -> str:
 
 def build_world(cfg: Mapping[str, Any], device: str = "cpu") -> World:
     name, params = split_name(cfg["world"], "world")
+    WORLDS.check_params(name, params, provided=("device",))
     return WORLDS.build(name, device=device, **params)
 
 
@@ -69,10 +86,8 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
     world = world or build_world(cfg, device)
     quad = quad or QuadParams.from_dict(dict(cfg["quad"]))
     dyn_name, dyn_params = split_name(cfg["dynamics"], "dynamics")
-    provided = {"quad", "num_envs", "device"}
-    if provided & set(dyn_params):
-        clash = sorted(provided & set(dyn_params))
-        raise RegistryError(f"dynamics: {clash} are set by pafl, not in the dynamics config")
+    provided = ("quad", "num_envs", "device")
+    DYNAMICS.check_params(dynamics_name or dyn_name, dyn_params, provided=provided)
     dynamics = DYNAMICS.build(dynamics_name or dyn_name, quad=quad, num_envs=n, device=device, **dyn_params)
     path = cached_path(world, world.case(env_cfg.case), PRMConfig(**cfg.get("path", {})))
     rewards = RewardComposer(cfg["reward"]["terms"], n, device)

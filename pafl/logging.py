@@ -30,7 +30,7 @@ class PaflWandbWriter(WandbLogWriter):
     the run id kept in ``<run dir>/wandb_run.json`` so that ``pafl-eval`` adds its tables to it."""
 
     def __init__(self, log_dir: str, project_name: str, mode: str = "offline") -> None:
-        os.environ.setdefault("WANDB_MODE", mode)
+        os.environ["WANDB_MODE"] = mode  # the config says; offline by default
         os.environ.setdefault("WANDB_DIR", log_dir)
         os.environ.setdefault("WANDB_SILENT", "true")
         super().__init__(log_dir, project_name)

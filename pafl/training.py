@@ -63,7 +63,7 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
     if cfg["train"].get("evaluate", False):
         from pafl.eval.evaluate import evaluate, log_to_wandb
 
-        label = cfg["train"].get("label") or str(cfg.get("run_name", "teacher"))
+        label = cfg["train"].get("label") or "teacher"
         rows = evaluate(cfg, ckpt, run_dir / "eval", label=label)
         print((run_dir / "eval" / "table.md").read_text())
         if cfg.get("logger", {}).get("type") == "wandb":

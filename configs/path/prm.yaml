@@ -5,5 +5,8 @@ neighbours: 14
 ellipse_ratio: 1.3
 max_ratio: 1.05
 alternatives: 6
-attempts: 5
+attempts: 5               # on failure the ellipsoid grows x1.6 and the samples double
+minor_margin: 1.0         # m added to the sampling ellipsoid's semi-minor axes
+shorten_spacing: 0.2      # m, subdivision before each line-of-sight shortening round
+shorten_rounds: 3
 seed: 0

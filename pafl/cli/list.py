@@ -22,8 +22,9 @@ def describe() -> str:
                 if p in ("state",):
                     continue
                 params.append(p if default is inspect.Parameter.empty else f"{p}={default!r}")
-            doc = (inspect.getdoc(obj) or "").splitlines()
-            lines.append(f"  {name}({', '.join(params)})" + (f"  -- {doc[0]}" if doc else ""))
+            para = (inspect.getdoc(obj) or "").split("\n\n")[0].replace("\n", " ")
+            first = para.split(". ")[0].rstrip(".")
+            lines.append(f"  {name}({', '.join(params)})" + (f"  -- {first}" if first else ""))
     return "\n".join(lines)
 
 

@@ -206,7 +206,7 @@ class FlightEnv(VecEnv):
 
     def _teacher_obs(self) -> torch.Tensor:
         """``(N, 35)``: p, v, R(q) (9), omega, last action (4), next target - p, γ - p, path point - p,
-        path tangent at s, progress fraction. World frame, SI units."""
+        path tangent at s, progress fraction. Vectors in the world frame except omega (body frame); SI units."""
         st = self.dyn.state
         p = st.pos
         tgt = self.targets[self.target_idx.clamp(max=len(self.targets) - 1)]

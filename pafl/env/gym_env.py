@@ -43,6 +43,22 @@ class GymFlightEnv(VectorEnv):
         obs, rew, done, extras = self.env.step(a)
         truncated = extras["time_outs"].bool()
         terminated = done.bool() & ~truncated
-        info = {k: v.cpu().numpy() for k, v in extras.get("episode", {}).items() if v.numel() == self.num_envs}
+        info = self._episode_info(done.bool(), extras.get("episode", {}))
         return (obs[OBS_GROUP].cpu().numpy(), rew.cpu().numpy(), terminated.cpu().numpy(),
                 truncated.cpu().numpy(), info)
+
+    def _episode_info(self, done: torch.Tensor, episode: dict[str, torch.Tensor]) -> dict[str, np.ndarray]:
+        """Per-finished-episode stats as Gymnasium vector infos: ``info[k]`` ``(num_envs,)`` with the
+        mask ``info["_" + k]`` marking the envs whose episode just ended."""
+        ids = done.nonzero().squeeze(-1).cpu().numpy()
+        info: dict[str, np.ndarray] = {}
+        for key, v in episode.items():
+            v = v.detach().cpu().numpy().reshape(-1)
+            if len(v) != len(ids):  # scalars (curriculum, counters) and subsets (flight time) stay as they are
+                info[key] = v
+                continue
+            full = np.zeros(self.num_envs, dtype=np.float32)
+            mask = np.zeros(self.num_envs, dtype=bool)
+            full[ids], mask[ids] = v, True
+            info[key], info["_" + key] = full, mask
+        return info

@@ -42,6 +42,9 @@ class PRMConfig:
     max_ratio: float = 1.05
     alternatives: int = 6
     attempts: int = 5
+    minor_margin: float = 1.0  # m added to the ellipsoid's semi-minor axes (room to go around)
+    shorten_spacing: float = 0.2  # m, subdivision before each line-of-sight shortening round
+    shorten_rounds: int = 3
     seed: int = 0
 
 
@@ -101,11 +104,12 @@ def _plan_leg(geo: Geometry, a: torch.Tensor, b: torch.Tensor, lo: torch.Tensor,
         return [torch.stack((a, b))]
     n, ratio = cfg.samples, cfg.ellipse_ratio
     for _ in range(cfg.attempts):
-        nodes = torch.cat((a[None], b[None], _sample_free(geo, a, b, lo, hi, n, ratio, cfg.clearance, g)))
+        free = _sample_free(geo, a, b, lo, hi, n, ratio, cfg.minor_margin, cfg.clearance, g)
+        nodes = torch.cat((a[None], b[None], free))
         adj = _roadmap(geo, nodes, cfg)
         paths = _distinct_paths(geo, nodes, adj, cfg)
         if paths:
-            short = [_shorten(geo, p, cfg.clearance) for p in paths]
+            short = [_shorten(geo, p, cfg.clearance, cfg.shorten_rounds, cfg.shorten_spacing) for p in paths]
             lengths = torch.tensor([float((p[1:] - p[:-1]).norm(dim=-1).sum()) for p in short])
             order = lengths.argsort()
             keep = [short[i] for i in order if lengths[i] <= cfg.max_ratio * lengths[order[0]]]
@@ -116,11 +120,11 @@ def _plan_leg(geo: Geometry, a: torch.Tensor, b: torch.Tensor, lo: torch.Tensor,
 
 
 def _sample_free(geo: Geometry, a: torch.Tensor, b: torch.Tensor, lo: torch.Tensor, hi: torch.Tensor, n: int,
-                 ratio: float, clearance: float, g: torch.Generator) -> torch.Tensor:
+                 ratio: float, margin: float, clearance: float, g: torch.Generator) -> torch.Tensor:
     """Up to ``n`` free points uniformly in the prolate ellipsoid with foci a, b, clipped to bounds."""
     c, d = 0.5 * (a + b), (b - a).norm()
     major = 0.5 * ratio * d
-    minor = torch.sqrt((major**2 - (0.5 * d) ** 2).clamp(min=1e-6)) + 1.0
+    minor = torch.sqrt((major**2 - (0.5 * d) ** 2).clamp(min=1e-6)) + margin
     ex = (b - a) / d
     helper = torch.tensor([0.0, 0.0, 1.0]) if abs(float(ex[2])) < 0.9 else torch.tensor([1.0, 0.0, 0.0])
     ey = torch.linalg.cross(ex, helper)

@@ -119,7 +119,7 @@ obstacles:
     - {name: floor, center: [0.0, 0.0, 0.05], size: [20.0, 20.0, 0.1], yaw_deg: 0.0}
     - {name: roof, center: [0.0, 0.0, 2.75], size: [20.0, 20.0, 0.1], yaw_deg: 0.0}
   slabs: []  # horizontal plates with rectangular holes (axis-aligned)
-  rect_gates: []  # two square posts + top bar, open bottom; center = centre of the opening; yaw_deg = traversal direction
+  rect_gates: []  # two square posts + top bar, open bottom; center = mid-height between the posts (the clear opening is post/2 lower, under the top bar); yaw_deg = traversal direction
   circle_gates: []  # flat annulus, normal along the traversal direction yaw_deg
 cases:
   - {name: case0, start: [0.0, -6.0, 1.3], goal: [0.0, 7.5, 1.3], waypoints: [], start_yaw_deg: 90.0, source: public}

@@ -50,7 +50,7 @@ obstacles:
     - {name: rack_se2, center: [6.5, -8.0, 1.0], size: [3.0, 0.5, 2.0], yaw_deg: 0.0}
     - {name: crate_se, center: [8.5, -1.0, 0.5], size: [1.0, 1.0, 1.0], yaw_deg: 40.0}
   slabs: []  # horizontal plates with rectangular holes (axis-aligned)
-  rect_gates: []  # two square posts + top bar, open bottom; center = centre of the opening; yaw_deg = traversal direction
+  rect_gates: []  # two square posts + top bar, open bottom; center = mid-height between the posts (the clear opening is post/2 lower, under the top bar); yaw_deg = traversal direction
   circle_gates: []  # flat annulus, normal along the traversal direction yaw_deg
 cases:
   - {name: case0, start: [-7.5, -7.0, 1.3], goal: [6.5, 7.5, 1.3], waypoints: [], start_yaw_deg: 46.0, source: chosen by pafl (20.2 m from the west open-plan room to the north-east meeting room)}

@@ -86,7 +86,7 @@ obstacles:
     - {name: Ground, x: [-7.0, 13.0], y: [-9.55, 10.45], z: [-0.025, 0.025], holes: []}
     - {name: Ground2, x: [-7.0, 13.0], y: [-9.55, 10.45], z: [2.775, 2.825], holes: [{x: [-5.544, -3.867], y: [-7.424, -5.424]}, {x: [-3.586, -1.909], y: [-1.074, 0.926]}, {x: [-0.144, 3.283], y: [-7.424, -5.424]}, {x: [2.109, 3.786], y: [0.252, 2.252]}]}
     - {name: Ground3, x: [-7.0, 13.0], y: [-9.55, 10.45], z: [5.575, 5.625], holes: []}
-  rect_gates:  # two square posts + top bar, open bottom; center = centre of the opening; yaw_deg = traversal direction
+  rect_gates:  # two square posts + top bar, open bottom; center = mid-height between the posts (the clear opening is post/2 lower, under the top bar); yaw_deg = traversal direction
     - {name: gate2, center: [8.669, 6.693, 1.0], yaw_deg: -20.0, width: 2.0, height: 2.0, post: 0.03}
     - {name: gate3, center: [9.202, -3.608, 1.0], yaw_deg: -126.0, width: 2.0, height: 2.0, post: 0.03}
     - {name: gate5, center: [-2.393, -6.228, 1.0], yaw_deg: 0.0, width: 2.0, height: 2.0, post: 0.03}
