@@ -45,6 +45,7 @@ eval:
   cases: all             # "all" or a list of case indices
   out_dir: null          # where pafl-eval writes results; null: <run dir>/eval (train.evaluate: always there)
   plots: true
+  paper: teacher_pa      # which policy of the paper's Table I the table quotes: teacher_pa, state_nonpa, student_pa
 
 hydra:
   run:

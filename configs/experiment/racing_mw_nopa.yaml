@@ -3,6 +3,7 @@
 defaults:
   - racing_mw_teacher
 run_name: racing_mw_nopa
+eval: {paper: state_nonpa}
 reward:
   terms:
     perception_aware: {weight: 0.0}

@@ -26,7 +26,10 @@ PAPER_III = {"racing_mw_teacher": ("PA state (teacher)", "100 %", "8.52"),
 
 def comparison(sweep_dir: Path) -> list[dict]:
     rows = []
-    for res in sorted(sweep_dir.glob("*/eval/results.json")):
+    order = list(PAPER_III)
+    found = sorted(sweep_dir.glob("*/eval/results.json"),
+                   key=lambda p: order.index(p.parent.parent.name) if p.parent.parent.name in order else len(order))
+    for res in found:
         for r in json.loads(res.read_text())["cases"]:
             r["job_dir"] = str(res.parent.parent)
             rows.append(r)

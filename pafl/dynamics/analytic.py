@@ -2,11 +2,10 @@
 
 from __future__ import annotations
 
-import math
-
 import torch
 
 from pafl.dynamics.base import GRAVITY, Dynamics, QuadParams
+from pafl.dynamics.control import RotorController
 from pafl.math3d import body_z, quat_mul
 from pafl.registry import DYNAMICS
 
@@ -21,28 +20,15 @@ class AnalyticDynamics(Dynamics):
     def __init__(self, quad: QuadParams, num_envs: int, dt: float = 0.02, substeps: int = 4,
                  device: str | torch.device = "cpu"):
         super().__init__(quad, num_envs, dt, substeps, device)
-        dev = self.device
-        alloc = quad.allocation()
-        self._alloc_t = alloc.T.contiguous().to(dev)  # motor (N,4) @ -> wrench (N,4)
-        self._alloc_inv_t = torch.linalg.inv(alloc).T.contiguous().to(dev)
-        self._inertia = torch.tensor(quad.inertia, device=dev)
-        self._gain = torch.tensor(quad.rate_gain, device=dev)
-        self._gravity = torch.tensor([0.0, 0.0, -GRAVITY], device=dev)
         self._h = dt / substeps
-        self._motor_keep = math.exp(-self._h / quad.motor_tau)
+        self._rotors = RotorController(quad, self._h, self.device)
+        self._gravity = torch.tensor([0.0, 0.0, -GRAVITY], device=self.device)
 
     def step(self, thrust: torch.Tensor, rates: torch.Tensor) -> None:
         s, q, h = self.state, self.quad, self._h
-        J = self._inertia
+        J = self._rotors.inertia
         for _ in range(self.substeps):
-            # body-rate controller with gyroscopic feed-forward, then thrust allocation with limits
-            gyro = torch.cross(s.omega, J * s.omega, dim=-1)
-            tau_cmd = J * self._gain * (rates - s.omega) + gyro
-            wrench = torch.cat((thrust[:, None], tau_cmd), dim=-1)
-            motor_cmd = (wrench @ self._alloc_inv_t).clamp(q.thrust_min, q.thrust_max)
-            # first-order motors, exact for a constant command over the substep
-            s.motor = motor_cmd + (s.motor - motor_cmd) * self._motor_keep
-            w = s.motor @ self._alloc_t  # actual [T, tau]
+            s.motor, w, gyro = self._rotors.step(thrust, rates, s.omega, s.motor)  # actual [T, tau]
             acc = self._gravity + body_z(s.quat) * (w[:, :1] / q.mass) - (q.drag / q.mass) * s.vel
             s.pos = s.pos + s.vel * h + 0.5 * acc * h * h
             s.vel = s.vel + acc * h

@@ -59,7 +59,10 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
         s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
         s["path_length_m"] = env.path.length
         ref = paper.get((world.name, c))
-        s["paper_teacher_pa"] = f"{ref['teacher_pa_time_s']} ± {ref['teacher_pa_std']}" if ref else None
+        col = str(ev.get("paper", "teacher_pa"))
+        s["paper_policy"] = col
+        s["paper_time_s"] = ref.get(f"{col}_time_s") if ref else None
+        s["paper_success_pct"] = ref.get(f"{col}_success_pct") if ref else None
         if ev.get("plots", True):
             path = cached_path(world, world.case(c), PRMConfig(**cfg.get("path", {})))
             trajs = [{"pos": f.pos.numpy(), "vel": f.vel.numpy(), "success": f.success} for f in res.flights]
@@ -77,12 +80,14 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
 
 def markdown_table(rows: list[dict[str, Any]]) -> str:
     """Rows shaped like the paper's Table I: success and flight time per world and case."""
-    lines = ["| World | Case | Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper PA teacher [s] |",
+    lines = ["| World | Case | Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper: success [%], time [s] |",
              "|---|---|---|---|---|---|---|"]
     for r in rows:
         t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
+        paper = (f"{r['paper_success_pct']}, {r['paper_time_s']} ({r['paper_policy']})"
+                 if r.get("paper_time_s") else "–")
         lines.append(f"| {r['world']} | {r['case']} | {r.get('label', '')} | {100 * r['success_rate']:.0f} | {t} | "
-                     f"{r['pmm_bound_s']:.2f} | {r.get('paper_teacher_pa') or '–'} |")
+                     f"{r['pmm_bound_s']:.2f} | {paper} |")
     return "\n".join(lines) + "\n"
 
 

@@ -69,7 +69,7 @@ def body_rate(state: RewardState) -> torch.Tensor:
 
 @REWARDS.register("perception_aware")
 def perception_aware(state: RewardState) -> torch.Tensor:
-    """r_pa = exp(-|theta_yaw - theta_dir|), angle difference wrapped to (-pi, pi]."""
+    """r_pa = exp(-|theta_yaw - theta_dir|), angle difference wrapped to [-pi, pi)."""
     return torch.exp(-wrap_angle(state.yaw - state.dir_yaw).abs())
 
 
