@@ -254,13 +254,7 @@ def _list(v: Any, where: str) -> list:
 def _vec(v: Any, n: int, where: str) -> tuple[float, ...]:
     if not isinstance(v, (list, tuple)) or len(v) != n:
         raise WorldError(f"{where} must be a list of {n} numbers, got {v!r}")
-    try:
-        out = tuple(float(x) for x in v)
-    except (TypeError, ValueError):
-        raise WorldError(f"{where} must be a list of {n} numbers, got {v!r}") from None
-    if not all(math.isfinite(x) for x in out):
-        raise WorldError(f"{where} must be finite, got {v!r}")
-    return out
+    return tuple(_number(x, f"{where} (got {v!r})") for x in v)
 
 
 def _number(v: Any, where: str) -> float:
@@ -274,10 +268,7 @@ def _number(v: Any, where: str) -> float:
 
 
 def _positive(v: Any, where: str) -> float:
-    try:
-        x = float(v)
-    except (TypeError, ValueError):
-        raise WorldError(f"{where} must be a positive number, got {v!r}") from None
-    if not x > 0 or not math.isfinite(x):
+    x = _number(v, where)
+    if not x > 0:
         raise WorldError(f"{where} must be a positive number, got {v!r}")
     return x
