@@ -1,0 +1,222 @@
+"""The depth camera: pinhole model, mount on the body, two ray-casting kernels, noise.
+
+Conventions (``docs/sensors.md`` has the picture):
+
+* Camera frame ``_c``: x along the optical axis, y left, z up, i.e. the body frame's axes
+  (:mod:`pafl.math3d`) after the mount. The mount is a position ``mount_pos`` in the body frame
+  and a pitch ``mount_pitch_deg`` about body y, positive tilting the optical axis *up*.
+* Image: row 0 at the top, column 0 at the left, pixel ``(i, j)`` centred at ``(j + 0.5, i + 0.5)``;
+  square pixels, focal length ``f = (height / 2) / tan(vfov / 2)`` pixels (the field of view is
+  vertical, as in Flightmare's ``RGBCamera`` and PyBullet's ``computeProjectionMatrixFOV``).
+* Output: z-depth (distance along the optical axis, what a depth camera reports) in metres,
+  clipped to ``[0, max_range]``; a ray with no return within ``max_range`` of z-depth reads
+  ``max_range``; a camera inside an obstacle reads 0.
+
+The ray through pixel ``(i, j)`` is ``d_c = (1, a_j, b_i)`` with ``a_j = -(j + 0.5 - W/2) / f``,
+``b_i = -(i + 0.5 - H/2) / f``: its x component is 1, so a hit at ray parameter ``t`` has z-depth ``t``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, fields
+from typing import Any
+
+import torch
+
+from pafl.geometry import Geometry
+from pafl.math3d import quat_to_matrix
+from pafl.registry import SENSORS
+
+BACKENDS = ("auto", "numba", "torch")
+
+
+@dataclass(frozen=True)
+class CameraConfig:
+    """Intrinsics, range, mount and noise of one depth camera.
+
+    Attributes:
+        width, height: image size in pixels.
+        vfov_deg: vertical field of view, degrees (the horizontal one follows from the aspect).
+        max_range: metres of z-depth; farther or no return reads ``max_range``.
+        mount_pos: camera position in the body frame, metres.
+        mount_pitch_deg: optical axis above the body x axis, degrees (positive = tilted up).
+        noise_k: Gaussian noise std ``noise_k * z**2`` on returns, 1/m (0 disables).
+        dropout: probability that a return is lost (reads ``max_range``), in [0, 1).
+    """
+
+    width: int = 64
+    height: int = 48
+    vfov_deg: float = 70.0
+    max_range: float = 10.0
+    mount_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    mount_pitch_deg: float = 0.0
+    noise_k: float = 0.0
+    dropout: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "mount_pos", tuple(float(v) for v in self.mount_pos))
+        checks = [
+            (self.width > 0 and self.height > 0, "width and height must be positive"),
+            (0.0 < self.vfov_deg < 180.0, "vfov_deg must lie in (0, 180)"),
+            (self.max_range > 0.0, "max_range must be positive"),
+            (len(self.mount_pos) == 3, "mount_pos needs 3 numbers"),
+            (self.noise_k >= 0.0, "noise_k must be >= 0"),
+            (0.0 <= self.dropout < 1.0, "dropout must lie in [0, 1)"),
+        ]
+        for ok, msg in checks:
+            if not ok:
+                raise ValueError(f"camera: {msg} (got {self})")
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> CameraConfig:
+        """A config mapping -> :class:`CameraConfig`; unknown keys fail with the allowed ones."""
+        allowed = {f.name for f in fields(cls)}
+        unknown = set(d) - allowed
+        if unknown:
+            raise ValueError(f"camera: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+        return cls(**{k: (tuple(v) if k == "mount_pos" else v) for k, v in d.items()})
+
+    def as_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @property
+    def focal(self) -> float:
+        """Focal length in pixels (square pixels)."""
+        return 0.5 * self.height / math.tan(math.radians(0.5 * self.vfov_deg))
+
+    @property
+    def hfov_deg(self) -> float:
+        """Horizontal field of view, degrees."""
+        return math.degrees(2.0 * math.atan(0.5 * self.width / self.focal))
+
+    def pixel_slopes(self, device: str | torch.device = "cpu",
+                     dtype: torch.dtype = torch.float32) -> tuple[torch.Tensor, torch.Tensor]:
+        """``a (W,)`` and ``b (H,)``: the camera-frame ray of pixel ``(i, j)`` is ``(1, a[j], b[i])``."""
+        f = self.focal
+        a = -(torch.arange(self.width, dtype=torch.float64) + 0.5 - 0.5 * self.width) / f
+        b = -(torch.arange(self.height, dtype=torch.float64) + 0.5 - 0.5 * self.height) / f
+        return a.to(device, dtype), b.to(device, dtype)
+
+    def rays_c(self, device: str | torch.device = "cpu", dtype: torch.dtype = torch.float32) -> torch.Tensor:
+        """``(H*W, 3)`` camera-frame rays, row-major, x component 1 (so ray parameter = z-depth)."""
+        a, b = self.pixel_slopes(device, dtype)
+        bb, aa = torch.meshgrid(b, a, indexing="ij")
+        return torch.stack((torch.ones_like(aa), aa, bb), -1).reshape(-1, 3)
+
+    def cull_radius(self) -> float:
+        """Euclidean reach of the frustum cut at ``max_range`` z-depth (its corner ray), metres."""
+        a, b = 0.5 * self.width / self.focal, 0.5 * self.height / self.focal
+        return self.max_range * math.sqrt(1.0 + a * a + b * b)
+
+    def mount_matrix(self, device: str | torch.device = "cpu", dtype: torch.dtype = torch.float32) -> torch.Tensor:
+        """``(3, 3)`` camera -> body rotation (columns: optical axis, left, up in the body frame)."""
+        th = math.radians(self.mount_pitch_deg)
+        c, s = math.cos(th), math.sin(th)
+        return torch.tensor([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]], device=device, dtype=dtype)
+
+
+def camera_pose(cam: CameraConfig, pos_w: torch.Tensor, quat: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Vehicle pose -> camera pose.
+
+    Args:
+        cam: the camera.
+        pos_w: ``(N, 3)`` body positions, world frame, metres.
+        quat: ``(N, 4)`` body -> world unit quaternions ``(w, x, y, z)``.
+
+    Returns:
+        ``origin_w (N, 3)`` camera centres and ``rot_wc (N, 3, 3)`` camera -> world rotations.
+    """
+    r_wb = quat_to_matrix(quat)
+    t_b = torch.tensor(cam.mount_pos, device=pos_w.device, dtype=pos_w.dtype)
+    origin = pos_w + r_wb @ t_b
+    return origin, r_wb @ cam.mount_matrix(pos_w.device, pos_w.dtype)
+
+
+def add_noise(depth: torch.Tensor, cam: CameraConfig, generator: torch.Generator) -> torch.Tensor:
+    """Noise on returns: ``z + N(0, (noise_k z^2)^2)``, then dropout to ``max_range``, clipped to range.
+
+    Pixels without a return (``max_range``) stay as they are.
+
+    Args:
+        depth: ``(N, H, W)`` noise-free z-depth, metres.
+        cam: gives ``noise_k``, ``dropout`` and ``max_range``.
+        generator: the one source of randomness (on ``depth``'s device).
+
+    Returns:
+        ``(N, H, W)`` noisy z-depth, a new tensor.
+    """
+    ret = depth < cam.max_range
+    out = depth.clone()
+    if cam.noise_k > 0.0:
+        eps = torch.randn(depth.shape, generator=generator, device=depth.device, dtype=depth.dtype)
+        out = torch.where(ret, out + cam.noise_k * depth * depth * eps, out)
+    if cam.dropout > 0.0:
+        u = torch.rand(depth.shape, generator=generator, device=depth.device, dtype=depth.dtype)
+        out = torch.where(ret & (u < cam.dropout), torch.full_like(out, cam.max_range), out)
+    return out.clamp_(0.0, cam.max_range)
+
+
+@SENSORS.register("depth")
+class DepthCamera:
+    """A depth camera on every vehicle of a batch, rendering the world's primitives exactly.
+
+    Args:
+        geometry: the world's obstacles (its device is the rendering device).
+        camera: a :class:`CameraConfig` or its mapping (``configs/sensor/depth.yaml``); None: defaults.
+        backend: ``numba`` (CPU kernel, :mod:`pafl.sensors.depth_fast`), ``torch`` (reference,
+            any device, :mod:`pafl.sensors.depth_torch`) or ``auto`` (numba on CPU, else torch).
+        generator: source of the noise; None: a generator on the geometry's device seeded with 0.
+    """
+
+    def __init__(self, geometry: Geometry, camera: CameraConfig | Mapping[str, Any] | None = None,
+                 backend: str = "auto", generator: torch.Generator | None = None) -> None:
+        if backend not in BACKENDS:
+            raise ValueError(f"depth camera: unknown backend '{backend}'; choose from {', '.join(BACKENDS)}")
+        if camera is None:
+            camera = CameraConfig()
+        self.cam = camera if isinstance(camera, CameraConfig) else CameraConfig.from_dict(camera)
+        self.geometry = geometry
+        self.device = geometry.device
+        if backend == "auto":
+            backend = "numba" if self.device.type == "cpu" else "torch"
+        if backend == "numba" and self.device.type != "cpu":
+            raise ValueError("depth camera: the numba backend renders on the CPU; use backend=torch on "
+                             f"{self.device}")
+        self.backend = backend
+        self.generator = generator or torch.Generator(device=self.device).manual_seed(0)
+        self._scene = None  # the numba kernel's float64 scene, built on first use
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(height, width)`` of one image."""
+        return self.cam.height, self.cam.width
+
+    def render(self, pos: torch.Tensor, quat: torch.Tensor, noise: bool = True) -> torch.Tensor:
+        """Depth images of a batch of vehicle poses.
+
+        Args:
+            pos: ``(N, 3)`` body positions, world frame, metres.
+            quat: ``(N, 4)`` body -> world quaternions ``(w, x, y, z)``.
+            noise: apply the configured noise model (no effect when ``noise_k`` and ``dropout`` are 0).
+
+        Returns:
+            ``(N, H, W)`` float32 z-depth in ``[0, max_range]`` metres, on the geometry's device.
+        """
+        pos = pos.to(self.device, torch.float32).reshape(-1, 3)
+        quat = quat.to(self.device, torch.float32).reshape(-1, 4)
+        origin, rot = camera_pose(self.cam, pos, quat)
+        if self.backend == "numba":
+            from pafl.sensors.depth_fast import FastScene, render_numba
+
+            if self._scene is None:
+                self._scene = FastScene.from_geometry(self.geometry)
+            depth = render_numba(self._scene, origin, rot, self.cam)
+        else:
+            from pafl.sensors.depth_torch import render_torch
+
+            depth = render_torch(self.geometry, origin, rot, self.cam)
+        if noise and (self.cam.noise_k > 0.0 or self.cam.dropout > 0.0):
+            depth = add_noise(depth, self.cam, self.generator)
+        return depth

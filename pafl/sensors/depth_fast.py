@@ -1,0 +1,242 @@
+"""Numba CPU ray caster: the same solids as :mod:`pafl.sensors.depth_torch`, rasterised per primitive.
+
+Per env (in parallel over envs), each primitive is culled three times before any ray is cast:
+
+1. bounding sphere against the range sphere of the frustum (``CameraConfig.cull_radius``);
+2. its bounding box (8 corners) clipped to the z-depth slab ``[NEAR, max_range]`` of the camera and
+   projected: only pixels whose centre falls inside that screen rectangle can see it (an empty
+   rectangle is a primitive out of view);
+3. per pixel, a primitive whose nearest clipped z-depth is not nearer than the pixel's current
+   return is skipped (early z).
+
+The surviving rays get the exact test: the side wall's quadratic with the cap planes for
+cylinders, three slabs in the box frame for yawed boxes, the faces' slab and the outer wall minus
+the inner wall for annuli. Arithmetic is float64; the image is float32.
+
+Threads: ``PAFL_NUMBA_THREADS`` (default 1), set in :mod:`pafl.geometry.fast` (read why there).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba as nb
+import numpy as np
+import torch
+
+from pafl.geometry import Geometry
+from pafl.geometry.fast import _PAR  # numba options; importing it applies PAFL_NUMBA_THREADS
+from pafl.sensors.depth import CameraConfig
+
+NEAR = 1e-6  # m, near plane of the culling rectangle; returns nearer than this are not looked for
+_CYL, _BOX, _ANN = 0, 1, 2
+
+
+@dataclass(frozen=True)
+class FastScene:
+    """A :class:`Geometry` as float64 arrays for the kernel.
+
+    Attributes:
+        kind: ``(M,)`` int64, 0 cylinder, 1 box, 2 annulus (boxes first: floors bound early z).
+        frame: ``(M, 5)`` primitive frame ``x, y, z, cos yaw, sin yaw`` (cylinders: ``cx, cy, 0, 1, 0``).
+        shape: ``(M, 3)`` cylinder ``r, z_min, z_max``; box half extents; annulus ``r_in, r_out, half_thickness``.
+        sphere: ``(M, 4)`` bounding sphere ``x, y, z, radius``.
+        corners: ``(M, 8, 3)`` bounding-box corners, corner ``k`` at ``(±, ±, ±)`` by bits 0, 1, 2 of ``k``.
+    """
+
+    kind: np.ndarray
+    frame: np.ndarray
+    shape: np.ndarray
+    sphere: np.ndarray
+    corners: np.ndarray
+
+    @classmethod
+    def from_geometry(cls, g: Geometry) -> FastScene:
+        f64 = lambda t: t.detach().cpu().double().numpy().reshape(-1, t.shape[-1] if t.dim() > 1 else 1)  # noqa: E731
+        cyl, bc, bh, by, ann = f64(g.cylinders), f64(g.box_center), f64(g.box_half), f64(g.box_yaw)[:, 0], f64(g.annuli)
+        nb_, nc, na = len(bc), len(cyl), len(ann)
+        kind = np.concatenate((np.full(nb_, _BOX), np.full(nc, _CYL), np.full(na, _ANN))).astype(np.int64)
+        centre = np.concatenate((bc, np.c_[cyl[:, 0], cyl[:, 1], 0.5 * (cyl[:, 3] + cyl[:, 4])], ann[:, 0:3]))
+        yaw = np.concatenate((by, np.zeros(nc), ann[:, 3]))
+        half = np.concatenate((bh, np.c_[cyl[:, 2], cyl[:, 2], 0.5 * (cyl[:, 4] - cyl[:, 3])],
+                               np.c_[ann[:, 6], ann[:, 5], ann[:, 5]]))  # local box of every primitive
+        shape = np.concatenate((bh, cyl[:, 2:5], ann[:, 4:7]))
+        frame = np.c_[centre, np.cos(yaw), np.sin(yaw)]
+        frame[nb_ : nb_ + nc, 2] = 0.0  # cylinders: z is absolute (z_min, z_max in shape)
+        signs = np.array([[(k >> b & 1) * 2.0 - 1.0 for b in range(3)] for k in range(8)])  # (8, 3)
+        local = signs[None] * half[:, None, :]  # (M, 8, 3)
+        c, s = np.cos(yaw)[:, None], np.sin(yaw)[:, None]
+        corners = np.stack((centre[:, None, 0] + c * local[..., 0] - s * local[..., 1],
+                            centre[:, None, 1] + s * local[..., 0] + c * local[..., 1],
+                            centre[:, None, 2] + local[..., 2]), -1)
+        sphere = np.c_[centre, np.linalg.norm(half, axis=-1)]
+        arr = lambda x: np.ascontiguousarray(x, dtype=np.float64)  # noqa: E731
+        return cls(kind, arr(frame).reshape(-1, 5), arr(shape).reshape(-1, 3), arr(sphere).reshape(-1, 4),
+                   arr(corners).reshape(-1, 8, 3))
+
+
+def render_numba(scene: FastScene, origin_w: torch.Tensor, rot_wc: torch.Tensor, cam: CameraConfig) -> torch.Tensor:
+    """Noise-free depth images, numba kernel.
+
+    Args:
+        scene: :meth:`FastScene.from_geometry` of the world.
+        origin_w: ``(N, 3)`` camera centres, world frame, metres (CPU).
+        rot_wc: ``(N, 3, 3)`` camera -> world rotations (CPU).
+        cam: intrinsics and range.
+
+    Returns:
+        ``(N, H, W)`` float32 z-depth in ``[0, max_range]``.
+    """
+    a, b = (x.numpy() for x in cam.pixel_slopes(dtype=torch.float64))
+    org = origin_w.detach().cpu().double().contiguous().numpy()
+    rot = rot_wc.detach().cpu().double().contiguous().numpy()
+    out = torch.empty((org.shape[0], cam.height, cam.width), dtype=torch.float32)
+    depth_kernel(org, rot, a, b, cam.focal, float(cam.max_range), cam.cull_radius(), scene.kind, scene.frame,
+                 scene.shape, scene.sphere, scene.corners, out.numpy())
+    return out
+
+
+# ---------------------------------------------------------------------- exact ray tests
+@nb.njit(cache=True, inline="always")
+def _slab(o, d, lo, hi):
+    """``(enter, exit)`` of ``lo <= o + t d <= hi``; empty as ``enter > exit``."""
+    if abs(d) < 1e-12:
+        if lo <= o <= hi:
+            return -np.inf, np.inf
+        return np.inf, -np.inf
+    t1, t2 = (lo - o) / d, (hi - o) / d
+    return min(t1, t2), max(t1, t2)
+
+
+@nb.njit(cache=True, inline="always")
+def _disc(ou, ov, du, dv, r):
+    """``(enter, exit)`` of ``(ou + t du)^2 + (ov + t dv)^2 <= r^2``."""
+    a = du * du + dv * dv
+    c = ou * ou + ov * ov - r * r
+    if a < 1e-12:
+        if c <= 0.0:
+            return -np.inf, np.inf
+        return np.inf, -np.inf
+    b = ou * du + ov * dv
+    cross = ou * dv - ov * du
+    disc = a * r * r - cross * cross  # = b^2 - a c, without the cancellation of far, thin cylinders
+    if disc < 0.0:
+        return np.inf, -np.inf
+    sq = math.sqrt(disc)
+    q = -(b + sq) if b >= 0.0 else -(b - sq)
+    r1 = q / a
+    r2 = c / q if q != 0.0 else r1
+    return min(r1, r2), max(r1, r2)
+
+
+@nb.njit(cache=True, inline="always")
+def _ray_t(kind, lx, ly, lz, dx, dy, dz, p0, p1, p2):
+    """First ``t >= 0`` inside the primitive (local frame), ``inf`` when none."""
+    if kind == _BOX:
+        e0, x0 = _slab(lx, dx, -p0, p0)
+        e1, x1 = _slab(ly, dy, -p1, p1)
+        e2, x2 = _slab(lz, dz, -p2, p2)
+        enter, exit_ = max(e0, max(e1, e2)), min(x0, min(x1, x2))
+        return max(enter, 0.0) if enter <= exit_ and exit_ >= 0.0 else np.inf
+    if kind == _CYL:
+        e0, x0 = _disc(lx, ly, dx, dy, p0)
+        e1, x1 = _slab(lz, dz, p1, p2)
+        enter, exit_ = max(e0, e1), min(x0, x1)
+        return max(enter, 0.0) if enter <= exit_ and exit_ >= 0.0 else np.inf
+    e0, x0 = _slab(lx, dx, -p2, p2)  # annulus: x along the normal, (y, z) its plane
+    e1, x1 = _disc(ly, lz, dy, dz, p1)
+    enter, exit_ = max(e0, e1), min(x0, x1)
+    if enter > exit_ or exit_ < 0.0:
+        return np.inf
+    t = max(enter, 0.0)
+    ei, xi = _disc(ly, lz, dy, dz, p0)
+    if ei < t < xi:
+        t = xi
+    return t if t <= exit_ else np.inf
+
+
+# ---------------------------------------------------------------------- culling
+@nb.njit(cache=True, inline="always")
+def _project(x, y, z, f, w, h, box):
+    """Grow the screen box ``[umin, umax, vmin, vmax, zmin]`` by the camera-frame point ``(x, y, z)``."""
+    u, v = 0.5 * w - f * y / x, 0.5 * h - f * z / x
+    box[0], box[1] = min(box[0], u), max(box[1], u)
+    box[2], box[3] = min(box[2], v), max(box[3], v)
+    box[4] = min(box[4], x)
+
+
+@nb.njit(cache=True)
+def _screen_rect(corners, o, rot, f, w, h, far, cc, box):
+    """Pixel rectangle ``(i0, i1, j0, j1)`` that can see the hull of ``corners`` between NEAR and far.
+
+    ``cc`` ``(8, 3)`` and ``box`` ``(5,)`` are scratch; ``box[4]`` ends as the hull's nearest z-depth.
+    """
+    for k in range(8):
+        vx, vy, vz = corners[k, 0] - o[0], corners[k, 1] - o[1], corners[k, 2] - o[2]
+        for m in range(3):
+            cc[k, m] = vx * rot[0, m] + vy * rot[1, m] + vz * rot[2, m]
+    box[0], box[1], box[2], box[3], box[4] = np.inf, -np.inf, np.inf, -np.inf, np.inf
+    for k in range(8):
+        if NEAR <= cc[k, 0] <= far:
+            _project(cc[k, 0], cc[k, 1], cc[k, 2], f, w, h, box)
+        for bit in (1, 2, 4):  # the box edges from corner k, each visited once
+            if k & bit:
+                continue
+            m = k | bit
+            for plane in (NEAR, far):
+                xa, xb = cc[k, 0], cc[m, 0]
+                if (xa - plane) * (xb - plane) < 0.0:
+                    s = (plane - xa) / (xb - xa)
+                    _project(plane, cc[k, 1] + s * (cc[m, 1] - cc[k, 1]), cc[k, 2] + s * (cc[m, 2] - cc[k, 2]),
+                             f, w, h, box)
+    if box[4] == np.inf:
+        return 0, -1, 0, -1
+    j0 = int(math.ceil(max(box[0], -2.0) - 0.5 - 1e-9))
+    j1 = int(math.floor(min(box[1], w + 2.0) - 0.5 + 1e-9))
+    i0 = int(math.ceil(max(box[2], -2.0) - 0.5 - 1e-9))
+    i1 = int(math.floor(min(box[3], h + 2.0) - 0.5 + 1e-9))
+    return max(i0, 0), min(i1, int(h) - 1), max(j0, 0), min(j1, int(w) - 1)
+
+
+# ---------------------------------------------------------------------- the kernel
+@nb.njit(**_PAR)
+def depth_kernel(org, rot, a, b, f, far, reach, kind, frame, shape, sphere, corners, out):
+    n_env, h, w = out.shape
+    for n in nb.prange(n_env):
+        img = out[n]
+        img[:, :] = far
+        o, r = org[n], rot[n]
+        cc = np.empty((8, 3))
+        box = np.empty(5)
+        for k in range(kind.shape[0]):
+            sx, sy, sz = sphere[k, 0] - o[0], sphere[k, 1] - o[1], sphere[k, 2] - o[2]
+            if math.sqrt(sx * sx + sy * sy + sz * sz) - sphere[k, 3] > reach:
+                continue
+            i0, i1, j0, j1 = _screen_rect(corners[k], o, r, f, w, h, far, cc, box)
+            if i0 > i1 or j0 > j1:
+                continue
+            _raster(img, kind[k], frame[k], shape[k], o, r, a, b, box[4], i0, i1, j0, j1)
+
+
+@nb.njit(cache=True)
+def _raster(img, kind, fr, sh, o, r, a, b, zmin, i0, i1, j0, j1):
+    """Cast the rays of pixels ``[i0, i1] x [j0, j1]`` at one primitive; keep the nearest returns."""
+    cs, sn = fr[3], fr[4]
+    vx, vy, vz = o[0] - fr[0], o[1] - fr[1], o[2] - fr[2]
+    lx, ly, lz = cs * vx + sn * vy, -sn * vx + cs * vy, vz
+    # camera axes (optical, left, up) in the primitive frame
+    e0x, e0y, e0z = cs * r[0, 0] + sn * r[1, 0], -sn * r[0, 0] + cs * r[1, 0], r[2, 0]
+    e1x, e1y, e1z = cs * r[0, 1] + sn * r[1, 1], -sn * r[0, 1] + cs * r[1, 1], r[2, 1]
+    e2x, e2y, e2z = cs * r[0, 2] + sn * r[1, 2], -sn * r[0, 2] + cs * r[1, 2], r[2, 2]
+    p0, p1, p2 = sh[0], sh[1], sh[2]
+    for i in range(i0, i1 + 1):
+        bi = b[i]
+        rx, ry, rz = e0x + bi * e2x, e0y + bi * e2y, e0z + bi * e2z
+        for j in range(j0, j1 + 1):
+            if img[i, j] <= zmin:
+                continue
+            aj = a[j]
+            t = _ray_t(kind, lx, ly, lz, rx + aj * e1x, ry + aj * e1y, rz + aj * e1z, p0, p1, p2)
+            if t < img[i, j]:
+                img[i, j] = t
