@@ -14,6 +14,7 @@ defaults:
   - sensor: none           # depth camera (only runs that need images)
   - encoder: none          # image encoder of the vision student
   - distill: none          # teacher -> student distillation
+  - student: none          # vision student and its teacher (student: mlp for pafl-vision)
   - _self_
   - experiment: null
 

@@ -61,3 +61,30 @@ def bench_env(args: BenchArgs) -> None:
     ends = pts + 3.0 * torch.randn(n, 3, generator=g)
     rate, _ = median_rate(lambda: geo.segment_clear(pts, ends, 0.15), n, args.steps, args.repeats)
     emit("segment_queries_per_s", rate, "segments/s", world=args.world, primitives=geo.num_primitives)
+
+
+BACKENDS_MAX_ENVS = 64  # PyBullet steps bodies one Python call at a time: 4096 would take minutes
+
+
+@BENCHMARKS.register("backends")
+def bench_backends(args: BenchArgs) -> None:
+    """Analytic and PyBullet side by side on the same work: same world, num_envs (at most 64) and actions;
+    full teacher env steps, then the dynamics alone, and the analytic / PyBullet ratio of each."""
+    from pafl.cli.common import compose
+    from pafl.experiment import build_env
+
+    n = min(args.num_envs, BACKENDS_MAX_ENVS)
+    cfg = compose([f"world={args.world}", "logger=none"])
+    g = torch.Generator().manual_seed(0)
+    envs = {name: build_env(cfg, num_envs=n, dynamics_name=name) for name in ("analytic", "pybullet")}
+    actions = envs["analytic"].dyn.hover_action(n) + 0.2 * torch.randn(n, 4, generator=g)
+    same = {"world": args.world, "num_envs": n, "requested_num_envs": args.num_envs}
+    for metric, step in (("env_steps_per_s", lambda e: e.step(actions)),
+                         ("dynamics_steps_per_s", lambda e: e.dyn.step(*e.dyn.action_to_ctbr(actions)))):
+        rate = {}
+        for name, env in envs.items():
+            env.reset()
+            rate[name], runs = median_rate(lambda env=env, step=step: step(env), n, args.steps, args.repeats)
+            emit(metric, rate[name], "env-steps/s", backend=name, substeps=env.dyn.substeps, **same,
+                 runs=[round(r) for r in runs])
+        emit(f"{metric}_ratio_analytic_over_pybullet", rate["analytic"] / rate["pybullet"], "x", **same)

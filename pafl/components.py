@@ -1,4 +1,13 @@
 """Import every built-in component module so that its ``register`` decorators run."""
 
-from pafl import curricula, dynamics, rewards, worlds  # noqa: F401
+from pafl import (  # noqa: F401
+    curricula,
+    dynamics,
+    guards,
+    rewards,
+    sensors,  # noqa: F401
+    vision,  # noqa: F401  (encoders, distillers)
+    worlds,
+)
+from pafl.dynamics import pybullet_backend  # noqa: F401  (imports pybullet only when built)
 from pafl.worlds import forest  # noqa: F401

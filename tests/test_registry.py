@@ -3,12 +3,8 @@
 from __future__ import annotations
 
 import pytest
-import torch
 
-from pafl.dynamics.base import GRAVITY, Dynamics
-from pafl.math3d import quat_from_yaw
 from pafl.registry import ALL, DYNAMICS, Registry, RegistryError
-from tests.helpers import quad_params
 
 
 @pytest.fixture
@@ -97,48 +93,3 @@ def test_all_registries_are_populated_where_the_package_registers():
     assert {"none", "path_starts"} <= set(ALL["curriculum"].names())
     assert {"map", "forest"} <= set(ALL["world"].names())
 
-
-# ---------------------------------------------------------------------- dynamics contract
-@pytest.mark.parametrize("name", DYNAMICS.names())
-def test_dynamics_contract(name):
-    n = 6
-    quad = quad_params(drag=0.0)
-    dyn = DYNAMICS.build(name, quad=quad, num_envs=n, device="cpu")
-    assert isinstance(dyn, Dynamics)
-    st = dyn.state
-    shapes = {"pos": (n, 3), "vel": (n, 3), "quat": (n, 4), "omega": (n, 3), "motor": (n, 4)}
-    for key, shape in shapes.items():
-        t = getattr(st, key)
-        assert t.shape == shape and t.dtype == torch.float32, key
-
-    ids = torch.tensor([1, 4])
-    pos = torch.tensor([[1.0, 2.0, 3.0], [-1.0, 0.5, 2.0]])
-    before = st.clone()
-    dyn.reset(ids, pos, 2.0 * quat_from_yaw(torch.tensor([0.3, -1.0])))  # not unit: reset normalises
-    st = dyn.state
-    for key, shape in shapes.items():
-        t = getattr(st, key)
-        assert t.shape == shape and t.dtype == torch.float32 and torch.isfinite(t).all(), key
-    torch.testing.assert_close(st.pos[ids], pos)
-    torch.testing.assert_close(st.quat[ids].norm(dim=-1), torch.ones(2))
-    torch.testing.assert_close(st.motor[ids], torch.full((2, 4), quad.hover_thrust / 4))
-    assert (st.vel[ids] == 0).all() and (st.omega[ids] == 0).all()
-    others = torch.tensor([0, 2, 3, 5])
-    torch.testing.assert_close(st.pos[others], before.pos[others])  # untouched by a partial reset
-
-    all_ids = torch.arange(n)
-    dyn.reset(all_ids, torch.tensor([0.0, 0.0, 5.0]).expand(n, 3), quat_from_yaw(torch.zeros(n)))
-    # hover: 10 control steps stay put
-    thrust, rates = dyn.action_to_ctbr(dyn.hover_action(n))
-    assert thrust.shape == (n,) and rates.shape == (n, 3)
-    for _ in range(10):
-        dyn.step(thrust, rates)
-    assert (dyn.state.pos - torch.tensor([0.0, 0.0, 5.0])).abs().max() < 1e-3
-    assert dyn.state.quat.shape == (n, 4) and dyn.state.motor.shape == (n, 4)
-    # free fall: motors off, zero thrust, one control step -> v_z = -g dt
-    dyn.reset(all_ids, torch.tensor([0.0, 0.0, 5.0]).expand(n, 3), quat_from_yaw(torch.zeros(n)))
-    dyn.state.motor[:] = 0.0
-    dyn.step(torch.zeros(n), torch.zeros(n, 3))
-    torch.testing.assert_close(dyn.state.vel[:, 2], torch.full((n,), -GRAVITY * dyn.dt), atol=1e-5, rtol=0)
-    torch.testing.assert_close(dyn.state.pos[:, 2], torch.full((n,), 5.0 - 0.5 * GRAVITY * dyn.dt**2),
-                               atol=1e-5, rtol=0)

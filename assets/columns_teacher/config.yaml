@@ -132,6 +132,5 @@ eval:
   runs_per_case: 20
   cases:
   - 0
-  checkpoint: null
   out_dir: null
   plots: true

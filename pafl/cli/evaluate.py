@@ -2,6 +2,8 @@
 
 The run's resolved ``config.yaml`` (beside the checkpoint) is the base; ``key=value`` overrides
 apply on top (OmegaConf dotlist), e.g. ``eval.runs_per_case=50 eval.cases=[0] world.file=racing``.
+``--preset group=option`` first replaces a whole section with ``configs/<group>/<option>.yaml``, e.g.
+``--preset dynamics=pybullet --preset transfer=hitl --preset guard=recovery`` (docs/transfer.md).
 """
 
 from __future__ import annotations
@@ -13,6 +15,25 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 
+def apply_presets(cfg: dict, presets: list[str]) -> dict:
+    """Replace ``cfg[group]`` by ``configs/<group>/<option>.yaml`` for each ``group=option`` (in place)."""
+    from pafl.cli.common import config_dir
+
+    for item in presets:
+        group, sep, option = item.partition("=")
+        if not sep or not group or not option or "/" in group + option:
+            raise ValueError(f"--preset {item!r}: write group=option, e.g. dynamics=pybullet")
+        folder = Path(config_dir()) / group
+        f = folder / f"{option}.yaml"
+        if not f.is_file():
+            have = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
+            raise FileNotFoundError(f"--preset {item}: no {f}; options of '{group}': {', '.join(have) or '(none)'}")
+        if "@package _global_" in f.read_text():
+            raise ValueError(f"--preset {item}: {f} is a global-package file; spell its keys as overrides")
+        cfg[group] = OmegaConf.to_container(OmegaConf.load(f), resolve=True)
+    return cfg
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-eval", description=__doc__.splitlines()[0])
     ap.add_argument("checkpoint", help="model_<it>.pt, or a run dir (its newest checkpoint)")
@@ -20,6 +41,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--out", default=None, help="output folder (default: <run dir>/eval)")
     ap.add_argument("--label", default="teacher", help="policy label in the table")
     ap.add_argument("--no-wandb", action="store_true", help="do not add results to the run's wandb run")
+    ap.add_argument("--preset", action="append", default=[], metavar="GROUP=OPTION",
+                    help="replace a config section by configs/GROUP/OPTION.yaml before the overrides (repeatable)")
     args = ap.parse_intermixed_args(argv)
     try:
         from pafl.cli.common import load_run_config
@@ -28,7 +51,8 @@ def main(argv: list[str] | None = None) -> None:
 
         ckpt = latest_checkpoint(args.checkpoint)
         run_dir = ckpt.parent
-        cfg = OmegaConf.merge(OmegaConf.create(load_run_config(run_dir)), OmegaConf.from_dotlist(args.overrides))
+        base = apply_presets(load_run_config(run_dir), args.preset)
+        cfg = OmegaConf.merge(OmegaConf.create(base), OmegaConf.from_dotlist(args.overrides))
         cfg = OmegaConf.to_container(cfg, resolve=True)
         out = Path(args.out or cfg.get("eval", {}).get("out_dir") or run_dir / "eval")
         rows = evaluate(cfg, ckpt, out, label=args.label)

@@ -153,3 +153,12 @@ class Dynamics(ABC):
     @abstractmethod
     def step(self, thrust: torch.Tensor, rates: torch.Tensor) -> None:
         """Advance every env by one control period under CTBR commands ``(N,)`` N and ``(N, 3)`` rad/s."""
+
+    def load_obstacles(self, geometry) -> None:
+        """Give the backend the world's obstacles (a :class:`~pafl.geometry.Geometry`); a backend with its
+        own collision engine builds them there. The default ignores them (the env checks contact itself)."""
+        return None
+
+    def contacts(self) -> torch.Tensor | None:
+        """``(N,)`` bool: obstacle contact the backend's engine saw during the last step; None without an engine."""
+        return None

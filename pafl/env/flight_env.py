@@ -13,6 +13,7 @@ reset too and counted, so NaN never reaches the learner.
 from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
+from typing import Protocol
 
 import torch
 from rsl_rl.env import VecEnv
@@ -27,6 +28,13 @@ from pafl.rewards import RewardComposer, RewardState
 from pafl.worlds import World
 
 OBS_GROUP = "teacher"
+
+
+class Sensor(Protocol):
+    """What the env needs of a sensor (e.g. :class:`pafl.sensors.depth.DepthCamera`)."""
+
+    def render(self, pos: torch.Tensor, quat: torch.Tensor) -> torch.Tensor:
+        """``(N, 3)`` positions, ``(N, 4)`` quaternions -> ``(N, H, W)`` images."""
 
 
 @dataclass
@@ -67,8 +75,9 @@ class FlightEnv(VecEnv):
     num_obs = 35
 
     def __init__(self, world: World, path: GuidingPath, dynamics: Dynamics, rewards: RewardComposer,
-                 curriculum: Curriculum, cfg: EnvConfig):
+                 curriculum: Curriculum, cfg: EnvConfig, sensor: Sensor | None = None):
         self.world, self.path, self.dyn, self.rewards, self.curriculum = world, path, dynamics, rewards, curriculum
+        self.sensor = sensor
         self.cfg = cfg
         self.num_envs = cfg.num_envs
         self.num_actions = 4
@@ -93,11 +102,19 @@ class FlightEnv(VecEnv):
         self._sdf_pos = torch.zeros(n, device=dev)  # clearance of the current positions
         self._lo = torch.tensor(world.bounds_min, device=dev)
         self._hi = torch.tensor(world.bounds_max, device=dev)
+        dynamics.load_obstacles(world.geometry)  # a backend with a collision engine (pybullet) builds them
         self.reset_envs(torch.arange(n, device=dev))
 
     # ------------------------------------------------------------------ VecEnv API
     def get_observations(self) -> TensorDict:
-        return TensorDict({OBS_GROUP: self._teacher_obs()}, batch_size=[self.num_envs], device=self.device)
+        groups = {OBS_GROUP: self._teacher_obs()}
+        if self.sensor is not None:  # vision runs only: a teacher run carries no images
+            groups.update(self._sensor_obs())
+        return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
+
+    def attach_sensor(self, sensor: Sensor) -> None:
+        """From now on, observations add the groups ``"depth"`` and ``"student"`` (see :meth:`_sensor_obs`)."""
+        self.sensor = sensor
 
     def reset(self) -> tuple[TensorDict, dict]:
         self.reset_envs(torch.arange(self.num_envs, device=self.device))
@@ -132,6 +149,9 @@ class FlightEnv(VecEnv):
         success = self.target_idx >= len(self.targets)
         out = ~self.world.inside_bounds(p)
         crashed = self._swept_contact(p_prev, p) | out
+        engine_contact = self.dyn.contacts()  # None unless the backend has its own collision engine
+        if engine_contact is not None:
+            crashed |= engine_contact
         crashed &= ~success
         self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma)
         gamma = self.path.point_at(self.gamma_s)
@@ -217,6 +237,13 @@ class FlightEnv(VecEnv):
         frac = (self.s / self.path.length)[:, None]
         return torch.cat((p, st.vel, rot, st.omega, self.last_action, tgt - p, gamma - p, on_path - p,
                           tangent, frac), dim=-1)
+
+    def _sensor_obs(self) -> dict[str, torch.Tensor]:
+        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 12)``: v (world frame,
+        m/s) and R(q) row-major, the vehicle state the vision student sees."""
+        st = self.dyn.state
+        depth = torch.as_tensor(self.sensor.render(st.pos, st.quat), device=self.device, dtype=torch.float32)
+        return {"depth": depth.unsqueeze(1), "student": torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9)), -1)}
 
     def _episode_stats(self, ids, success, crashed, out, time_out) -> dict[str, torch.Tensor]:
         stats = self.rewards.pop_episode_sums(ids)

@@ -5,15 +5,19 @@ from __future__ import annotations
 
 import csv
 import json
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from pafl.dynamics import QuadParams
 from pafl.eval.flights import CaseResult, evaluation_env, fly_case
 from pafl.experiment import build_world
+from pafl.guards import build_guard
 from pafl.path.prm import PRMConfig, cached_path
+from pafl.transfer import perturbations_for
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
+PolicyLoader = Callable[[dict[str, Any], "str | Path", Any], Callable[[Any], Any]]
 
 
 def load_policy(cfg: dict[str, Any], checkpoint: str | Path, env):
@@ -33,9 +37,26 @@ def paper_rows() -> dict[tuple[str, int], dict[str, str]]:
         return {(r["world"], int(r["case"])): r for r in csv.DictReader(f)}
 
 
+def student_or_teacher(checkpoint: str | Path, policy_loader: PolicyLoader | None, label: str
+                       ) -> tuple[PolicyLoader, str]:
+    """The loader for ``checkpoint`` (a pafl vision student's, else :func:`load_policy`) and its row label:
+    a student's rows read "student" where the caller kept the default label "teacher"."""
+    if policy_loader is not None:
+        return policy_loader, label
+    from pafl.vision.student import is_student_checkpoint, student_policy_loader
+
+    if is_student_checkpoint(checkpoint):
+        return student_policy_loader, ("student" if label == "teacher" else label)
+    return load_policy, label
+
+
 def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, label: str = "teacher",
-             progress: bool = True) -> list[dict[str, Any]]:
-    """Fly ``cfg["eval"]["runs_per_case"]`` episodes per case; returns one summary per case."""
+             progress: bool = True, policy_loader: PolicyLoader | None = None) -> list[dict[str, Any]]:
+    """Fly ``cfg["eval"]["runs_per_case"]`` episodes per case; returns one summary per case.
+
+    ``policy_loader(cfg, checkpoint, env) -> policy`` is called with each case's env (it may attach a
+    camera to it); None picks one by checkpoint type (:func:`student_or_teacher`).
+    """
     from pafl.eval.plots import plot_trajectories
     from pafl.eval.pmm import pmm_bound_for_case
 
@@ -47,13 +68,16 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     cases = range(len(world.cases)) if ev.get("cases", "all") == "all" else [int(c) for c in ev["cases"]]
     quad = QuadParams.from_dict(dict(cfg["quad"]))
     paper = paper_rows()
-    summaries, policy = [], None
+    loader, label = student_or_teacher(checkpoint, policy_loader, label)
+    summaries = []
     bar = _progress(len(cases), progress, f"eval {world.name}")
     for c in cases:
         env = evaluation_env(cfg, c, runs, world=world)
-        if policy is None:
-            policy = load_policy(cfg, checkpoint, env)
-        res = CaseResult(world.name, c, world.case(c).name, fly_case(env, policy))
+        policy = loader(cfg, checkpoint, env)
+        transfer = perturbations_for(cfg.get("transfer"), env, seed=int(cfg.get("seed", 0)) + 2000 + c)
+        guard = build_guard(cfg.get("guard"), quad, world, runs, env.device)  # the nominal model
+        res = CaseResult(world.name, c, world.case(c).name, fly_case(env, policy, transfer, guard),
+                         guard=(cfg.get("guard") or {}).get("name", "none"))
         s = res.summary()
         s["label"] = label
         s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
@@ -79,15 +103,19 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
 
 
 def markdown_table(rows: list[dict[str, Any]]) -> str:
-    """Rows shaped like the paper's Table I: success and flight time per world and case."""
-    lines = ["| World | Case | Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper: success [%], time [s] |",
-             "|---|---|---|---|---|---|---|"]
+    """Rows shaped like the paper's Table I: success and flight time per world and case (plus the
+    guard's interventions, out of the runs, when a guard watched)."""
+    guarded = any(r.get("guarded") for r in rows)
+    lines = ["| World | Case | Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper: success [%], time [s] |"
+             + (" Guard interventions |" if guarded else ""),
+             "|---|---|---|---|---|---|---|" + ("---|" if guarded else "")]
     for r in rows:
         t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
         paper = (f"{r['paper_success_pct']}, {r['paper_time_s']} ({r['paper_policy']})"
                  if r.get("paper_time_s") else "–")
         lines.append(f"| {r['world']} | {r['case']} | {r.get('label', '')} | {100 * r['success_rate']:.0f} | {t} | "
-                     f"{r['pmm_bound_s']:.2f} | {paper} |")
+                     f"{r['pmm_bound_s']:.2f} | {paper} |"
+                     + (f" {r.get('interventions', 0)} / {r['runs']} |" if guarded else ""))
     return "\n".join(lines) + "\n"
 
 

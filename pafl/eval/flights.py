@@ -9,8 +9,12 @@ from typing import Any
 
 import torch
 
+from pafl.dynamics import QuadParams
 from pafl.env import FlightEnv
+from pafl.env.flight_env import OBS_GROUP
 from pafl.experiment import build_env
+from pafl.guards import Guard
+from pafl.transfer import Perturbations, TransferConfig
 
 Policy = Callable[[Any], torch.Tensor]
 
@@ -24,6 +28,8 @@ class Flight:
     time_s: float
     pos: torch.Tensor
     vel: torch.Tensor
+    guard_reasons: tuple[str, ...] = ()  # why the guard took over (empty: it did not)
+    guard_margin_m: float | None = None  # at take-over: free distance ahead - least stopping distance
 
 
 @dataclass
@@ -32,6 +38,7 @@ class CaseResult:
     case: int
     case_name: str
     flights: list[Flight] = field(default_factory=list)
+    guard: str = "none"  # the guard that watched these flights
 
     @property
     def success_rate(self) -> float:
@@ -49,13 +56,34 @@ class CaseResult:
             "time_mean_s": float(t.mean()) if len(t) else None,
             "time_std_s": float(t.std(unbiased=False)) if len(t) else None,
             **{f"{o}_count": outcomes.count(o) for o in ("crash", "out_of_bounds", "time_out")},
+            "guarded": self.guard != "none", "guard": self.guard,
+            "interventions": sum(bool(f.guard_reasons) for f in self.flights),
+            # crashes after a take-over, and those of them where braking could still have stopped short
+            "guarded_crashes": sum(bool(f.guard_reasons) and f.outcome in ("crash", "out_of_bounds")
+                                   for f in self.flights),
+            "preventable_guarded_crashes": sum(bool(f.guard_reasons) and f.outcome in ("crash", "out_of_bounds")
+                                               and (f.guard_margin_m or 0.0) > 0.0 for f in self.flights),
+            "intervention_reasons": {r: sum(r in f.guard_reasons for f in self.flights)
+                                     for r in sorted({r for f in self.flights for r in f.guard_reasons})},
         }
 
 
-def fly_case(env: FlightEnv, policy: Policy) -> list[Flight]:
-    """Fly each of ``env.num_envs`` vehicles through its first episode (no curriculum)."""
+def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = None,
+             guard: Guard | None = None) -> list[Flight]:
+    """Fly each of ``env.num_envs`` vehicles through its first episode (no curriculum).
+
+    ``transfer`` delays and perturbs what the policy sees and does; ``guard`` watches the true state
+    on the vehicle's side, after the action delay, and takes over where it fires (latched until the
+    episode ends).
+    """
     n = env.num_envs
     obs, _ = env.reset()
+    if transfer is not None:
+        obs[OBS_GROUP] = transfer.reset(obs[OBS_GROUP])
+    if guard is not None:
+        guard.reset(torch.arange(n, device=env.device))
+    reasons = torch.zeros(n, dtype=torch.long, device=env.device)
+    margins = torch.full((n,), float("nan"), device=env.device)
     alive = torch.ones(n, dtype=torch.bool, device=env.device)
     pos = [env.dyn.state.pos.clone()]
     vel = [env.dyn.state.vel.clone()]
@@ -64,8 +92,18 @@ def fly_case(env: FlightEnv, policy: Policy) -> list[Flight]:
     for _ in range(env.max_episode_length + 1):
         with torch.no_grad():
             action = policy(obs)
+        if transfer is not None:
+            action = transfer.act(action)
+        if guard is not None:
+            action, _ = guard(env.dyn.state, action)
+            reasons = torch.where(alive, guard.reason, reasons)
+            margins = torch.where(alive, guard.margin, margins)
         obs, _, done, extras = env.step(action)
         done = done.bool()
+        if transfer is not None:
+            obs[OBS_GROUP] = transfer.observe(obs[OBS_GROUP], done)
+        if guard is not None and done.any():
+            guard.reset(done.nonzero().squeeze(-1))
         p = torch.where(done[:, None], env.terminal_pos, env.dyn.state.pos)
         pos.append(torch.where(alive[:, None], p, pos[-1]))
         vel.append(torch.where(alive[:, None], env.dyn.state.vel, vel[-1]))
@@ -88,12 +126,17 @@ def fly_case(env: FlightEnv, policy: Policy) -> list[Flight]:
     for i in range(n):
         steps = int(length[i])
         flights.append(Flight(success=outcome[i] == "success", outcome=outcome[i], time_s=steps * env.dt,
-                              pos=P[i, : steps + 1], vel=V[i, : steps + 1]))
+                              pos=P[i, : steps + 1], vel=V[i, : steps + 1],
+                              guard_reasons=tuple(Guard.reasons(int(reasons[i]))),
+                              guard_margin_m=None if margins[i].isnan() else float(margins[i])))
     return flights
 
 
 def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) -> FlightEnv:
-    """An env for evaluation: no curriculum, its own seed per case, ``runs`` vehicles."""
+    """An env for evaluation: no curriculum, its own seed per case, ``runs`` vehicles; the flown vehicle
+    carries the ``transfer`` section's mass and thrust mismatch."""
     cfg = copy.deepcopy(cfg)
     cfg["curriculum"] = {"name": "none"}
+    quad = overrides.pop("quad", None) or QuadParams.from_dict(dict(cfg["quad"]))
+    overrides["quad"] = TransferConfig.from_dict(cfg.get("transfer")).flown_quad(quad)
     return build_env(cfg, num_envs=runs, case=case, seed=int(cfg.get("seed", 0)) + 1000 + case, **overrides)

@@ -1,0 +1,10 @@
+# The vision student: MLP on [normalised z, normalised v, R(q)] -> the teacher's 4 actions (CTBR).
+name: mlp
+teacher: assets/columns_teacher/model_500.pt   # PPO checkpoint that labels actions (its config.yaml beside it)
+hidden_dims: [256, 256]
+activation: elu
+collect:                     # the teacher-flown frames (autoencoder data, distillation round 0)
+  num_envs: 64               # vehicles flown at once (also each DAgger round's)
+  steps: 300                 # control steps (50 Hz); records = num_envs x steps
+  start_spread: null         # m, null: env.start_spread; wider starts show the student more states
+threads: 1                   # torch threads while training (1: no oversubscription on a shared CPU, ~3-20x faster here)

@@ -1,0 +1,78 @@
+"""``pafl-latency <student dir | student checkpoint | vision run dir>``: Table II-shaped latency of a student.
+
+Times pre-processing and network inference separately at batch 1 on one thread (``--threads``), over
+``--calls`` calls after ``--warmup``, for eager PyTorch, TorchScript and ONNX Runtime (where installed).
+Prints JSON lines and a Markdown table; writes ``latency.jsonl``, ``latency.md`` and the exported
+policies to ``--out`` (default ``<student dir>/latency``). The input frame is a stored camera frame
+when the run's ``data/`` is beside the student, else a synthetic one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+
+def _student_checkpoint(path: str) -> Path:
+    from pafl.training import latest_checkpoint
+
+    p = Path(path)
+    if p.is_dir() and (p / "student").is_dir():  # a pafl-vision run dir
+        p = p / "student"
+    return latest_checkpoint(p)
+
+
+def _frame(ckpt: Path, height: int, width: int, max_range: float):
+    import numpy as np
+
+    from pafl.vision.data import FrameStore
+
+    for root in (ckpt.parent.parent / "data", ckpt.parent / "data"):
+        if (root / "index.json").is_file():
+            store = FrameStore(root)
+            i = len(store) // 2
+            depth = store.load("depth")[i, 0].astype(np.float32)
+            st = store.load("student")[i]
+            pose = store.load("pose")[i]
+            return depth, st[:3].astype(np.float32), pose[3:].astype(np.float32), f"stored frame {i} of {root}"
+    g = np.random.default_rng(0)
+    depth = g.uniform(0.5, max_range, size=(height, width)).astype(np.float32)
+    return depth, np.array([0.0, 8.0, 0.0], np.float32), np.array([1.0, 0.0, 0.0, 0.0], np.float32), "synthetic frame"
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog="pafl-latency", description=__doc__.splitlines()[0])
+    ap.add_argument("student", help="student dir (model_<k>.pt), a student checkpoint, or a pafl-vision run dir")
+    ap.add_argument("--calls", type=int, default=1000, help="timed calls per component (after warm-up)")
+    ap.add_argument("--warmup", type=int, default=200)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--backends", nargs="*", default=["eager", "torchscript", "onnx"])
+    ap.add_argument("--out", default=None, help="output folder (default: <student dir>/latency)")
+    args = ap.parse_args(argv)
+    try:
+        from pafl.vision.latency import BACKENDS, markdown_table, measure, write
+        from pafl.vision.student import load_student
+
+        unknown = set(args.backends) - set(BACKENDS)
+        if unknown:
+            raise ValueError(f"unknown backend(s) {sorted(unknown)}; choose from {', '.join(BACKENDS)}")
+        ckpt = _student_checkpoint(args.student)
+        student, meta = load_student(ckpt)
+        frame, vel, quat, source = _frame(ckpt, meta["height"], meta["width"], meta["max_range"])
+        out = Path(args.out) if args.out else ckpt.parent / "latency"
+        rows = measure(student, frame, vel, quat, calls=args.calls, warmup=args.warmup, threads=args.threads,
+                       backends=tuple(args.backends), export_dir=out)
+    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
+        print(f"pafl-latency: error: {e}", file=sys.stderr)
+        raise SystemExit(2) from None
+    for r in rows:
+        print(json.dumps({**r, "checkpoint": str(ckpt), "input": source}))
+    write(rows, out)
+    print(markdown_table(rows))
+    print(f"pafl-latency: {out}/latency.md, {out}/latency.jsonl")
+
+
+if __name__ == "__main__":
+    main()

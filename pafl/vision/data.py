@@ -1,0 +1,208 @@
+"""Depth frames flown by the teacher (or a teacher/student mixture), stored on disk.
+
+A :class:`FrameStore` is a folder of shards plus ``index.json``; a shard is one ``.npy`` file per field,
+so a field of every shard opens as a memory map. One record per vehicle and control step:
+
+=================  =============  ==========  ==================================================
+field              shape          dtype       meaning
+=================  =============  ==========  ==================================================
+``depth``          ``(1, H, W)``  float16     z-depth the vehicle saw, metres (what it acted on)
+``student``        ``(12,)``      float32     v (world frame, m/s) and R(q) row-major
+``teacher``        ``(35,)``      float32     the teacher's observation (privileged state)
+``pose``           ``(7,)``       float32     position (m, world) and quaternion ``(w, x, y, z)``
+``teacher_action`` ``(4,)``       float32     the teacher's deterministic action: the label
+``action``         ``(4,)``       float32     the action flown (teacher's or student's)
+``from_student``   ``()``         uint8       1 where the student's action was flown
+``done``           ``()``         uint8       1 where this step ended an episode
+=================  =============  ==========  ==================================================
+
+:func:`collect` flies ``env.num_envs`` vehicles for ``steps`` control steps. Each step, each vehicle flies
+the teacher's action with probability ``beta`` and the student's otherwise (DAgger's mixture
+``π_i = β π* + (1 - β) π̂_i``); labels are always the teacher's.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from tensordict import TensorDict
+
+Policy = Callable[[TensorDict], torch.Tensor]
+INDEX = "index.json"
+
+
+def record_fields(height: int, width: int, teacher_dim: int = 35) -> dict[str, tuple[tuple[int, ...], str]]:
+    """Field name -> (per-record shape, numpy dtype name) of one store."""
+    return {"depth": ((1, height, width), "float16"), "student": ((12,), "float32"),
+            "teacher": ((teacher_dim,), "float32"), "pose": ((7,), "float32"),
+            "teacher_action": ((4,), "float32"), "action": ((4,), "float32"),
+            "from_student": ((), "uint8"), "done": ((), "uint8")}
+
+
+def bytes_per_record(fields: dict[str, tuple[tuple[int, ...], str]]) -> int:
+    return int(sum(np.dtype(dt).itemsize * int(np.prod(shape, dtype=np.int64)) for shape, dt in fields.values()))
+
+
+def human_bytes(n: float) -> str:
+    for unit in ("B", "KB", "MB", "GB"):
+        if n < 1024 or unit == "GB":
+            return f"{n:.1f} {unit}" if unit != "B" else f"{int(n)} B"
+        n /= 1024
+    return f"{n:.1f} GB"
+
+
+class FrameStore:
+    """Shards of records on disk with a JSON index.
+
+    Args:
+        root: the store's folder (created by :meth:`create`, opened otherwise).
+    """
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        index = self.root / INDEX
+        if not index.is_file():
+            raise FileNotFoundError(f"frame store: no {INDEX} in {self.root}")
+        self.index = json.loads(index.read_text())
+        self.fields = {k: (tuple(v["shape"]), v["dtype"]) for k, v in self.index["fields"].items()}
+
+    @classmethod
+    def create(cls, root: str | Path, fields: dict[str, tuple[tuple[int, ...], str]]) -> FrameStore:
+        """An empty store at ``root`` (which must not hold a store yet)."""
+        root = Path(root)
+        if (root / INDEX).exists():
+            raise FileExistsError(f"frame store: {root} already holds a store")
+        root.mkdir(parents=True, exist_ok=True)
+        index = {"fields": {k: {"shape": list(s), "dtype": d} for k, (s, d) in fields.items()}, "shards": []}
+        (root / INDEX).write_text(json.dumps(index, indent=1))
+        return cls(root)
+
+    def __len__(self) -> int:
+        return sum(s["count"] for s in self.index["shards"])
+
+    @property
+    def shards(self) -> list[dict[str, Any]]:
+        return list(self.index["shards"])
+
+    def write_shard(self, arrays: dict[str, np.ndarray], meta: dict[str, Any] | None = None) -> None:
+        """Append one shard: every field, ``count`` records each, with the declared shape and dtype."""
+        if set(arrays) != set(self.fields):
+            raise ValueError(f"frame store: shard fields {sorted(arrays)} != store fields {sorted(self.fields)}")
+        count = len(next(iter(arrays.values())))
+        name = f"shard_{len(self.index['shards']):05d}"
+        (self.root / name).mkdir()
+        for k, (shape, dt) in self.fields.items():
+            a = np.asarray(arrays[k])
+            if a.shape != (count, *shape):
+                raise ValueError(f"frame store: field '{k}' has shape {a.shape}, expected {(count, *shape)}")
+            np.save(self.root / name / f"{k}.npy", a.astype(dt, copy=False))
+        self.index["shards"].append({"name": name, "count": count, **(meta or {})})
+        (self.root / INDEX).write_text(json.dumps(self.index, indent=1))
+
+    def load(self, field: str, shards: list[int] | None = None) -> np.ndarray:
+        """One field of the chosen shards (all by default), concatenated into memory."""
+        if field not in self.fields:
+            raise KeyError(f"frame store: no field '{field}'; fields: {sorted(self.fields)}")
+        ids = range(len(self.index["shards"])) if shards is None else shards
+        parts = [np.load(self.root / self.index["shards"][i]["name"] / f"{field}.npy", mmap_mode="r") for i in ids]
+        shape, dt = self.fields[field]
+        return np.concatenate(parts) if parts else np.zeros((0, *shape), dtype=dt)
+
+
+def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy | None = None,
+            beta: float = 1.0, generator: torch.Generator | None = None, meta: dict[str, Any] | None = None,
+            progress: bool = True, shard_records: int = 50_000) -> dict[str, float]:
+    """Fly ``steps`` control steps of ``env.num_envs`` vehicles and append their records to ``store``.
+
+    Args:
+        env: a :class:`~pafl.env.FlightEnv` with a sensor attached (groups ``depth``/``student``).
+        teacher: obs -> ``(N, 4)`` labels (and the flown action where the teacher flies).
+        store: where the records go (its fields: :func:`record_fields`).
+        steps: control steps; ``steps * env.num_envs`` records.
+        student: obs -> ``(N, 4)``; needed when ``beta < 1``.
+        beta: probability, per vehicle and step, that the teacher's action is flown.
+        generator: draws the teacher/student choice (None: seeded with 0).
+        meta: extra keys of the written shards' index entries (e.g. the DAgger round).
+        progress: show a tqdm bar.
+        shard_records: at most this many records per shard.
+
+    Returns:
+        ``records``, ``episodes`` (ended), ``success_rate`` over ended episodes, ``student_share``.
+    """
+    from tqdm import tqdm
+
+    if beta < 1.0 and student is None:
+        raise ValueError("collect: beta < 1 needs a student policy")
+    g = generator or torch.Generator(device=env.device).manual_seed(0)
+    n = env.num_envs
+    print(f"collect: {n} vehicles x {steps} steps = {n * steps} records x "
+          f"{human_bytes(bytes_per_record(store.fields))} = {human_bytes(n * steps * bytes_per_record(store.fields))}"
+          f" -> {store.root} (beta {beta:.3f})", flush=True)
+    buf: dict[str, list[np.ndarray]] = {k: [] for k in store.fields}
+    obs = env.get_observations()
+    ended = wins = flown_by_student = 0
+    shard_steps = max(1, shard_records // n)
+    for t in tqdm(range(steps), desc=f"collect beta={beta:.2f}", disable=not progress, leave=False):
+        with torch.inference_mode():
+            a_teacher = teacher(obs)
+            flown, from_student = a_teacher, torch.zeros(n, dtype=torch.bool, device=env.device)
+            if beta < 1.0:
+                from_student = torch.rand(n, generator=g, device=env.device) >= beta
+                flown = torch.where(from_student[:, None], student(obs), a_teacher)
+        st = env.dyn.state
+        rec = {"depth": obs["depth"], "student": obs["student"], "teacher": obs["teacher"],
+               "pose": torch.cat((st.pos, st.quat), -1), "teacher_action": a_teacher, "action": flown,
+               "from_student": from_student}
+        obs, _, done, extras = env.step(flown)
+        rec["done"] = done.bool()
+        for k, v in rec.items():
+            buf[k].append(v.detach().cpu().numpy().astype(store.fields[k][1]))
+        if "episode" in extras:
+            ended += int(done.sum())
+            wins += int(extras["episode"]["Episode/success"].sum())
+        if (t + 1) % shard_steps == 0 or t + 1 == steps:
+            store.write_shard({k: np.concatenate(v) for k, v in buf.items()}, meta)
+            buf = {k: [] for k in store.fields}
+        flown_by_student += int(from_student.sum())
+    return {"records": n * steps, "episodes": ended, "success_rate": wins / max(1, ended),
+            "student_share": flown_by_student / max(1, n * steps), "beta": beta}
+
+
+def build_camera(cfg: dict[str, Any], world) -> Any:
+    """The configured sensor (``cfg["sensor"]``, a ``SENSORS`` entry) on ``world``'s obstacles."""
+    import pafl.sensors.depth  # noqa: F401  (registers "depth")
+    from pafl.experiment import split_name
+    from pafl.registry import SENSORS
+
+    name, params = split_name(cfg.get("sensor") or {"name": "none"}, "sensor")
+    if name == "none":
+        raise ValueError("the vision pipeline needs a camera: set sensor=depth")
+    SENSORS.check_params(name, params, provided=("geometry",))
+    return SENSORS.build(name, geometry=world.geometry, **params)
+
+
+def attach_camera(env, cfg: dict[str, Any]) -> Any:
+    """Give ``env`` the configured camera unless it has a sensor already; returns the env's sensor."""
+    if env.sensor is None:
+        env.attach_sensor(build_camera(cfg, env.world))
+    return env.sensor
+
+
+def vision_env(cfg: dict[str, Any], num_envs: int, seed: int, case: int | None = None, world=None, camera=None):
+    """A collection env: the experiment's env without curriculum (starts around the case start), with
+    ``camera`` (None: the configured one) unless the env came with a sensor."""
+    import copy
+
+    from pafl.experiment import build_env
+
+    cfg = copy.deepcopy(cfg)
+    cfg["curriculum"] = {"name": "none"}
+    env = build_env(cfg, num_envs=num_envs, seed=seed, case=case, world=world)
+    if env.sensor is None:
+        env.attach_sensor(camera if camera is not None else build_camera(cfg, env.world))
+    return env

@@ -1,0 +1,217 @@
+"""Distillers (registry ``DISTILLERS``): teacher -> vision student.
+
+Each entry is built from ``configs/distill/<name>.yaml`` and run with a :class:`DistillContext`; it
+trains ``ctx.student`` in place and returns a history (one dict per round or iteration).
+
+* ``bc``: behaviour cloning on the teacher-flown frames.
+* ``dagger``: rounds of rollouts by the mixture ``β_i π* + (1 - β_i) π̂`` (per vehicle and step),
+  ``β_i = β0 · decay^(i-1)`` for round ``i >= 1`` (round 0: the teacher-flown frames, β = 1), teacher
+  labels, the aggregate of all rounds refit after each.
+* ``rsl_distillation``: rsl-rl's ``DistillationRunner`` (the student flies, the teacher labels) with
+  :class:`~pafl.vision.rsl_student.RslVisionStudent`.
+
+The loss is the paper's ``‖a_teacher − a_student‖²`` with the teacher's action clipped to the env's
+[-1, 1] (the env clips whatever it is given, so the excess carries no information).
+"""
+
+from __future__ import annotations
+
+import copy
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from tensordict import TensorDict
+
+from pafl.registry import DISTILLERS
+from pafl.vision.autoencoder import depth_to_input
+from pafl.vision.data import FrameStore, collect
+from pafl.vision.student import StudentPolicy, save_student
+
+
+@dataclass
+class DistillContext:
+    """What a distiller works with.
+
+    Attributes:
+        teacher: obs -> ``(N, 4)`` deterministic teacher actions.
+        teacher_checkpoint: the PPO checkpoint (rsl-rl's runner loads it itself).
+        teacher_actor: the teacher run's ``algo.actor`` config (rsl-rl needs it to match exactly).
+        student: encoder frozen, normaliser fitted; trained in place.
+        store: the frame store; holds the teacher-flown round 0, distillers append to it.
+        make_env: ``(num_envs, seed) -> env`` with the camera attached and no curriculum.
+        num_envs: vehicles per collection env.
+        run_dir: where a distiller may write (rsl-rl's logs).
+        encoder_spec, image_hw: what :func:`save_student` needs.
+        seed: base seed. progress: tqdm bars.
+    """
+
+    teacher: Callable[[TensorDict], torch.Tensor]
+    teacher_checkpoint: Path
+    teacher_actor: dict[str, Any]
+    student: StudentPolicy
+    store: FrameStore
+    make_env: Callable[[int, int], Any]
+    num_envs: int
+    run_dir: Path
+    encoder_spec: dict[str, Any]
+    image_hw: tuple[int, int]
+    seed: int = 0
+    progress: bool = True
+    _z: dict[str, torch.Tensor] = field(default_factory=dict)
+
+    def embeddings(self, batch_size: int = 2048) -> torch.Tensor:
+        """Raw z of every stored record (the encoder is frozen: computed once per shard)."""
+        out = []
+        for i, sh in enumerate(self.store.shards):
+            if sh["name"] not in self._z:
+                depth = torch.from_numpy(np.ascontiguousarray(self.store.load("depth", [i])))
+                zs = [self.student.embed(depth_to_input(depth[j:j + batch_size], self.student.max_range))
+                      for j in range(0, len(depth), batch_size)]
+                self._z[sh["name"]] = torch.cat(zs)
+            out.append(self._z[sh["name"]])
+        return torch.cat(out)
+
+
+def fit_student(ctx: DistillContext, epochs: int, batch_size: int, lr: float, weight_decay: float = 0.0,
+                seed: int = 0) -> float:
+    """Fit the student's MLP to the clipped teacher labels of every stored record; returns the last epoch's
+    mean squared action error."""
+    z = ctx.embeddings()
+    state = torch.from_numpy(ctx.store.load("student"))
+    target = torch.from_numpy(ctx.store.load("teacher_action")).clamp(-1.0, 1.0)
+    g = torch.Generator().manual_seed(seed)
+    opt = torch.optim.Adam(ctx.student.mlp.parameters(), lr=lr, weight_decay=weight_decay)
+    ctx.student.train()
+    last = float("nan")
+    for _ in range(epochs):
+        total = 0.0
+        for idx in torch.randperm(len(z), generator=g).split(batch_size):
+            loss = torch.nn.functional.mse_loss(ctx.student.head(z[idx], state[idx]), target[idx])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+            total += float(loss.detach()) * len(idx)
+        last = total / len(z)
+    ctx.student.eval()
+    return last
+
+
+@DISTILLERS.register("bc")
+class BehaviourCloning:
+    """Behaviour cloning on teacher rollouts: the teacher-flown frames (plus ``extra_steps`` more).
+
+    Args:
+        epochs: passes over the data. batch_size, lr, weight_decay: Adam's.
+        extra_steps: further teacher-flown control steps to collect first (0: round 0 only).
+    """
+
+    def __init__(self, epochs: int = 30, batch_size: int = 512, lr: float = 1e-3, weight_decay: float = 0.0,
+                 extra_steps: int = 0) -> None:
+        self.epochs, self.batch_size, self.lr, self.wd = int(epochs), int(batch_size), float(lr), float(weight_decay)
+        self.extra_steps = int(extra_steps)
+
+    def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
+        stats: dict[str, Any] = {}
+        if self.extra_steps > 0:
+            env = ctx.make_env(ctx.num_envs, ctx.seed + 1)
+            stats = collect(env, ctx.teacher, ctx.store, self.extra_steps, meta={"round": 0, "beta": 1.0},
+                            progress=ctx.progress)
+        loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed)
+        print(f"bc: {len(ctx.store)} records, action mse {loss:.5f}", flush=True)
+        return [{"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": loss, **stats}]
+
+
+@DISTILLERS.register("dagger")
+class DAgger:
+    """DAgger: student-mixture rollouts, teacher labels, aggregated data, a decaying β.
+
+    Args:
+        rounds: rounds after the teacher-flown round 0.
+        beta0, decay: ``β_i = beta0 · decay^(i-1)``, the share of teacher actions flown in round ``i``.
+        steps_per_round: control steps collected per round (x the collection env's vehicles).
+        epochs: passes over the aggregate after each round (and after round 0).
+        batch_size, lr, weight_decay: Adam's (the optimiser restarts each round; the weights carry on).
+    """
+
+    def __init__(self, rounds: int = 4, beta0: float = 0.5, decay: float = 0.5, steps_per_round: int = 200,
+                 epochs: int = 20, batch_size: int = 512, lr: float = 1e-3, weight_decay: float = 0.0) -> None:
+        if not (0.0 <= beta0 <= 1.0 and 0.0 <= decay <= 1.0):
+            raise ValueError(f"dagger: beta0 and decay must lie in [0, 1] (got {beta0}, {decay})")
+        self.rounds, self.beta0, self.decay = int(rounds), float(beta0), float(decay)
+        self.steps_per_round, self.epochs = int(steps_per_round), int(epochs)
+        self.batch_size, self.lr, self.wd = int(batch_size), float(lr), float(weight_decay)
+
+    def betas(self) -> list[float]:
+        """``[β_1, ..., β_rounds]``."""
+        return [self.beta0 * self.decay ** (i - 1) for i in range(1, self.rounds + 1)]
+
+    def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
+        loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed)
+        history = [{"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": loss}]
+        print(f"dagger round 0: beta 1.000, {len(ctx.store)} records, action mse {loss:.5f}", flush=True)
+        for i, beta in enumerate(self.betas(), start=1):
+            env = ctx.make_env(ctx.num_envs, ctx.seed + 100 * i)
+            g = torch.Generator(device=env.device).manual_seed(ctx.seed + i)
+            stats = collect(env, ctx.teacher, ctx.store, self.steps_per_round, student=ctx.student.act, beta=beta,
+                            generator=g, meta={"round": i, "beta": beta}, progress=ctx.progress)
+            loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed + i)
+            history.append({"round": i, **stats, "aggregate_records": len(ctx.store), "action_mse": loss})
+            print(f"dagger round {i}: beta {beta:.3f}, rollout success {stats['success_rate']:.2f} over "
+                  f"{stats['episodes']} episodes, {len(ctx.store)} records, action mse {loss:.5f}", flush=True)
+        return history
+
+
+@DISTILLERS.register("rsl_distillation")
+class RslDistillation:
+    """rsl-rl's DistillationRunner with the custom student :class:`~pafl.vision.rsl_student.RslVisionStudent`.
+
+    Args:
+        iterations: runner iterations (each ``num_envs x num_steps_per_env`` student-flown steps).
+        num_steps_per_env, num_learning_epochs, gradient_length, learning_rate, max_grad_norm, loss_type:
+            rsl-rl's ``Distillation`` settings.
+        init_std: the fixed std of the student's exploration noise while collecting.
+        bc_epochs: behaviour-cloning epochs on the teacher-flown frames before the runner (0: none).
+    """
+
+    def __init__(self, iterations: int = 50, num_steps_per_env: int = 32, num_learning_epochs: int = 1,
+                 gradient_length: int = 8, learning_rate: float = 1e-3, max_grad_norm: float = 1.0,
+                 loss_type: str = "mse", init_std: float = 0.05, bc_epochs: int = 10) -> None:
+        self.iterations, self.bc_epochs, self.init_std = int(iterations), int(bc_epochs), float(init_std)
+        self.algorithm = {"class_name": "Distillation", "num_learning_epochs": int(num_learning_epochs),
+                          "gradient_length": int(gradient_length), "learning_rate": float(learning_rate),
+                          "max_grad_norm": float(max_grad_norm), "loss_type": str(loss_type)}
+        self.num_steps_per_env = int(num_steps_per_env)
+
+    def runner_config(self, init_checkpoint: Path, teacher_actor: dict[str, Any]) -> dict[str, Any]:
+        return {"num_steps_per_env": self.num_steps_per_env, "save_interval": max(1, self.iterations),
+                "run_name": "rsl_distillation", "logger": "tensorboard",
+                "obs_groups": {"student": ["depth", "student"], "teacher": ["teacher"]},
+                "algorithm": copy.deepcopy(self.algorithm),
+                "student": {"class_name": "pafl.vision.rsl_student:RslVisionStudent",
+                            "init_checkpoint": str(init_checkpoint),
+                            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": self.init_std,
+                                                 "std_type": "scalar", "learn_std": False}},
+                "teacher": copy.deepcopy(teacher_actor)}
+
+    def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
+        from rsl_rl.runners import DistillationRunner
+
+        history: list[dict[str, Any]] = []
+        if self.bc_epochs > 0:
+            loss = fit_student(ctx, self.bc_epochs, 512, 1e-3, 0.0, ctx.seed)
+            history.append({"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": loss})
+        log_dir = ctx.run_dir / "rsl_distillation"
+        init = save_student(ctx.student, log_dir / "init_student.pt", ctx.encoder_spec, *ctx.image_hw)
+        env = ctx.make_env(ctx.num_envs, ctx.seed + 1)
+        runner = DistillationRunner(env, self.runner_config(init, ctx.teacher_actor), log_dir=str(log_dir),
+                                    device=str(env.device))
+        runner.load(str(ctx.teacher_checkpoint), map_location=str(env.device))
+        runner.learn(self.iterations)
+        trained = runner.alg.get_policy().to_student()
+        ctx.student.mlp.load_state_dict(trained.mlp.state_dict())
+        history.append({"round": 1, "beta": 0.0, "iterations": self.iterations, "runner_dir": str(log_dir)})
+        return history

@@ -1,0 +1,203 @@
+"""The vision pipeline from one config: teacher checkpoint -> frames -> autoencoder -> student -> evaluation.
+
+Run dir layout (``pafl-vision experiment=columns_student``)::
+
+    config.yaml                  the resolved config
+    data/                        FrameStore: every collected record (index.json + shards)
+    autoencoder/                 encoder.pt, metrics.json, reconstructions.png
+    student/                     model_<rounds>.pt, config.yaml   (pafl-eval / pafl-latency take this dir)
+    eval/teacher/, eval/student/ evaluate()'s outputs for each policy
+    table.md, results.json       teacher vs student, Table I-shaped; every figure of the run
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+import yaml
+
+from pafl.experiment import build_world, check_root, split_name
+from pafl.registry import DISTILLERS, RegistryError
+
+STUDENT_KEYS = {"name", "teacher", "hidden_dims", "activation", "collect", "threads"}
+COLLECT_KEYS = {"num_envs", "steps", "start_spread"}
+ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
+TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
+
+
+def resolve_path(path: str | Path) -> Path:
+    """``path`` as given, else relative to the repository root (the shipped assets)."""
+    p = Path(path)
+    if p.exists() or p.is_absolute():
+        return p
+    root = Path(__file__).resolve().parents[2]
+    return root / p if (root / p).exists() else p
+
+
+def check_vision_config(cfg: dict[str, Any]) -> None:
+    """Fail on unknown keys of ``student``, ``student.collect``, ``encoder.train`` and on a missing teacher."""
+    check_root(cfg)
+    st = cfg.get("student") or {}
+    unknown = set(st) - STUDENT_KEYS
+    if unknown or st.get("name") != "mlp":
+        raise RegistryError(f"student: need name 'mlp' (got {st.get('name')!r}); unknown key(s) {sorted(unknown)}; "
+                            f"allowed: {sorted(STUDENT_KEYS)}")
+    if set(st.get("collect", {})) - COLLECT_KEYS:
+        raise RegistryError(f"student.collect: unknown key(s) {sorted(set(st['collect']) - COLLECT_KEYS)}; "
+                            f"allowed: {sorted(COLLECT_KEYS)}")
+    enc_train = (cfg.get("encoder") or {}).get("train", {})
+    if set(enc_train) - ENCODER_TRAIN_KEYS:
+        raise RegistryError(f"encoder.train: unknown key(s) {sorted(set(enc_train) - ENCODER_TRAIN_KEYS)}; "
+                            f"allowed: {sorted(ENCODER_TRAIN_KEYS)}")
+    name, params = split_name(cfg["distill"], "distill")
+    DISTILLERS.check_params(name, params)
+    if not resolve_path(st["teacher"]).is_file():
+        raise FileNotFoundError(f"student.teacher: no checkpoint at {st['teacher']}")
+
+
+def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
+    """The experiment's config with the teacher run's ``algo`` (from ``config.yaml`` beside the checkpoint);
+    fails where the teacher flew another world, drone or dynamics."""
+    f = checkpoint.parent / "config.yaml"
+    if not f.is_file():
+        raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
+    run = yaml.safe_load(f.read_text())
+    differ = [k for k in TEACHER_MUST_MATCH if run.get(k) != cfg.get(k)]
+    if differ:
+        raise ValueError(f"teacher {checkpoint} was trained with other {differ} than this experiment's")
+    out = copy.deepcopy(cfg)
+    out["algo"] = copy.deepcopy(run["algo"])
+    return out
+
+
+def load_teacher(checkpoint: Path, actor_cfg: dict[str, Any], obs) -> torch.nn.Module:
+    """The PPO actor (deterministic output, eval mode) from ``actor_state_dict``; obs group ``teacher``."""
+    from rsl_rl.utils import resolve_class
+
+    cls, kw = resolve_class(actor_cfg)
+    actor = cls(obs, {"teacher": ["teacher"]}, "teacher", 4, **kw)
+    actor.load_state_dict(torch.load(str(checkpoint), map_location="cpu", weights_only=False)["actor_state_dict"])
+    return actor.eval()
+
+
+def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True) -> dict[str, Any]:
+    """Everything from one config; returns (and writes) ``results.json``'s content."""
+    from pafl.training import seed_everything
+    from pafl.vision.autoencoder import build_encoder, reconstruction_png, train_autoencoder
+    from pafl.vision.data import FrameStore, build_camera, collect, record_fields, vision_env
+    from pafl.vision.distill import DistillContext
+    from pafl.vision.student import new_student, save_student
+
+    t0 = time.time()
+    check_vision_config(cfg)
+    run_dir = Path(run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    seed = int(cfg["seed"])
+    seed_everything(seed)
+    st = cfg["student"]
+    torch.set_num_threads(int(st.get("threads", 1)))
+    ckpt = resolve_path(st["teacher"])
+    tcfg = teacher_config(cfg, ckpt)
+    world = build_world(cfg, str(cfg.get("device", "cpu")))
+    camera = build_camera(cfg, world)
+    h, w, max_range = int(camera.cam.height), int(camera.cam.width), float(camera.cam.max_range)
+    col = st.get("collect", {})
+    n = int(col.get("num_envs", 64))
+    spread = col.get("start_spread")
+
+    def make_env(num_envs: int, env_seed: int):
+        c = copy.deepcopy(cfg)
+        if spread is not None:
+            c["env"]["start_spread"] = float(spread)
+        return vision_env(c, num_envs, env_seed, world=world, camera=camera)
+
+    env = make_env(n, seed)
+    teacher = load_teacher(ckpt, tcfg["algo"]["actor"], env.get_observations())
+    timings: dict[str, float] = {}
+
+    # 1. frames flown by the teacher
+    t = time.time()
+    store = FrameStore.create(run_dir / "data", record_fields(h, w, env.num_obs))
+    flown = collect(env, teacher, store, int(col.get("steps", 200)), meta={"round": 0, "beta": 1.0}, progress=progress)
+    timings["collect_s"] = time.time() - t
+    print(f"collect: {len(store)} records in {timings['collect_s']:.0f} s, teacher success "
+          f"{flown['success_rate']:.2f} over {flown['episodes']} episodes", flush=True)
+
+    # 2. autoencoder
+    t = time.time()
+    enc_spec = {k: v for k, v in cfg["encoder"].items() if k != "train"}
+    ae = build_encoder(enc_spec, h, w)
+    ae_metrics = train_autoencoder(ae, store.load("depth"), max_range, seed=seed, progress=progress,
+                                   **cfg["encoder"].get("train", {}))
+    (run_dir / "autoencoder").mkdir(exist_ok=True)
+    torch.save({"encoder": enc_spec, "height": h, "width": w, "state_dict": ae.state_dict()},
+               run_dir / "autoencoder" / "encoder.pt")
+    (run_dir / "autoencoder" / "metrics.json").write_text(json.dumps(ae_metrics, indent=2))
+    png = reconstruction_png(ae, store.load("depth")[-ae_metrics["val_frames"]:], max_range,
+                             run_dir / "autoencoder" / "reconstructions.png")
+    timings["autoencoder_s"] = time.time() - t
+    print(f"autoencoder: held-out mse {ae_metrics['val_mse']:.5f} (mean image {ae_metrics['val_mse_mean_image']:.5f})"
+          f", train mse {ae_metrics['train_mse']:.5f}, {timings['autoencoder_s']:.0f} s; {png}", flush=True)
+
+    # 3. student
+    t = time.time()
+    student = new_student(ae, max_range, st.get("hidden_dims", [256, 256]), st.get("activation", "elu"))
+    ctx = DistillContext(teacher=teacher, teacher_checkpoint=ckpt, teacher_actor=tcfg["algo"]["actor"],
+                         student=student, store=store, make_env=make_env, num_envs=n, run_dir=run_dir,
+                         encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress)
+    student.fit_normaliser(ctx.embeddings(), torch.from_numpy(store.load("student")[:, :3]))
+    name, params = split_name(cfg["distill"], "distill")
+    history = DISTILLERS.build(name, **params).run(ctx)
+    rounds = max(r["round"] for r in history)
+    student_ckpt = save_student(student, run_dir / "student" / f"model_{rounds}.pt", enc_spec, h, w,
+                                info={"distill": name, "history": history})
+    (run_dir / "student" / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    timings["distill_s"] = time.time() - t
+    print(f"distill ({name}): {timings['distill_s']:.0f} s; {student_ckpt}", flush=True)
+
+    # 4. evaluation: teacher and student on the same starts
+    t = time.time()
+    rows = evaluate_both(cfg, tcfg, ckpt, student_ckpt, run_dir, progress)
+    timings["eval_s"] = time.time() - t
+    timings["total_s"] = time.time() - t0
+    results = {"teacher_checkpoint": str(ckpt), "student_checkpoint": str(student_ckpt),
+               "camera": {"height": h, "width": w, "max_range": max_range}, "teacher_collection": flown,
+               "records": len(store), "data_bytes": sum(f.stat().st_size for f in (run_dir / "data").rglob("*.npy")),
+               "autoencoder": ae_metrics, "distill": {"name": name, "history": history}, "eval": rows,
+               "bar": bar_check(rows), "timings_s": timings}
+    (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
+    return results
+
+
+def evaluate_both(cfg, tcfg, teacher_ckpt: Path, student_ckpt: Path, run_dir: Path, progress: bool) -> list[dict]:
+    """Teacher and student over the same evaluation starts; writes ``table.md`` (teacher row, then student)."""
+    from pafl.eval.evaluate import evaluate, markdown_table
+    from pafl.vision.student import student_policy_loader
+
+    tcfg = copy.deepcopy(tcfg)
+    tcfg["eval"]["paper"] = "teacher_pa"
+    scfg = copy.deepcopy(cfg)
+    scfg["eval"]["paper"] = "student_pa"
+    t_rows = evaluate(tcfg, teacher_ckpt, run_dir / "eval" / "teacher", label="teacher", progress=progress)
+    s_rows = evaluate(scfg, student_ckpt, run_dir / "eval" / "student", label="student", progress=progress,
+                      policy_loader=student_policy_loader)
+    rows = [r for pair in zip(t_rows, s_rows) for r in pair]
+    (run_dir / "table.md").write_text(markdown_table(rows))
+    return rows
+
+
+def bar_check(rows: list[dict], min_success: float = 0.95, max_time_ratio: float = 0.10) -> list[dict]:
+    """Per case: student success >= ``min_success`` and mean flight time within ``max_time_ratio`` of the teacher's."""
+    out = []
+    for t, s in zip(rows[0::2], rows[1::2]):
+        ratio = (s["time_mean_s"] / t["time_mean_s"] - 1.0) if s["time_mean_s"] and t["time_mean_s"] else None
+        met = s["success_rate"] >= min_success and ratio is not None and abs(ratio) <= max_time_ratio
+        out.append({"world": s["world"], "case": s["case"], "student_success": s["success_rate"],
+                    "time_ratio_minus_1": ratio, "met": bool(met)})
+    return out

@@ -1,0 +1,69 @@
+"""The vision student as an rsl-rl model, for rsl-rl's ``DistillationRunner``.
+
+rsl-rl builds it as ``RslVisionStudent(obs, obs_groups, "student", 4, **cfg)`` from the runner config's
+``student`` entry (``class_name: "pafl.vision.rsl_student:RslVisionStudent"``). ``init_checkpoint`` is
+a :func:`~pafl.vision.student.save_student` file: its frozen encoder, its z/v normaliser and its MLP
+(shape and weights, so a behaviour-cloned start carries over) become this model's. The obs set
+``student`` must list the groups ``depth`` and ``student``; :meth:`to_student` turns the trained model
+back into a :class:`~pafl.vision.student.StudentPolicy`.
+"""
+
+from __future__ import annotations
+
+import copy
+
+import torch
+from rsl_rl.models import MLPModel
+from tensordict import TensorDict
+
+from pafl.vision.autoencoder import depth_to_input
+from pafl.vision.student import STATE_DIM, StudentPolicy, load_student
+
+GROUPS = ("depth", "student")
+
+
+class RslVisionStudent(MLPModel):
+    """``MLPModel`` whose latent is the student's features: normalised z ⊕ normalised v ⊕ R(q).
+
+    Args:
+        obs, obs_groups, obs_set, output_dim: as rsl-rl passes them.
+        init_checkpoint: a saved student (encoder, normaliser, MLP shape and initial weights).
+        distribution_cfg: rsl-rl's output distribution (the student acts stochastically while collecting).
+    """
+
+    def __init__(self, obs: TensorDict, obs_groups: dict[str, list[str]], obs_set: str, output_dim: int,
+                 init_checkpoint: str, distribution_cfg: dict | None = None) -> None:
+        core, _ = load_student(init_checkpoint)
+        self._latent_dim = core.latent_dim  # a plain int: allowed before nn.Module.__init__
+        super().__init__(obs, obs_groups, obs_set, output_dim, hidden_dims=core.hidden_dims,
+                         activation=core.activation, obs_normalization=False, distribution_cfg=distribution_cfg)
+        self.mlp.load_state_dict(core.mlp.state_dict())
+        core.mlp = torch.nn.Identity()  # the MLP lives in self.mlp (trained by rsl-rl)
+        self.core = core
+
+    def _get_obs_dim(self, obs: TensorDict, obs_groups: dict[str, list[str]], obs_set: str) -> tuple[list[str], int]:
+        groups = list(obs_groups[obs_set])
+        if sorted(groups) != sorted(GROUPS):
+            raise ValueError(f"RslVisionStudent: obs set '{obs_set}' must be the groups {list(GROUPS)}, got {groups}")
+        if obs["depth"].dim() != 4 or obs["student"].shape[-1] != STATE_DIM:
+            raise ValueError(f"RslVisionStudent: need depth (N, 1, H, W) and student (N, {STATE_DIM}); got "
+                             f"{tuple(obs['depth'].shape)} and {tuple(obs['student'].shape)}")
+        return list(GROUPS), self._latent_dim + STATE_DIM
+
+    def _get_latent_dim(self) -> int:
+        return self._latent_dim + STATE_DIM
+
+    def get_latent(self, obs: TensorDict, masks: torch.Tensor | None = None, hidden_state=None) -> torch.Tensor:
+        z = self.core.embed(depth_to_input(obs["depth"], self.core.max_range))
+        return self.core.features(z, obs["student"])
+
+    def train(self, mode: bool = True) -> RslVisionStudent:
+        super().train(mode)
+        self.core.encoder.eval()
+        return self
+
+    def to_student(self) -> StudentPolicy:
+        """A :class:`StudentPolicy` with this model's encoder, normaliser and (deterministic) MLP."""
+        student = copy.deepcopy(self.core)
+        student.mlp = copy.deepcopy(self.mlp)
+        return student.eval()

@@ -1,0 +1,83 @@
+"""The whole vision pipeline at toy budgets: `pafl-vision experiment=vision_smoke` (teacher checkpoint ->
+frames -> autoencoder -> DAgger student -> teacher vs student table), then pafl-eval and pafl-latency on
+the student; the other distillers through the same pipeline in-process."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from tests.test_cli import BIN, run
+from tests.vision.conftest import vision_cfg
+
+
+@pytest.fixture(scope="module")
+def smoke_run(tmp_path_factory):
+    d = tmp_path_factory.mktemp("vision") / "run"
+    p = run([str(BIN / "pafl-vision"), "experiment=vision_smoke", f"hydra.run.dir={d}"], cwd=d.parent)
+    return d, p.stdout
+
+
+def test_pipeline_writes_every_stage(smoke_run):
+    d, stdout = smoke_run
+    res = json.loads((d / "results.json").read_text())
+    assert res["records"] == 8 * 30 + 8 * 10  # round 0 + one DAgger round
+    assert [h["round"] for h in res["distill"]["history"]] == [0, 1] and res["distill"]["name"] == "dagger"
+    assert res["distill"]["history"][1]["beta"] == 0.5
+    assert 0.0 <= res["autoencoder"]["val_mse"] and res["autoencoder"]["val_frames"] == 24
+    assert [r["label"] for r in res["eval"]] == ["teacher", "student"] and res["eval"][0]["runs"] == 2
+    assert res["eval"][0]["success_rate"] == 1.0  # the shipped teacher
+    assert (d / "autoencoder" / "reconstructions.png").is_file() and (d / "student" / "model_1.pt").is_file()
+    assert (d / "data" / "index.json").is_file() and (d / "student" / "config.yaml").is_file()
+    table = (d / "table.md").read_text()
+    assert "| columns | 0 | teacher |" in table and "| columns | 0 | student |" in table
+    assert "pafl-vision: columns case 0: student success" in stdout and "records x" in stdout
+
+
+def test_pafl_eval_flies_the_student(smoke_run, tmp_path):
+    d, _ = smoke_run
+    out = tmp_path / "eval"
+    run([str(BIN / "pafl-eval"), str(d / "student"), "eval.runs_per_case=2", "--out", str(out), "--no-wandb"],
+        cwd=tmp_path)
+    rows = json.loads((out / "results.json").read_text())["cases"]
+    assert [r["label"] for r in rows] == ["student"] and rows[0]["runs"] == 2
+
+
+def test_pafl_latency_on_the_run(smoke_run, tmp_path):
+    d, _ = smoke_run
+    p = run([str(BIN / "pafl-latency"), str(d), "--calls", "20", "--warmup", "5", "--out", str(tmp_path)],
+            cwd=tmp_path)
+    lines = [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
+    assert {r["backend"] for r in lines} >= {"eager", "torchscript"} and lines[0]["input"].startswith("stored frame")
+    assert "| Method | Components |" in p.stdout
+
+
+@pytest.mark.parametrize("distill", ["bc", "rsl_distillation"])
+def test_other_distillers_run_in_the_pipeline(distill, tmp_path):
+    import yaml
+
+    from pafl.vision.pipeline import run_pipeline
+    from tests.helpers import CONFIGS
+
+    tiny = {"bc": {"epochs": 2},
+            "rsl_distillation": {"iterations": 2, "num_steps_per_env": 8, "gradient_length": 4, "bc_epochs": 1}}
+    cfg = vision_cfg("eval.runs_per_case=1")
+    cfg["distill"] = {**yaml.safe_load((CONFIGS / "distill" / f"{distill}.yaml").read_text()), **tiny[distill]}
+    res = run_pipeline(cfg, tmp_path / "run", progress=False)
+    assert res["distill"]["name"] == distill and [r["label"] for r in res["eval"]] == ["teacher", "student"]
+    if distill == "rsl_distillation":
+        assert list((tmp_path / "run" / "rsl_distillation").glob("model_*.pt"))
+
+
+def test_bad_vision_config_fails_before_running(tmp_path):
+    from pafl.registry import RegistryError
+    from pafl.vision.pipeline import run_pipeline
+
+    with pytest.raises(RegistryError, match="hiden_dims"):
+        run_pipeline({**vision_cfg(), "student": {**vision_cfg()["student"], "hiden_dims": [8]}}, tmp_path / "a")
+    with pytest.raises(FileNotFoundError, match="nowhere"):
+        run_pipeline({**vision_cfg(), "student": {**vision_cfg()["student"], "teacher": "nowhere.pt"}}, tmp_path / "b")
+    with pytest.raises(ValueError, match="sensor=depth"):
+        run_pipeline(vision_cfg("sensor=none") | {"sensor": {"name": "none"}}, tmp_path / "c")
+    assert not (tmp_path / "a").exists()

@@ -1,0 +1,90 @@
+"""Student observations (the env's sensor hook), the student's feature assembly, pre-processing, checkpoints."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from pafl.math3d import quat_to_matrix
+from pafl.vision.student import (
+    is_student_checkpoint,
+    load_student,
+    preprocess_numpy,
+    save_student,
+    student_policy_loader,
+)
+from tests.vision.conftest import vision_cfg
+
+TEACHER = "assets/columns_teacher/model_500.pt"
+
+
+def test_env_groups_with_and_without_camera(tiny_env):
+    obs = tiny_env.get_observations()
+    assert obs["depth"].shape == (4, 1, 12, 16) and obs["student"].shape == (4, 12)
+    st = tiny_env.dyn.state
+    assert torch.equal(obs["student"][:, :3], st.vel)
+    assert torch.allclose(obs["student"][:, 3:], quat_to_matrix(st.quat).reshape(4, 9))
+    assert (obs["depth"] >= 0).all() and (obs["depth"] <= 10.0).all()
+    obs2, *_ = tiny_env.step(torch.zeros(4, 4))
+    assert set(obs2.keys()) == {"teacher", "depth", "student"}
+    from pafl.experiment import build_env
+
+    plain = build_env(vision_cfg("sensor=none"), num_envs=2)  # a teacher run: no images
+    assert set(plain.get_observations().keys()) == {"teacher"}
+
+
+def test_features_normalise_z_and_v_and_pass_r(tiny_student):
+    student, _ = tiny_student
+    z = torch.tensor([[1.0] * 8, [3.0] * 8])
+    v = torch.tensor([[0.0, 2.0, 4.0], [2.0, 6.0, 8.0]])
+    student.fit_normaliser(z, v)  # mean 2, std (unbiased) sqrt(2) for z; v mean (1, 4, 6)
+    state = torch.cat((v, torch.eye(3).reshape(1, 9).expand(2, 9)), -1)
+    f = student.features(z, state)
+    s2 = 2.0 ** 0.5
+    assert f.shape == (2, 8 + 12)
+    assert torch.allclose(f[0, :8], torch.full((8,), -1 / s2)) and torch.allclose(f[1, :8], torch.full((8,), 1 / s2))
+    assert torch.allclose(f[0, 8:11], torch.tensor([-1 / s2, -2 / (2 * s2), -2 / (2 * s2)]))
+    assert torch.equal(f[:, 11:], state[:, 3:])
+    assert student.head(z, state).shape == (2, 4)
+
+
+def test_preprocess_torch_and_numpy_agree(tiny_student):
+    student, _ = tiny_student
+    g = np.random.default_rng(1)
+    depth = g.uniform(-1.0, 12.0, size=(12, 16)).astype(np.float32)
+    depth[0, 0] = np.nan
+    vel = np.array([1.0, -2.0, 0.5], np.float32)
+    q = np.array([0.9, 0.1, -0.3, 0.2], np.float32)
+    q /= np.linalg.norm(q)
+    x, s = student.preprocess(torch.from_numpy(depth), torch.from_numpy(vel), torch.from_numpy(q))
+    xn, sn = preprocess_numpy(depth, vel, q, 10.0)
+    assert x.shape == (1, 1, 12, 16) and s.shape == (1, 12)
+    assert np.allclose(x.numpy(), xn) and np.allclose(s.numpy(), sn, atol=1e-6)
+    assert xn[0, 0, 0, 0] == 1.0 and xn.min() >= 0.0 and xn.max() <= 1.0
+
+
+def test_checkpoint_round_trip_and_kind(tiny_student, tiny_env, tmp_path):
+    student, _ = tiny_student
+    spec = {"name": "paper_ae", "latent_dim": 8, "channels": [4, 4, 4], "kernels": [3, 3, 3], "decoder_hidden": [16, 16]}
+    path = save_student(student, tmp_path / "model_0.pt", spec, 12, 16)
+    again, meta = load_student(path)
+    obs = tiny_env.get_observations()
+    assert torch.equal(student.act(obs), again.act(obs))
+    assert meta["height"] == 12 and is_student_checkpoint(path) and not is_student_checkpoint(TEACHER)
+    policy = student_policy_loader(vision_cfg(), path, tiny_env)
+    assert policy(obs).shape == (4, 4)
+    cfg = vision_cfg()
+    cfg["sensor"]["camera"]["width"] = 20
+    from pafl.vision.data import vision_env
+
+    with pytest.raises(ValueError, match="12x16"):
+        student_policy_loader(cfg, path, vision_env(cfg, 2, 0))
+
+
+def test_encoder_stays_frozen(tiny_student):
+    student, _ = tiny_student
+    student.train()
+    assert not student.encoder.training
+    assert all(not p.requires_grad for p in student.encoder.parameters())
+    assert all(p.requires_grad for p in student.mlp.parameters())
