@@ -64,9 +64,13 @@ def test_eval_writes_results_table_and_plots(tiny_run, tmp_path):
 def test_wandb_logger_runs_offline(tmp_path):
     d = tmp_path / "wb"
     run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY[1:], "logger=wandb", "train.max_iterations=1",
-         f"hydra.run.dir={d}"], cwd=tmp_path)
-    assert json.loads((d / "wandb_run.json").read_text())["id"]
-    assert list((d / "wandb").glob("offline-run-*"))
+         "train.evaluate=true", "eval.runs_per_case=2", "eval.cases=[0]", f"hydra.run.dir={d}"], cwd=tmp_path)
+    run_id = json.loads((d / "wandb_run.json").read_text())["id"]
+    runs = list((d / "wandb").glob(f"offline-run-*-{run_id}"))
+    assert len(runs) == 2  # training, then the evaluation resumed into the same run id
+    media = [p.relative_to(d).as_posix() for p in (d / "wandb").rglob("media/*/eval/*")]
+    assert any("/table/" in m and m.endswith(".table.json") for m in media), media
+    assert sum("/images/" in m and m.endswith(".png") for m in media) == 2, media
 
 
 def test_plugin_experiment_trains(tmp_path):
