@@ -96,16 +96,7 @@ def test_bench_prints_json_lines(tmp_path):
     assert all({"metric", "value", "unit"} <= set(r) and r["value"] > 0 for r in rows)
 
 
-@pytest.mark.parametrize("override, message", [
-    ("world.file={bad}", "obstacles.cylinders[0]"),
-    ("world.file=nosuch", "no shipped map 'nosuch'"),
-    ("dynamics.name=analytik", "unknown dynamics 'analytik'; registered: analytic"),
-    ("+dynamics.substepz=3", "has no parameter(s) ['substepz']"),
-    ("+reward.terms.progress.params.dmaxx=1", "reward term 'progress' has no parameter(s) ['dmaxx']"),
-    ("train.resume={missing}", "does not exist"),
-    ("world.file={walled}", "no collision-free path"),
-])
-def test_bad_input_stops_before_training(tmp_path, override, message):
+def _bad_files(tmp_path: Path) -> dict[str, Path]:
     bad = tmp_path / "bad.yaml"
     bad.write_text("name: bad\nbounds: {min: [0,0,0], max: [1,1,1]}\nobstacles:\n  cylinders:\n    - [1, 2, 3]\n"
                    "cases: [{start: [0.5,0.5,0.5], goal: [0.6,0.6,0.6]}]\n")
@@ -116,11 +107,35 @@ def test_bad_input_stops_before_training(tmp_path, override, message):
     walled.write_text(json.dumps({"name": "walled", "bounds": {"min": [0, 0, 0], "max": [10, 10, 3]},
                                   "obstacles": {"boxes": walls},
                                   "cases": [{"start": [1, 1, 1.5], "goal": [5, 5, 1.5]}]}))
-    o = override.format(bad=bad, missing=tmp_path / "nope.pt", walled=walled)
-    p = run([str(BIN / "pafl-train"), *TINY, o, f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
-    assert p.returncode != 0
-    assert message in p.stderr + p.stdout
+    return {"bad": bad, "walled": walled, "missing": tmp_path / "nope.pt"}
+
+
+@pytest.mark.parametrize("override, message", [
+    ("world.file={bad}", "obstacles.cylinders[0]"),
+    ("world.file=nosuch", "no shipped map 'nosuch'"),
+    ("dynamics.name=analytik", "unknown dynamics 'analytik'; registered: analytic"),
+    ("+dynamics.substepz=3", "has no parameter(s) ['substepz']"),
+    ("+reward.terms.progress.params.dmaxx=1", "reward term 'progress' has no parameter(s) ['dmaxx']"),
+    ("train.resume={missing}", "does not exist"),
+    ("world.file={walled}", "no collision-free path"),
+    ("+train.max_iteration=3", "train: unknown key(s) ['max_iteration']"),
+])
+def test_bad_input_stops_before_training(tmp_path, override, message):
+    """In-process: the same train() the CLI calls raises one clear message and writes no checkpoint."""
+    from pafl.cli.common import compose
+    from pafl.training import train
+
+    cfg = compose([*TINY, override.format(**_bad_files(tmp_path))])
+    with pytest.raises((KeyError, ValueError, FileNotFoundError, RuntimeError)) as e:
+        train(cfg, tmp_path / "run")
+    assert message in str(e.value)
     assert not list((tmp_path / "run").glob("model_*.pt"))  # nothing trained
+
+
+def test_bad_input_on_the_command_line_exits_2_with_the_message(tmp_path):
+    o = "world.file={walled}".format(**_bad_files(tmp_path))
+    p = run([str(BIN / "pafl-train"), *TINY, o, f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
+    assert p.returncode == 2 and "pafl-train: error:" in p.stderr and "no collision-free path" in p.stderr
 
 
 def test_eval_missing_checkpoint_is_a_clear_error(tmp_path):
