@@ -6,7 +6,7 @@ STAMP     := $(VENV)/.installed
 PROFILE   ?= full
 export WANDB_MODE ?= offline
 
-.PHONY: install test test-all demo train train-racing-mw bench ablation lint clean
+.PHONY: install test test-all demo train train-racing-mw student latency bench ablation lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -34,6 +34,13 @@ train: $(STAMP)
 
 train-racing-mw: $(STAMP)
 	$(BIN)/pafl-train experiment=racing_mw_teacher
+
+# The vision student on Columns: teacher checkpoint -> frames -> autoencoder -> DAgger -> evaluation.
+student: $(STAMP)
+	$(BIN)/pafl-vision experiment=columns_student
+
+latency: $(STAMP)
+	$(BIN)/pafl-latency $(or $(RUN),$(lastword $(sort $(wildcard runs/columns_student/*))))
 
 bench: $(STAMP)
 	$(BIN)/pafl-bench
