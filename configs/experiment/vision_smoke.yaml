@@ -11,5 +11,5 @@ encoder:
   channels: [4, 8, 8]
   decoder_hidden: [32, 64]
   train: {epochs: 1, batch_size: 64}
-distill: {rounds: 1, steps_per_round: 10, epochs: 2, batch_size: 64}
+distill: {rounds: 1, steps_per_round: 10, epochs: 2, batch_size: 64, validate_runs: 2}
 eval: {runs_per_case: 2, plots: false}

@@ -3,6 +3,7 @@ name: mlp
 teacher: assets/columns_teacher/model_500.pt   # PPO checkpoint that labels actions (its config.yaml beside it)
 hidden_dims: [256, 256]
 activation: elu
+inputs: [velocity, rotation]  # state parts beside z: the paper's v, R(q); add body_rates (gyro), last_action
 collect:                     # the teacher-flown frames (autoencoder data, distillation round 0)
   num_envs: 64               # vehicles flown at once (also each DAgger round's)
   steps: 300                 # control steps (50 Hz); records = num_envs x steps

@@ -25,6 +25,7 @@ def _student_checkpoint(path: str) -> Path:
 
 
 def _frame(ckpt: Path, height: int, width: int, max_range: float):
+    """A camera frame ``(H, W)``, ``own`` state (v, omega, last action) and quaternion, and where they came from."""
     import numpy as np
 
     from pafl.vision.data import FrameStore
@@ -35,11 +36,12 @@ def _frame(ckpt: Path, height: int, width: int, max_range: float):
             i = len(store) // 2
             depth = store.load("depth")[i, 0].astype(np.float32)
             st = store.load("student")[i]
-            pose = store.load("pose")[i]
-            return depth, st[:3].astype(np.float32), pose[3:].astype(np.float32), f"stored frame {i} of {root}"
+            own = np.concatenate((st[:3], st[12:19])).astype(np.float32)
+            return depth, own, store.load("pose")[i, 3:].astype(np.float32), f"stored frame {i} of {root}"
     g = np.random.default_rng(0)
     depth = g.uniform(0.5, max_range, size=(height, width)).astype(np.float32)
-    return depth, np.array([0.0, 8.0, 0.0], np.float32), np.array([1.0, 0.0, 0.0, 0.0], np.float32), "synthetic frame"
+    own = np.array([0.0, 8.0, 0.0, 0.1, -0.2, 0.0, 0.5, 0.0, 0.1, 0.0], np.float32)
+    return depth, own, np.array([1.0, 0.0, 0.0, 0.0], np.float32), "synthetic frame"
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -60,9 +62,9 @@ def main(argv: list[str] | None = None) -> None:
             raise ValueError(f"unknown backend(s) {sorted(unknown)}; choose from {', '.join(BACKENDS)}")
         ckpt = _student_checkpoint(args.student)
         student, meta = load_student(ckpt)
-        frame, vel, quat, source = _frame(ckpt, meta["height"], meta["width"], meta["max_range"])
+        frame, own, quat, source = _frame(ckpt, meta["height"], meta["width"], meta["max_range"])
         out = Path(args.out) if args.out else ckpt.parent / "latency"
-        rows = measure(student, frame, vel, quat, calls=args.calls, warmup=args.warmup, threads=args.threads,
+        rows = measure(student, frame, own, quat, calls=args.calls, warmup=args.warmup, threads=args.threads,
                        backends=tuple(args.backends), export_dir=out)
     except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
         print(f"pafl-latency: error: {e}", file=sys.stderr)

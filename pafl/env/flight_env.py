@@ -239,11 +239,12 @@ class FlightEnv(VecEnv):
                           tangent, frac), dim=-1)
 
     def _sensor_obs(self) -> dict[str, torch.Tensor]:
-        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 12)``: v (world frame,
-        m/s) and R(q) row-major, the vehicle state the vision student sees."""
+        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 19)``: what a vehicle
+        knows without a map: v (world frame, m/s), R(q) row-major, omega (body frame, rad/s), last action."""
         st = self.dyn.state
         depth = torch.as_tensor(self.sensor.render(st.pos, st.quat), device=self.device, dtype=torch.float32)
-        return {"depth": depth.unsqueeze(1), "student": torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9)), -1)}
+        own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action), -1)
+        return {"depth": depth.unsqueeze(1), "student": own}
 
     def _episode_stats(self, ids, success, crashed, out, time_out) -> dict[str, torch.Tensor]:
         stats = self.rewards.pop_episode_sums(ids)

@@ -100,6 +100,15 @@ def fit_student(ctx: DistillContext, epochs: int, batch_size: int, lr: float, we
     return last
 
 
+def validate(ctx: DistillContext, runs: int, seed: int) -> float:
+    """Success rate of the student flying alone, one episode each of ``runs`` vehicles from the case start
+    (its own seed, apart from the evaluation's)."""
+    from pafl.eval.flights import fly_case
+
+    flights = fly_case(ctx.make_env(runs, seed), ctx.student.act)
+    return sum(f.success for f in flights) / max(1, len(flights))
+
+
 @DISTILLERS.register("bc")
 class BehaviourCloning:
     """Behaviour cloning on teacher rollouts: the teacher-flown frames (plus ``extra_steps`` more).
@@ -135,33 +144,50 @@ class DAgger:
         steps_per_round: control steps collected per round (x the collection env's vehicles).
         epochs: passes over the aggregate after each round (and after round 0).
         batch_size, lr, weight_decay: Adam's (the optimiser restarts each round; the weights carry on).
+        validate_runs: after each fit, the student flies this many episodes alone; the best round's
+            weights are kept (DAgger's "best policy on validation"; ties go to the later round). 0: the last.
     """
 
-    def __init__(self, rounds: int = 4, beta0: float = 0.5, decay: float = 0.5, steps_per_round: int = 200,
-                 epochs: int = 20, batch_size: int = 512, lr: float = 1e-3, weight_decay: float = 0.0) -> None:
+    def __init__(self, rounds: int = 6, beta0: float = 0.5, decay: float = 0.5, steps_per_round: int = 200,
+                 epochs: int = 30, batch_size: int = 512, lr: float = 1e-3, weight_decay: float = 0.0,
+                 validate_runs: int = 32) -> None:
         if not (0.0 <= beta0 <= 1.0 and 0.0 <= decay <= 1.0):
             raise ValueError(f"dagger: beta0 and decay must lie in [0, 1] (got {beta0}, {decay})")
         self.rounds, self.beta0, self.decay = int(rounds), float(beta0), float(decay)
         self.steps_per_round, self.epochs = int(steps_per_round), int(epochs)
         self.batch_size, self.lr, self.wd = int(batch_size), float(lr), float(weight_decay)
+        self.validate_runs = int(validate_runs)
 
     def betas(self) -> list[float]:
         """``[β_1, ..., β_rounds]``."""
         return [self.beta0 * self.decay ** (i - 1) for i in range(1, self.rounds + 1)]
 
     def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
-        loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed)
-        history = [{"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": loss}]
-        print(f"dagger round 0: beta 1.000, {len(ctx.store)} records, action mse {loss:.5f}", flush=True)
-        for i, beta in enumerate(self.betas(), start=1):
-            env = ctx.make_env(ctx.num_envs, ctx.seed + 100 * i)
-            g = torch.Generator(device=env.device).manual_seed(ctx.seed + i)
-            stats = collect(env, ctx.teacher, ctx.store, self.steps_per_round, student=ctx.student.act, beta=beta,
-                            generator=g, meta={"round": i, "beta": beta}, progress=ctx.progress)
+        history: list[dict[str, Any]] = []
+        best: tuple[float, int, dict] | None = None
+        for i, beta in enumerate([1.0, *self.betas()]):
+            stats: dict[str, Any] = {"beta": beta}
+            if i > 0:
+                env = ctx.make_env(ctx.num_envs, ctx.seed + 100 * i)
+                g = torch.Generator(device=env.device).manual_seed(ctx.seed + i)
+                stats = collect(env, ctx.teacher, ctx.store, self.steps_per_round, student=ctx.student.act,
+                                beta=beta, generator=g, meta={"round": i, "beta": beta}, progress=ctx.progress)
             loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed + i)
-            history.append({"round": i, **stats, "aggregate_records": len(ctx.store), "action_mse": loss})
-            print(f"dagger round {i}: beta {beta:.3f}, rollout success {stats['success_rate']:.2f} over "
-                  f"{stats['episodes']} episodes, {len(ctx.store)} records, action mse {loss:.5f}", flush=True)
+            row = {"round": i, **stats, "aggregate_records": len(ctx.store), "action_mse": loss}
+            msg = (f"dagger round {i}: beta {beta:.3f}, {len(ctx.store)} records, action mse {loss:.5f}"
+                   + (f", mixture rollouts {stats['success_rate']:.2f} success over {stats['episodes']} episodes"
+                      if i > 0 else ""))
+            if self.validate_runs > 0:
+                row["validation_success"] = validate(ctx, self.validate_runs, ctx.seed + 500 + i)
+                msg += f", student alone {row['validation_success']:.2f} over {self.validate_runs} runs"
+                if best is None or row["validation_success"] >= best[0]:
+                    best = (row["validation_success"], i, copy.deepcopy(ctx.student.mlp.state_dict()))
+            history.append(row)
+            print(msg, flush=True)
+        if best is not None:
+            ctx.student.mlp.load_state_dict(best[2])
+            history.append({"round": self.rounds, "kept_round": best[1], "validation_success": best[0]})
+            print(f"dagger: kept round {best[1]} (student alone {best[0]:.2f})", flush=True)
         return history
 
 

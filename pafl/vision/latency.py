@@ -73,27 +73,31 @@ def onnx_session(student: StudentPolicy, export_dir: Path, x, state):
     return ort.InferenceSession(str(path), opts, providers=["CPUExecutionProvider"])
 
 
-def backend_calls(student: StudentPolicy, kind: str, frame: np.ndarray, vel: np.ndarray, quat: np.ndarray,
+def backend_calls(student: StudentPolicy, kind: str, frame: np.ndarray, own: np.ndarray, quat: np.ndarray,
                   export: Path | None) -> tuple[Callable[[], Any], Callable[[], Any], np.ndarray]:
-    """``(preprocess, inference, action)`` of one backend: two zero-argument calls to time and the action."""
-    frame_t, vel_t, quat_t = torch.from_numpy(frame), torch.from_numpy(vel), torch.from_numpy(quat)
+    """``(preprocess, inference, action)`` of one backend: two zero-argument calls to time and the action.
+
+    ``own``: ``(10,)`` v (3), omega (3), last action (4); ``quat``: ``(4,)``."""
+    vel, omega, last = own[:3], own[3:6], own[6:10]
+    args = (torch.from_numpy(frame), torch.from_numpy(vel), torch.from_numpy(quat), torch.from_numpy(omega),
+            torch.from_numpy(last))
     with torch.inference_mode():
-        x, state = student.preprocess(frame_t, vel_t, quat_t)
+        x, state = student.preprocess(*args)
+
+    def pre():
+        xn, sn = preprocess_numpy(frame, vel, quat, student.max_range, omega, last)
+        return torch.from_numpy(xn), torch.from_numpy(sn)
+
     if kind == "onnx":
         if export is None:
             raise RuntimeError("onnx needs an export dir")
         sess = onnx_session(student, export, x, state)
-        xn, sn = preprocess_numpy(frame, vel, quat, student.max_range)
-        feed = {"depth": xn, "state": sn}
-        return (lambda: preprocess_numpy(frame, vel, quat, student.max_range),
+        feed = {"depth": x.numpy(), "state": state.numpy()}
+        return (lambda: preprocess_numpy(frame, vel, quat, student.max_range, omega, last),
                 lambda: sess.run(None, feed), sess.run(None, feed)[0])
     with torch.inference_mode():
         net = torch_backend(student, kind, export, x, state)
         out = net(x, state).numpy()
-
-    def pre():
-        xn, sn = preprocess_numpy(frame, vel, quat, student.max_range)
-        return torch.from_numpy(xn), torch.from_numpy(sn)
 
     def inf():
         with torch.inference_mode():
@@ -102,25 +106,26 @@ def backend_calls(student: StudentPolicy, kind: str, frame: np.ndarray, vel: np.
     return pre, inf, out
 
 
-def measure(student: StudentPolicy, frame: np.ndarray, vel: np.ndarray, quat: np.ndarray, calls: int = 1000,
+def measure(student: StudentPolicy, frame: np.ndarray, own: np.ndarray, quat: np.ndarray, calls: int = 1000,
             warmup: int = 200, threads: int = 1, backends: tuple[str, ...] = BACKENDS,
             export_dir: str | Path | None = None) -> list[dict[str, Any]]:
     """One row per backend and component (``preprocess``, ``inference``), or a ``skipped`` row with a reason.
 
     Args:
-        frame: ``(H, W)`` float32 z-depth in metres (a camera frame). vel: ``(3,)`` m/s. quat: ``(4,)``.
+        frame: ``(H, W)`` float32 z-depth in metres (a camera frame). own: ``(10,)`` v (m/s), omega (rad/s),
+            last action. quat: ``(4,)``.
     """
     torch.set_num_threads(threads)
     export = Path(export_dir) if export_dir is not None else None
     if export is not None:
         export.mkdir(parents=True, exist_ok=True)
     student = student.eval()
-    ref = backend_calls(student, "eager", frame, vel, quat, None)[2]
+    ref = backend_calls(student, "eager", frame, own, quat, None)[2]
     rows: list[dict[str, Any]] = []
     base = {"batch": 1, "threads": threads, "calls": calls, "warmup": warmup}
     for kind in backends:
         try:
-            pre, inf, out = backend_calls(student, kind, frame, vel, quat, export)
+            pre, inf, out = backend_calls(student, kind, frame, own, quat, export)
         except (ImportError, RuntimeError) as e:
             rows.append({"metric": "latency", "backend": kind, "component": "skipped", "reason": str(e)[:200]})
             continue

@@ -24,7 +24,7 @@ import yaml
 from pafl.experiment import build_world, check_root, split_name
 from pafl.registry import DISTILLERS, RegistryError
 
-STUDENT_KEYS = {"name", "teacher", "hidden_dims", "activation", "collect", "threads"}
+STUDENT_KEYS = {"name", "teacher", "hidden_dims", "activation", "inputs", "collect", "threads"}
 COLLECT_KEYS = {"num_envs", "steps", "start_spread"}
 ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
@@ -91,7 +91,7 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     from pafl.vision.autoencoder import build_encoder, reconstruction_png, train_autoencoder
     from pafl.vision.data import FrameStore, build_camera, collect, record_fields, vision_env
     from pafl.vision.distill import DistillContext
-    from pafl.vision.student import new_student, save_student
+    from pafl.vision.student import PAPER_INPUTS, new_student, save_student
 
     t0 = time.time()
     check_vision_config(cfg)
@@ -101,7 +101,6 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     seed = int(cfg["seed"])
     seed_everything(seed)
     st = cfg["student"]
-    torch.set_num_threads(int(st.get("threads", 1)))
     ckpt = resolve_path(st["teacher"])
     tcfg = teacher_config(cfg, ckpt)
     world = build_world(cfg, str(cfg.get("device", "cpu")))
@@ -118,6 +117,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
         return vision_env(c, num_envs, env_seed, world=world, camera=camera)
 
     env = make_env(n, seed)
+    # After the env's first numba call: numba's OpenMP layer resets torch's thread count on its first use.
+    torch.set_num_threads(int(st.get("threads", 1)))
     teacher = load_teacher(ckpt, tcfg["algo"]["actor"], env.get_observations())
     timings: dict[str, float] = {}
 
@@ -147,17 +148,20 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
 
     # 3. student
     t = time.time()
-    student = new_student(ae, max_range, st.get("hidden_dims", [256, 256]), st.get("activation", "elu"))
+    student = new_student(ae, max_range, st.get("hidden_dims", [256, 256]), st.get("activation", "elu"),
+                          tuple(st.get("inputs", PAPER_INPUTS)))
     ctx = DistillContext(teacher=teacher, teacher_checkpoint=ckpt, teacher_actor=tcfg["algo"]["actor"],
                          student=student, store=store, make_env=make_env, num_envs=n, run_dir=run_dir,
                          encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress)
-    student.fit_normaliser(ctx.embeddings(), torch.from_numpy(store.load("student")[:, :3]))
+    student.fit_normaliser(ctx.embeddings(), torch.from_numpy(store.load("student")))
     name, params = split_name(cfg["distill"], "distill")
     history = DISTILLERS.build(name, **params).run(ctx)
     rounds = max(r["round"] for r in history)
     student_ckpt = save_student(student, run_dir / "student" / f"model_{rounds}.pt", enc_spec, h, w,
                                 info={"distill": name, "history": history})
-    (run_dir / "student" / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    scfg = copy.deepcopy(cfg)
+    scfg["eval"]["paper"] = "student_pa"  # pafl-eval on the student dir quotes the paper's student column
+    (run_dir / "student" / "config.yaml").write_text(yaml.safe_dump(scfg, sort_keys=False))
     timings["distill_s"] = time.time() - t
     print(f"distill ({name}): {timings['distill_s']:.0f} s; {student_ckpt}", flush=True)
 

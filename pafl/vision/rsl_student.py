@@ -23,7 +23,7 @@ GROUPS = ("depth", "student")
 
 
 class RslVisionStudent(MLPModel):
-    """``MLPModel`` whose latent is the student's features: normalised z ⊕ normalised v ⊕ R(q).
+    """``MLPModel`` whose latent is the student's features (normalised z ⊕ its chosen state parts).
 
     Args:
         obs, obs_groups, obs_set, output_dim: as rsl-rl passes them.
@@ -34,7 +34,7 @@ class RslVisionStudent(MLPModel):
     def __init__(self, obs: TensorDict, obs_groups: dict[str, list[str]], obs_set: str, output_dim: int,
                  init_checkpoint: str, distribution_cfg: dict | None = None) -> None:
         core, _ = load_student(init_checkpoint)
-        self._latent_dim = core.latent_dim  # a plain int: allowed before nn.Module.__init__
+        self._in_dim = core.mlp[0].in_features  # a plain int: allowed before nn.Module.__init__
         super().__init__(obs, obs_groups, obs_set, output_dim, hidden_dims=core.hidden_dims,
                          activation=core.activation, obs_normalization=False, distribution_cfg=distribution_cfg)
         self.mlp.load_state_dict(core.mlp.state_dict())
@@ -48,10 +48,10 @@ class RslVisionStudent(MLPModel):
         if obs["depth"].dim() != 4 or obs["student"].shape[-1] != STATE_DIM:
             raise ValueError(f"RslVisionStudent: need depth (N, 1, H, W) and student (N, {STATE_DIM}); got "
                              f"{tuple(obs['depth'].shape)} and {tuple(obs['student'].shape)}")
-        return list(GROUPS), self._latent_dim + STATE_DIM
+        return list(GROUPS), self._in_dim
 
     def _get_latent_dim(self) -> int:
-        return self._latent_dim + STATE_DIM
+        return self._in_dim
 
     def get_latent(self, obs: TensorDict, masks: torch.Tensor | None = None, hidden_state=None) -> torch.Tensor:
         z = self.core.embed(depth_to_input(obs["depth"], self.core.max_range))

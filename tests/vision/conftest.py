@@ -8,6 +8,8 @@ import pytest
 
 from tests.helpers import composed
 
+TINY_SPEC = {"name": "paper_ae", "latent_dim": 8, "channels": [4, 4, 4], "kernels": [3, 3, 3],
+             "decoder_hidden": [16, 16]}
 TINY_CAMERA = {"name": "depth", "backend": "auto", "camera": {"width": 16, "height": 12, "max_range": 10.0}}
 
 
@@ -30,5 +32,5 @@ def tiny_student():
     from pafl.vision.autoencoder import PaperAutoencoder
     from pafl.vision.student import new_student
 
-    ae = PaperAutoencoder(12, 16, latent_dim=8, channels=(4, 4, 4), kernels=(3, 3, 3), decoder_hidden=(16, 16))
+    ae = PaperAutoencoder(12, 16, **{k: v for k, v in TINY_SPEC.items() if k != "name"})
     return new_student(ae, 10.0, (16, 16), "elu"), ae

@@ -8,6 +8,7 @@ import yaml
 
 from pafl.registry import DISTILLERS, RegistryError
 from tests.helpers import CONFIGS
+from tests.vision.conftest import TINY_SPEC
 
 
 @pytest.mark.parametrize("name", ["bc", "dagger", "rsl_distillation"])
@@ -35,8 +36,7 @@ def test_rsl_student_model_matches_the_student(tiny_student, tiny_env, tmp_path)
     from pafl.vision.student import save_student
 
     student, _ = tiny_student
-    spec = {"name": "paper_ae", "latent_dim": 8, "channels": [4, 4, 4], "kernels": [3, 3, 3], "decoder_hidden": [16, 16]}
-    init = save_student(student, tmp_path / "init.pt", spec, 12, 16)
+    init = save_student(student, tmp_path / "init.pt", TINY_SPEC, 12, 16)
     obs = tiny_env.get_observations()
     groups = {"student": ["depth", "student"], "teacher": ["teacher"]}
     dist = {"class_name": "GaussianDistribution", "init_std": 0.05, "std_type": "scalar", "learn_std": False}

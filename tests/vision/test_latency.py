@@ -8,13 +8,12 @@ import numpy as np
 
 from pafl.vision.latency import markdown_table, measure
 from pafl.vision.student import save_student
-
-SPEC = {"name": "paper_ae", "latent_dim": 8, "channels": [4, 4, 4], "kernels": [3, 3, 3], "decoder_hidden": [16, 16]}
+from tests.vision.conftest import TINY_SPEC
 
 
 def _frame():
-    return (np.full((12, 16), 4.0, np.float32), np.array([0.0, 5.0, 0.0], np.float32),
-            np.array([1.0, 0.0, 0.0, 0.0], np.float32))
+    own = np.array([0.0, 5.0, 0.0, 0.1, 0.0, -0.1, 0.5, 0.0, 0.0, 0.0], np.float32)  # v, omega, last action
+    return np.full((12, 16), 4.0, np.float32), own, np.array([1.0, 0.0, 0.0, 0.0], np.float32)
 
 
 def test_measure_rows_and_table(tiny_student, tmp_path):
@@ -37,7 +36,8 @@ def test_measure_rows_and_table(tiny_student, tmp_path):
 def test_skipped_backend_is_reported(tiny_student):
     student, _ = tiny_student
     rows = measure(student, *_frame(), calls=5, warmup=1, backends=("onnx",), export_dir=None)
-    assert rows == [{"metric": "latency", "backend": "onnx", "component": "skipped", "reason": "onnx needs an export dir"}]
+    assert rows == [{"metric": "latency", "backend": "onnx", "component": "skipped",
+                     "reason": "onnx needs an export dir"}]
     assert "skipped: onnx needs an export dir" in markdown_table(rows)
 
 
@@ -45,7 +45,7 @@ def test_cli_prints_json_lines_and_writes_files(tiny_student, tmp_path, capsys):
     from pafl.cli.latency import main
 
     student, _ = tiny_student
-    save_student(student, tmp_path / "student" / "model_3.pt", SPEC, 12, 16)
+    save_student(student, tmp_path / "student" / "model_3.pt", TINY_SPEC, 12, 16)
     main([str(tmp_path / "student"), "--calls", "10", "--warmup", "2", "--backends", "eager"])
     out = capsys.readouterr().out.splitlines()
     lines = [json.loads(x) for x in out if x.startswith("{")]

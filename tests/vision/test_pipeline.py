@@ -23,8 +23,10 @@ def test_pipeline_writes_every_stage(smoke_run):
     d, stdout = smoke_run
     res = json.loads((d / "results.json").read_text())
     assert res["records"] == 8 * 30 + 8 * 10  # round 0 + one DAgger round
-    assert [h["round"] for h in res["distill"]["history"]] == [0, 1] and res["distill"]["name"] == "dagger"
-    assert res["distill"]["history"][1]["beta"] == 0.5
+    hist = res["distill"]["history"]
+    assert [h["round"] for h in hist] == [0, 1, 1] and res["distill"]["name"] == "dagger"
+    assert hist[1]["beta"] == 0.5 and hist[2]["kept_round"] in (0, 1)  # the best round on validation flights
+    assert all(0.0 <= h["validation_success"] <= 1.0 for h in hist)
     assert 0.0 <= res["autoencoder"]["val_mse"] and res["autoencoder"]["val_frames"] == 24
     assert [r["label"] for r in res["eval"]] == ["teacher", "student"] and res["eval"][0]["runs"] == 2
     assert res["eval"][0]["success_rate"] == 1.0  # the shipped teacher
