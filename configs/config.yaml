@@ -28,6 +28,8 @@ env:
   start_spread: 0.25     # m, starts drawn uniformly in a cube of this half-width around the case start
   clearance: 0.15        # m, contact distance from an obstacle surface (ends the episode)
   episode_time_s: null   # s, null takes the world's episode_time_s
+  action_repeat_prob: 0.0  # per env and step, chance the previous applied action is applied again instead of
+                           # the new one (one-step delay randomisation; FlightBench: 0.5); 0: never
   gamma:                 # γ(t): farthest collision-free point on the path
     clearance: 0.15
     start: 0.25

@@ -1,13 +1,14 @@
 """FlightEnv: a batched minimum-time flight task behind rsl-rl's :class:`VecEnv`.
 
 One env instance flies ``num_envs`` vehicles on one world and case. Each control step: actions are
-checked for NaN/inf, mapped to CTBR and applied by the dynamics backend; progress s(p) is measured
-on the guiding path, the next target (waypoint, then goal) is reached when the swept segment of the
-step comes within ``waypoint_radius`` of it; contact is the swept segment coming within
-``clearance`` of an obstacle; γ(t) is updated; the composer computes the reward. Episodes end on
-contact, leaving the bounds, reaching the goal after every waypoint, or the time limit (reported
-as ``time_outs``). Finished envs reset inside :meth:`step`; envs whose state turns non-finite are
-reset too and counted, so NaN never reaches the learner.
+checked for NaN/inf, with probability ``action_repeat_prob`` replaced by the env's previous applied
+action (delay randomisation for training), mapped to CTBR and applied by the dynamics backend;
+progress s(p) is measured on the guiding path, the next target (waypoint, then goal) is reached when
+the swept segment of the step comes within ``waypoint_radius`` of it; contact is the swept segment
+coming within ``clearance`` of an obstacle; γ(t) is updated; the composer computes the reward.
+Episodes end on contact, leaving the bounds, reaching the goal after every waypoint, or the time
+limit (reported as ``time_outs``). Finished envs reset inside :meth:`step`; envs whose state turns
+non-finite are reset too and counted, so NaN never reaches the learner.
 """
 
 from __future__ import annotations
@@ -47,8 +48,11 @@ class EnvConfig:
         start_spread: starts are drawn uniformly in a cube of this half-width around the case start.
         clearance: contact distance from an obstacle surface (m).
         episode_time_s: time limit; None takes the world's.
-        seed: seed of the env's generator (starts, curriculum draws).
+        seed: seed of the env's generator (starts, curriculum draws, action repeats).
         gamma: parameters of γ(t).
+        action_repeat_prob: per env and step, the probability that the vehicle applies the previous applied
+            action instead of the new one (one-step delay randomisation, FlightBench's "50 % chance the previous
+            action is applied"); 0 never repeats and draws nothing.
     """
 
     num_envs: int = 1024
@@ -58,6 +62,11 @@ class EnvConfig:
     episode_time_s: float | None = None
     seed: int = 0
     gamma: GammaConfig = field(default_factory=GammaConfig)
+    action_repeat_prob: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.action_repeat_prob <= 1.0:
+            raise ValueError(f"env.action_repeat_prob={self.action_repeat_prob} must lie in [0, 1]")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -125,6 +134,9 @@ class FlightEnv(VecEnv):
         st = self.dyn.state
         bad_action = ~torch.isfinite(actions).all(-1)
         actions = torch.where(bad_action[:, None], self.dyn.hover_action(n), actions).clamp(-1.0, 1.0)
+        if self.cfg.action_repeat_prob > 0.0:  # delay randomisation: some envs apply their previous action
+            repeat = torch.rand(n, generator=self.generator, device=dev) < self.cfg.action_repeat_prob
+            actions = torch.where(repeat[:, None], self.last_action, actions)
         p_prev = st.pos.clone()
         thrust, rates = self.dyn.action_to_ctbr(actions)
         self.dyn.step(thrust, rates)

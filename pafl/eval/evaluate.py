@@ -76,7 +76,8 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
         policy = loader(cfg, checkpoint, env)
         transfer = perturbations_for(cfg.get("transfer"), env, seed=int(cfg.get("seed", 0)) + 2000 + c)
         guard = build_guard(cfg.get("guard"), quad, world, runs, env.device)  # the nominal model
-        res = CaseResult(world.name, c, world.case(c).name, fly_case(env, policy, transfer, guard),
+        judge = build_guard(cfg.get("guard"), env.dyn.quad, world, runs, env.device)  # the flown vehicle
+        res = CaseResult(world.name, c, world.case(c).name, fly_case(env, policy, transfer, guard, judge),
                          guard=(cfg.get("guard") or {}).get("name", "none"))
         s = res.summary()
         s["label"] = label

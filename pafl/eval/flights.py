@@ -29,7 +29,12 @@ class Flight:
     pos: torch.Tensor
     vel: torch.Tensor
     guard_reasons: tuple[str, ...] = ()  # why the guard took over (empty: it did not)
-    guard_margin_m: float | None = None  # at take-over: free distance ahead - least stopping distance
+    guard_margin_m: float | None = None  # at take-over: braking room to spare, m (Guard.assess; > 0: preventable)
+
+    @property
+    def crashed(self) -> bool:
+        """Ended in an obstacle or out of the flight volume."""
+        return self.outcome in ("crash", "out_of_bounds")
 
 
 @dataclass
@@ -50,32 +55,40 @@ class CaseResult:
     def summary(self) -> dict[str, Any]:
         t = self.times()
         outcomes = [f.outcome for f in self.flights]
+        guarded = self.guard != "none"
+        taken = [f for f in self.flights if f.guard_reasons]
+        # crashes (and exits) of a guarded run the guard never took over: braking from the start would have
+        # prevented them, so they count as preventable; after a take-over, those with braking room to spare
+        unflagged = sum(f.crashed and not f.guard_reasons for f in self.flights) if guarded else 0
         return {
             "world": self.world, "case": self.case, "case_name": self.case_name, "runs": len(self.flights),
             "success_rate": self.success_rate,
             "time_mean_s": float(t.mean()) if len(t) else None,
             "time_std_s": float(t.std(unbiased=False)) if len(t) else None,
             **{f"{o}_count": outcomes.count(o) for o in ("crash", "out_of_bounds", "time_out")},
-            "guarded": self.guard != "none", "guard": self.guard,
-            "interventions": sum(bool(f.guard_reasons) for f in self.flights),
-            # crashes after a take-over, and those of them where braking could still have stopped short
-            "guarded_crashes": sum(bool(f.guard_reasons) and f.outcome in ("crash", "out_of_bounds")
-                                   for f in self.flights),
-            "preventable_guarded_crashes": sum(bool(f.guard_reasons) and f.outcome in ("crash", "out_of_bounds")
-                                               and (f.guard_margin_m or 0.0) > 0.0 for f in self.flights),
+            "guarded": guarded, "guard": self.guard,
+            "interventions": len(taken),
+            "guarded_crashes": sum(f.crashed for f in taken),
+            "unflagged_crashes": unflagged,
+            "preventable_guarded_crashes": unflagged + sum(f.crashed and (f.guard_margin_m or 0.0) > 0.0
+                                                           for f in taken),
             "intervention_reasons": {r: sum(r in f.guard_reasons for f in self.flights)
                                      for r in sorted({r for f in self.flights for r in f.guard_reasons})},
         }
 
 
 def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = None,
-             guard: Guard | None = None) -> list[Flight]:
+             guard: Guard | None = None, judge: Guard | None = None) -> list[Flight]:
     """Fly each of ``env.num_envs`` vehicles through its first episode (no curriculum).
 
     ``transfer`` delays and perturbs what the policy sees and does; ``guard`` watches the true state
     on the vehicle's side, after the action delay, and takes over where it fires (latched until the
-    episode ends).
+    episode ends); from then on its commands reach the vehicle undelayed, and none of the policy's.
+    ``judge`` (default: ``guard``) assesses the braking room at each take-over
+    (:meth:`~pafl.guards.Guard.assess`): the same guard built on the flown vehicle judges by the true
+    physics which crashes braking could have prevented.
     """
+    judge = judge or guard
     n = env.num_envs
     obs, _ = env.reset()
     if transfer is not None:
@@ -95,9 +108,12 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
         if transfer is not None:
             action = transfer.act(action)
         if guard is not None:
-            action, _ = guard(env.dyn.state, action)
+            was = guard.active.clone()
+            action, _ = guard(env.dyn.state, action, goal=next_goal(env))
             reasons = torch.where(alive, guard.reason, reasons)
-            margins = torch.where(alive, guard.margin, margins)
+            new = guard.active & ~was & alive
+            if new.any():
+                margins[new] = judge.assess(env.dyn.state, new)
         obs, _, done, extras = env.step(action)
         done = done.bool()
         if transfer is not None:
@@ -130,6 +146,13 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
                               guard_reasons=tuple(Guard.reasons(int(reasons[i]))),
                               guard_margin_m=None if margins[i].isnan() else float(margins[i])))
     return flights
+
+
+def next_goal(env: FlightEnv) -> torch.Tensor:
+    """``(N, 3)``: the goal of the envs whose next target is the goal (every waypoint passed), NaN rows elsewhere."""
+    last = len(env.targets) - 1
+    goal = env.targets[last].expand(env.num_envs, 3)
+    return torch.where((env.target_idx >= last)[:, None], goal, torch.full_like(goal, float("nan")))
 
 
 def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) -> FlightEnv:

@@ -8,7 +8,7 @@ from pafl.dynamics import QuadParams, QuadState
 from pafl.registry import GUARDS
 from pafl.worlds import World
 
-REASONS = ("tilt", "low", "contact")  # bit i of a reason mask is REASONS[i]
+REASONS = ("tilt", "low", "contact", "bounds")  # bit i of a reason mask is REASONS[i]
 
 
 class Guard:
@@ -24,7 +24,7 @@ class Guard:
         self.device = torch.device(device)
         self.active = torch.zeros(num_envs, dtype=torch.bool, device=self.device)
         self.reason = torch.zeros(num_envs, dtype=torch.long, device=self.device)  # mask at take-over
-        # at take-over: obstacle-free straight distance ahead minus the least stopping distance (m);
+        # at take-over: the braking room to spare on the guard's own model (m, :meth:`assess`);
         # > 0 means braking could still stop short of what lay ahead (NaN: not assessed)
         self.margin = torch.full((num_envs,), float("nan"), device=self.device)
 
@@ -38,9 +38,16 @@ class Guard:
         self.reason[ids] = 0
         self.margin[ids] = float("nan")
 
-    def __call__(self, state: QuadState, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """The action ``(N, 4)`` to apply and the override mask ``(N,)`` (envs the guard flies now)."""
-        reason = self.watch(state)
+    def __call__(self, state: QuadState, action: torch.Tensor,
+                 goal: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """The action ``(N, 4)`` to apply and the override mask ``(N,)`` (envs the guard flies now).
+
+        ``action`` is what reaches the vehicle from the policy (after any transfer delay); where the guard
+        flies, its own command replaces it undelayed (it is the onboard safety controller). ``goal``
+        ``(N, 3)``: the goal position of envs whose next target is the goal, NaN rows elsewhere (None:
+        unknown); the watcher uses it not to fire on an arrival.
+        """
+        reason = self.watch(state, goal)
         new = (reason != 0) & ~self.active
         if new.any():
             self.reason[new] = reason[new]
@@ -50,12 +57,20 @@ class Guard:
             return action, self.active.clone()
         return torch.where(self.active[:, None], self.recover(state), action), self.active.clone()
 
-    def watch(self, state: QuadState) -> torch.Tensor:
+    def watch(self, state: QuadState, goal: torch.Tensor | None = None) -> torch.Tensor:
         """``(N,)`` reason mask, bit ``i`` for ``REASONS[i]``; 0 where the state is safe."""
         return torch.zeros(self.num_envs, dtype=torch.long, device=self.device)
 
     def take_over(self, state: QuadState, new: torch.Tensor) -> None:
-        """Called once for the envs ``new`` ``(N,)`` bool that the guard takes over in this step."""
+        """Called once for the envs ``new`` ``(N,)`` bool that the guard takes over in this step; sets ``margin``."""
+        self.margin[new] = self.assess(state, new)
+
+    def assess(self, state: QuadState, ids: torch.Tensor | None = None) -> torch.Tensor:
+        """The braking room to spare of envs ``ids`` (bool ``(N,)``; None: all), m: > 0 where braking now, on this
+        guard's vehicle model, could still stop short of obstacles and the flight volume's faces; NaN: not
+        assessed. Evaluation asks a guard built on the flown vehicle which crashes were preventable."""
+        n = self.num_envs if ids is None else int(ids.sum())
+        return torch.full((n,), float("nan"), device=self.device)
 
     def recover(self, state: QuadState) -> torch.Tensor:
         """``(N, 4)`` normalised CTBR actions of the recovery controller."""
@@ -74,7 +89,8 @@ class NoGuard(Guard):
     def enabled(self) -> bool:
         return False
 
-    def __call__(self, state: QuadState, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    def __call__(self, state: QuadState, action: torch.Tensor,
+                 goal: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         return action, self.active
 
 

@@ -1,5 +1,8 @@
-"""Guards: the watcher on hand-made unsafe states, latching, the brake-and-hover controller, and
-guarded evaluation (interventions counted, no preventable crash)."""
+"""Guards: the watcher on hand-made unsafe states (tilt, low, contact, bounds with its goal exemption),
+latching, the braking-room assessment, the brake-and-hover controller (over the top, whole-vector rate
+saturation, the take-over line), undelayed take-over in fly_case, the crash accounting, and guarded
+evaluation (interventions counted, no preventable crash; the shipped teacher on PyBullet under the hitl
+and stress presets)."""
 
 from __future__ import annotations
 
@@ -13,17 +16,19 @@ import yaml
 from pafl.dynamics import QuadState
 from pafl.env.flight_env import OBS_GROUP
 from pafl.eval.evaluate import markdown_table
-from pafl.eval.flights import CaseResult, evaluation_env, fly_case
+from pafl.eval.flights import CaseResult, Flight, evaluation_env, fly_case, next_goal
 from pafl.guards import REASONS, Guard, NoGuard, build_guard
 from pafl.guards.recovery import RecoveryGuard
-from pafl.math3d import body_z, quat_from_yaw
+from pafl.math3d import body_z, quat_from_yaw, quat_to_matrix
 from pafl.registry import DYNAMICS, GUARDS, RegistryError
+from pafl.transfer import Perturbations, TransferConfig
 from pafl.worlds.world import World, geometry_from_lists
 from tests.helpers import CONFIGS, composed, quad_params, shipped_world
 
-TILT, LOW, CONTACT = (1 << REASONS.index(r) for r in ("tilt", "low", "contact"))
+TILT, LOW, CONTACT, BOUNDS = (1 << REASONS.index(r) for r in ("tilt", "low", "contact", "bounds"))
 RECOVERY = yaml.safe_load((CONFIGS / "guard" / "recovery.yaml").read_text())
 COLUMN = (2.0, 0.0)  # the one column of the test world, r = 0.1
+TEACHER = CONFIGS.parent / "assets" / "columns_teacher"  # the shipped Columns teacher
 
 
 def _world(columns=((*COLUMN, 0.1, 0.0, 3.0),)) -> World:
@@ -35,10 +40,13 @@ def _guard(n: int, world: World | None = None) -> RecoveryGuard:
     return build_guard(RECOVERY, quad_params(), world or _world(), n)
 
 
-def _state(pos, vel=None, quat=None) -> QuadState:
+def _state(pos, vel=None, quat=None, omega=None) -> QuadState:
     n = len(pos)
     s = QuadState.zeros(n, "cpu")
+    s.motor[:] = quad_params().hover_thrust / 4  # motors at hover
     s.pos = torch.tensor(pos, dtype=torch.float32)
+    if omega is not None:
+        s.omega = torch.tensor(omega, dtype=torch.float32)
     if vel is not None:
         s.vel = torch.tensor(vel, dtype=torch.float32)
     if quat is not None:
@@ -49,6 +57,17 @@ def _state(pos, vel=None, quat=None) -> QuadState:
 def _roll(deg: float) -> torch.Tensor:
     h = math.radians(deg) / 2
     return torch.tensor([math.cos(h), math.sin(h), 0.0, 0.0])
+
+
+def _pitch(deg: float) -> torch.Tensor:
+    """Thrust axis tilted ``deg`` from up towards +x."""
+    h = math.radians(deg) / 2
+    return torch.tensor([math.cos(h), 0.0, math.sin(h), 0.0])
+
+
+A_MAX = 4 * 7.0 / 0.85  # planner drone, m/s^2
+A_SIDE = math.sqrt(A_MAX**2 - 9.81**2)  # full horizontal braking with the altitude held
+LAG = 1 / 20 + 2 * 0.033  # rate loop, then motors
 
 
 def test_registered_and_built_from_config():
@@ -85,18 +104,156 @@ def test_take_over_latches_until_reset_and_measures_the_margin():
     action, override = g(unsafe, policy)
     assert override.tolist() == [True, False] and g.reason.tolist() == [CONTACT, 0]
     assert torch.equal(action[1], policy[1]) and not torch.equal(action[0], policy[0])
-    # 1.75 m to contact; least stop from 10 m/s level: a_brake = sqrt(a_max^2 - g^2) = 31.4 m/s^2, the
-    # thrust axis turns atan(31.4 / 9.81) = 1.27 rad at 10 rad/s (1.27 m flown meanwhile),
-    # then 10^2 / (2 a_brake) = 1.59 m: too late to stop, margin -1.1 m
-    a_brake = math.sqrt((4 * 7.0 / 0.85) ** 2 - 9.81**2)
-    stop = 10.0 * math.atan2(a_brake, 9.81) / 10.0 + 100.0 / (2 * a_brake)
-    assert float(g.margin[0]) == pytest.approx(1.75 - stop, abs=0.06)
+    # 1.75 m to contact; stop from 10 m/s level, hovering: the loops respond (0.116 s), the thrust axis turns
+    # atan(31.4 / 9.81) = 1.27 rad at 10 rad/s (2.43 m flown meanwhile), then 10^2 / (2 * 31.4) = 1.59 m
+    stop = 10.0 * (LAG + math.atan2(A_SIDE, 9.81) / 10.0) + 100.0 / (2 * A_SIDE)
+    assert float(g.stop_distance(unsafe)[0]) == pytest.approx(stop, rel=1e-3)
+    assert float(g.margin[0]) == pytest.approx(1.75 - stop, abs=0.06)  # too late to stop: -2.3 m
+    assert float(g.assess(unsafe, torch.tensor([True, False]))[0]) == pytest.approx(float(g.margin[0]))
     safe = _state([[-5.0, 5.0, 1.5], [-5.0, 5.0, 1.5]])
     _, override = g(safe, policy)
     assert override.tolist() == [True, False]  # latched: a safe state does not hand control back
     g.reset(torch.tensor([0]))
     _, override = g(safe, policy)
     assert override.tolist() == [False, False] and math.isnan(float(g.margin[0]))
+
+
+def test_bounds_rule_predicts_an_exit_within_the_stopping_distance():
+    g = _guard(6)
+    s = _state(
+        [[17.0, 10.0, 1.5],   # 10 m/s, 3 m from the +x side: needs 4.0 m to stop
+         [5.0, 10.0, 1.5],    # the same 15 m away: safe (4.0 m + 0.3 s of flight = 7 m)
+         [-10.0, -17.0, 1.5],  # 10 m/s towards the -y side, 3 m away
+         [-10.0, 10.0, 3.7],  # climbing at 2 m/s 1.3 m below the ceiling, tilted forward: cutting the thrust stops it
+         [-10.0, 10.0, 4.5],  # the same 0.5 m below it
+         [-10.0, 10.0, 1.5]],  # hovering
+        vel=[[10.0, 0, 0], [10.0, 0, 0], [0, -10.0, 0], [1.0, 2.0, 2.0], [1.0, 2.0, 2.0], [0, 0, 0]],
+        quat=torch.stack([_pitch(65.0) if i in (3, 4) else torch.tensor([1.0, 0, 0, 0]) for i in range(6)]))
+    assert g.watch(s).tolist() == [BOUNDS, 0, BOUNDS, 0, BOUNDS, 0]
+    slack = g.face_slack(s)
+    stop = 10.0 * (LAG + math.atan2(A_SIDE, 9.81) / 10.0) + 100.0 / (2 * A_SIDE)
+    assert float(slack[0, 0]) == pytest.approx(3.0 - stop, abs=1e-3) and math.isinf(float(slack[0, 3]))
+    assert float(slack[3, 2]) == pytest.approx(1.3 - (2 * 0.033 + 4 / (2 * 9.81)), abs=1e-3)  # ceiling: no turn
+
+
+def test_bounds_rule_leaves_an_arrival_steering_onto_the_goal_alone():
+    g = _guard(6)
+    p, v = [10.0, 10.0, 1.5], [20.0, 0.0, 0.0]  # 20 m/s, 10 m before the +x side: 11 m to stop
+    s = _state([p] * 6, vel=[v] * 6)
+    nan = [float("nan")] * 3
+    goal = torch.tensor([
+        [12.5, 10.1, 1.5],   # 2.5 m ahead, 0.1 m off the line: the next step reaches it
+        [12.5, 10.35, 1.5],  # 0.35 m off, 0.125 s away: 0.26 m of sideways correction still possible
+        [12.5, 11.0, 1.5],   # 1 m off: a certain miss
+        [9.5, 10.5, 1.5],    # passed, 0.5 m to the side: missed
+        nan,                 # the next target is a waypoint: no goal to arrive at
+        [25.0, 10.0, 1.5]])  # beyond the side (a goal the line only meets outside the volume)
+    assert g.watch(s, goal).tolist() == [0, 0, BOUNDS, BOUNDS, BOUNDS, BOUNDS]
+    assert (g.watch(s) == BOUNDS).all()  # no goal given: every predicted exit fires
+
+
+def test_next_goal_only_where_the_goal_is_the_next_target():
+    class _Env:
+        num_envs = 2
+        targets = torch.tensor([[1.0, 0.0, 1.0], [5.0, 0.0, 1.0]])  # a waypoint, then the goal
+        target_idx = torch.tensor([0, 1])
+
+    goal = next_goal(_Env())
+    assert goal[0].isnan().all() and goal[1].tolist() == [5.0, 0.0, 1.0]
+
+
+def test_braking_room_counts_the_loops_lag_a_present_rotation_and_the_fall():
+    g = _guard(4)
+    level = _state([[-10.0, 10.0, 1.5]] * 4, vel=[[10.0, 0, 0]] * 4,
+                   quat=torch.stack([torch.tensor([1.0, 0, 0, 0])] * 2 + [_pitch(100.0)] * 2),
+                   omega=[[0, 0, 0], [0, 0, 0], [0, 0, 0], [0, 10.0, 0]])
+    d = g.stop_distance(level)
+    assert float(d[0]) == pytest.approx(10.0 * (LAG + math.atan2(A_SIDE, 9.81) / 10.0) + 100.0 / (2 * A_SIDE),
+                                        rel=1e-3)
+    # flipped forward 100 deg: the axis turns 100 + 73 deg to full braking, and falls on the way
+    assert float(d[2]) > float(d[0]) + 10.0 * math.radians(100.0) / 10.0
+    t, z, vz = g.until_upright(level)
+    assert float(t[0]) == pytest.approx(LAG, abs=1e-6) and float(z[0]) == pytest.approx(1.5, abs=1e-5)
+    assert float(vz[0]) == pytest.approx(0.0, abs=1e-5)  # hovering and upright: no fall
+    assert float(t[2]) == pytest.approx(LAG + math.radians(100.0) / 10.0, rel=1e-3)
+    # the hover thrust pointing 10 deg below the horizontal, then a short free fall, then lift on the way up
+    assert float(vz[2]) < -0.05 and float(z[2]) < 1.4
+    # still pitching forward at 10 rad/s: 1 / rate_gain + motor_tau = 0.083 s more of it (0.83 rad) before the
+    # loops have reversed it, so later upright, lower and faster down, and a longer stop
+    assert float(t[3] - t[2]) == pytest.approx(0.083, abs=2e-3)
+    assert float(z[3]) < float(z[2]) and float(vz[3]) < float(vz[2]) and float(d[3]) > float(d[2])
+    low = _state([[-10.0, 10.0, 0.6]], vel=[[10.0, 0, -3.0]])  # 0.1 m above min_height, falling at 3 m/s
+    assert math.isinf(float(_guard(1).stop_distance(low)[0]))  # the floor cannot be avoided
+
+
+def test_recover_saturates_the_rate_vector_as_a_whole():
+    g = _guard(1)
+    s = _state([[-10.0, 10.0, 1.5]], vel=[[0.0, 0.0, 0.0]],
+               quat=torch.nn.functional.normalize(torch.tensor([[0.5, 0.6, 0.3, 0.0]]), dim=-1))
+    g.active[:] = True
+    g.take_over(s, g.active)
+    rates = g.recover(s)[0, 1:3]
+    assert float(rates.abs().max()) == pytest.approx(1.0)  # saturated...
+    rot = quat_to_matrix(s.quat)[0]
+    axis = torch.cross(rot[:, 2], torch.tensor([0.0, 0.0, 1.0]), dim=0)
+    want = (rot.T @ axis)[:2]
+    assert float(torch.nn.functional.cosine_similarity(rates, want, dim=0)) > 0.999  # ...along the error
+
+
+def test_recovery_swings_a_forward_flip_back_over_the_top():
+    q = quad_params()
+    world = _world(columns=())
+    g = _guard(1, world)
+    dyn = DYNAMICS.build("analytic", quad=q, num_envs=1, device="cpu")
+    yaw = quat_from_yaw(torch.tensor(0.3))  # flying along x rotated by 0.3 rad
+    flip = torch.tensor([math.cos(math.radians(55)), 0.0, math.sin(math.radians(55)), 0.0])  # 110 deg forward
+    from pafl.math3d import quat_mul
+
+    v = torch.tensor([[11.0 * math.cos(0.3), 11.0 * math.sin(0.3), 0.0]])
+    dyn.reset(torch.arange(1), torch.tensor([[0.0, 0.0, 2.0]]), quat_mul(yaw[None], flip[None]), vel=v)
+    g.active[:] = True
+    g.take_over(dyn.state, g.active)
+    side = torch.tensor([-math.sin(0.3), math.cos(0.3), 0.0])
+    worst = 0.0
+    for _ in range(25):  # 0.5 s: over the top and braking
+        dyn.step(*dyn.action_to_ctbr(g.recover(dyn.state)))
+        worst = max(worst, abs(float(body_z(dyn.state.quat)[0] @ side)))
+    assert worst < 0.1  # the thrust axis stays in the vertical plane of the flight: nothing pushes sideways
+    assert float(body_z(dyn.state.quat)[0, 2]) > 0.4 and float(dyn.state.vel[0] @ v[0]) < 11.0**2
+
+
+def _judge_flip_state() -> QuadState:
+    """The hitl take-over that crashed with braking room to spare before the fix (Columns case 0, run 9):
+    flipped 104 deg forward at 11 m/s, still rotating, the column at (-1.24, 3.25) 6.3 m ahead and 0.5 m to
+    the side of the straight line."""
+    s = _state([[-0.9341, -2.9889, 1.7878]], vel=[[-1.45, 11.086, 0.052]], omega=[[-5.89, 4.32, -1.38]],
+               quat=torch.tensor([[0.4901, -0.3637, 0.7015, 0.368]]))
+    return s
+
+
+@pytest.mark.parametrize("backend", ["analytic", pytest.param("pybullet", marks=pytest.mark.pybullet)])
+def test_recovery_saves_the_take_over_it_had_room_for(backend):
+    if backend == "pybullet":
+        pytest.importorskip("pybullet")
+    world = shipped_world("columns")
+    flown = quad_params(mass=1.1 * 0.85)  # the hitl vehicle
+    g = _guard(1, world)
+    start = _judge_flip_state()
+    assert float(_guard(1, world).__class__(flown, world, 1).assess(start)[0]) > 0  # room to spare on the flown one
+    dyn = DYNAMICS.build(backend, quad=flown, num_envs=1, device="cpu")
+    dyn.load_obstacles(world.geometry)
+    dyn.reset(torch.arange(1), start.pos, start.quat, vel=start.vel, omega=start.omega)
+    g.active[:] = True
+    g.take_over(dyn.state, g.active)
+    line, heading = start.pos[0, :2], torch.nn.functional.normalize(start.vel[0, :2], dim=0)
+    clear, across = float("inf"), 0.0
+    for _ in range(100):  # 2 s
+        dyn.step(*dyn.action_to_ctbr(g.recover(dyn.state)))
+        clear = min(clear, float(world.geometry.sdf(dyn.state.pos)[0]))
+        e = dyn.state.pos[0, :2] - line
+        across = max(across, abs(float(e[0] * heading[1] - e[1] * heading[0])))
+    assert clear > 0.15 and float(dyn.state.vel.norm()) < 0.3  # stopped without touching anything
+    assert across < 0.15  # on the straight line whose room was measured
 
 
 @pytest.mark.parametrize("backend", ["analytic", pytest.param("pybullet", marks=pytest.mark.pybullet)])
@@ -173,7 +330,9 @@ def test_guarded_run_never_ends_in_a_crash_it_could_prevent(guarded_runs):
     res = guarded_runs["recovery"]
     s = res.summary()
     assert s["guarded"] and s["interventions"] == 6 and s["intervention_reasons"] == {"contact": 6}
-    assert all(f.guard_margin_m > 0 for f in res.flights)  # it took over while a stop was still possible
+    # at 5.5 m/s the contact rule's 0.3 s look-ahead is about the braking distance: it takes over at the limit
+    # (room -0.1..0 m), and braking with the sideways dodge still stops short
+    assert all(abs(f.guard_margin_m) < 0.25 for f in res.flights)
     assert s["crash_count"] == 0 and s["out_of_bounds_count"] == 0 and s["preventable_guarded_crashes"] == 0
     assert s["time_out_count"] == 6  # hovering when the time ran out
     assert all(f.pos[-1, 1] < -0.25 for f in res.flights)  # stopped short of the column
@@ -187,3 +346,98 @@ def test_table_has_a_guard_column_only_when_guarded(guarded_runs):
     table = markdown_table(rows)
     assert "Guard interventions" in table and "| 6 / 6 |" in table and "| 0 / 6 |" in table
 
+
+
+# ---------------------------------------------------------------------- take-over in fly_case and accounting
+class _GuardFromStep(Guard):
+    """Takes every env over from the ``at``-th step on and flies a constant command."""
+
+    def __init__(self, *args, at: int, command: float, **kw):
+        super().__init__(*args, **kw)
+        self.at, self.command, self.calls = at, command, 0
+
+    def watch(self, state, goal=None):
+        self.calls += 1
+        return torch.full((self.num_envs,), int(self.calls >= self.at), dtype=torch.long)
+
+    def recover(self, state):
+        return torch.full((self.num_envs, 4), self.command)
+
+
+def test_fly_case_hands_the_vehicle_to_the_guard_undelayed():
+    """Under a 40 ms action delay the policy's actions reach the vehicle two steps late; from the take-over on
+    only the guard's commands do, at once: none of the policy's still in the delay line."""
+    env = evaluation_env(copy.deepcopy(composed()), 0, 2)
+    applied, step = [], env.step
+
+    def recording_step(action):
+        applied.append(float(action[0, 0]))
+        return step(action)
+
+    env.step = recording_step
+    k = iter(range(10_000))
+    policy = lambda obs: torch.full((2, 4), 0.01 * next(k))  # noqa: E731  (action k at step k)
+    delay = Perturbations(TransferConfig(action_delay_s=0.04), 2, env.dt, env.dyn.hover_action(2), torch.Generator())
+    guard = _GuardFromStep(quad_params(), env.world, 2, at=6, command=-0.25)
+    flights = fly_case(env, policy, transfer=delay, guard=guard)
+    hover = float(env.dyn.hover_action(1)[0, 0])
+    assert applied[:2] == pytest.approx([hover, hover])
+    assert applied[2:5] == pytest.approx([0.0, 0.01, 0.02])  # the policy's, two steps late
+    assert applied[5:] == pytest.approx([-0.25] * len(applied[5:]))  # from the 6th step: the guard's
+    assert all(f.guard_reasons == ("tilt",) for f in flights)
+
+
+def _flight(outcome: str, reasons=(), margin=None) -> Flight:
+    z = torch.zeros(1, 3)
+    return Flight(outcome == "success", outcome, 1.0, z, z, guard_reasons=reasons, guard_margin_m=margin)
+
+
+def test_preventable_crashes_count_unflagged_ones_and_those_with_room():
+    flights = [_flight("crash"),  # never flagged: the guard let it crash
+               _flight("out_of_bounds"),  # never flagged exit
+               _flight("crash", ("tilt",), 0.8),  # braking room to spare, crashed anyway
+               _flight("crash", ("contact",), -1.5),  # too late to stop
+               _flight("out_of_bounds", ("bounds",), -7.0),  # a certain miss at 22 m/s, 2.5 m before the side
+               _flight("time_out", ("tilt",), 1.0),  # saved
+               _flight("success")]
+    s = CaseResult("columns", 0, "case0", flights, guard="recovery").summary()
+    assert (s["interventions"], s["guarded_crashes"], s["unflagged_crashes"]) == (4, 3, 2)
+    assert s["preventable_guarded_crashes"] == 3 and s["intervention_reasons"] == {"bounds": 1, "contact": 1,
+                                                                                   "tilt": 2}
+    s = CaseResult("columns", 0, "case0", flights[:2], guard="none").summary()
+    assert (s["unflagged_crashes"], s["preventable_guarded_crashes"]) == (0, 0)  # no guard watched
+
+
+# ---------------------------------------------------------------------- the shipped teacher on PyBullet
+@pytest.fixture(scope="module")
+def teacher_runs(tmp_path_factory):
+    """The shipped Columns teacher, 20 runs of case 0, with the recovery guard: PyBullet under the hitl and
+    stress presets, and clean on both backends (what ``pafl-eval assets/columns_teacher --preset ...`` flies)."""
+    pytest.importorskip("pybullet")
+    from pafl.cli.common import load_run_config
+    from pafl.cli.evaluate import apply_presets
+    from pafl.eval.evaluate import evaluate
+
+    out = {}
+    for name, presets in {"hitl": ["dynamics=pybullet", "transfer=hitl"],
+                          "stress": ["dynamics=pybullet", "transfer=stress"],
+                          "clean_pybullet": ["dynamics=pybullet"], "clean_analytic": []}.items():
+        cfg = apply_presets(load_run_config(TEACHER), [*presets, "guard=recovery"])
+        cfg["eval"] = {**cfg.get("eval", {}), "plots": False, "runs_per_case": 20}
+        out[name] = evaluate(cfg, TEACHER / "model_500.pt", tmp_path_factory.mktemp(name), progress=False)[0]
+    return out
+
+
+@pytest.mark.pybullet  # the four evaluations take about 10 s here
+@pytest.mark.parametrize("preset", ["hitl", "stress"])
+def test_teacher_on_pybullet_never_crashes_where_the_guard_could_have_prevented_it(teacher_runs, preset):
+    s = teacher_runs[preset]
+    assert s["guarded"] and s["runs"] == 20 and s["interventions"] >= 15  # the delay breaks this teacher
+    assert s["unflagged_crashes"] == 0 and s["preventable_guarded_crashes"] == 0
+
+
+@pytest.mark.pybullet
+@pytest.mark.parametrize("backend", ["clean_analytic", "clean_pybullet"])
+def test_guard_leaves_clean_teacher_flights_alone(teacher_runs, backend):
+    s = teacher_runs[backend]
+    assert s["interventions"] == 0 and s["success_rate"] == 1.0
