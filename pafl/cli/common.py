@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -41,3 +43,25 @@ def load_run_config(path: str | Path) -> dict[str, Any]:
     if not f.is_file():
         raise FileNotFoundError(f"no resolved config at {f}")
     return OmegaConf.to_container(OmegaConf.load(f), resolve=True)
+
+
+USER_ERRORS = (KeyError, ValueError, FileNotFoundError, RuntimeError)
+
+
+def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callable[[], None]:
+    """A console entry point: compose ``configs/config.yaml`` with the command line (Hydra), run
+    ``job(plain config, run dir)``, and turn a user error into one line on stderr and exit code 2."""
+    import hydra
+    from hydra.core.hydra_config import HydraConfig
+
+    def _task(cfg: DictConfig) -> None:
+        try:
+            job(to_plain(cfg), HydraConfig.get().runtime.output_dir)
+        except USER_ERRORS as e:
+            print(f"{prog}: error: {e}", file=sys.stderr)
+            raise SystemExit(2) from None
+
+    def main() -> None:
+        hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(_task)()
+
+    return main

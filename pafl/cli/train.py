@@ -2,30 +2,19 @@
 
 from __future__ import annotations
 
-import sys
+from typing import Any
 
-import hydra
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
-
-from pafl.cli.common import config_dir, to_plain
+from pafl.cli.common import hydra_main
 
 
-def _main(cfg: DictConfig) -> None:
+def _train(cfg: dict[str, Any], run_dir: str) -> None:
     from pafl.training import train
 
-    run_dir = HydraConfig.get().runtime.output_dir
-    try:
-        ckpt = train(to_plain(cfg), run_dir)
-    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
-        print(f"pafl-train: error: {e}", file=sys.stderr)
-        raise SystemExit(2) from None
+    ckpt = train(cfg, run_dir)
     print(f"pafl-train: done; last checkpoint {ckpt}")
 
 
-def main() -> None:
-    hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(_main)()
-
+main = hydra_main("pafl-train", _train)
 
 if __name__ == "__main__":
     main()

@@ -6,24 +6,15 @@ rsl_distillation``) and evaluates teacher and student; the run dir is Hydra's (`
 
 from __future__ import annotations
 
-import sys
+from typing import Any
 
-import hydra
-from hydra.core.hydra_config import HydraConfig
-from omegaconf import DictConfig
-
-from pafl.cli.common import config_dir, to_plain
+from pafl.cli.common import hydra_main
 
 
-def _main(cfg: DictConfig) -> None:
+def _vision(cfg: dict[str, Any], run_dir: str) -> None:
     from pafl.vision.pipeline import run_pipeline
 
-    run_dir = HydraConfig.get().runtime.output_dir
-    try:
-        results = run_pipeline(to_plain(cfg), run_dir)
-    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
-        print(f"pafl-vision: error: {e}", file=sys.stderr)
-        raise SystemExit(2) from None
+    results = run_pipeline(cfg, run_dir)
     print(open(f"{run_dir}/table.md").read())
     for b in results["bar"]:
         ratio = b["time_ratio_minus_1"]
@@ -34,9 +25,7 @@ def _main(cfg: DictConfig) -> None:
           f"student in {run_dir}/student")
 
 
-def main() -> None:
-    hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(_main)()
-
+main = hydra_main("pafl-vision", _vision)
 
 if __name__ == "__main__":
     main()
