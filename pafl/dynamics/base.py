@@ -123,6 +123,7 @@ class Dynamics(ABC):
         self.quad, self.num_envs, self.dt, self.substeps = quad, num_envs, dt, substeps
         self.device = torch.device(device)
         self.state = QuadState.zeros(num_envs, self.device)
+        self._omega_max = torch.tensor(quad.omega_max, device=self.device)
 
     def action_to_ctbr(self, action: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         """Normalised actions ``(N, 4)`` in [-1, 1] -> collective thrust ``(N,)`` N, body rates ``(N, 3)``.
@@ -131,7 +132,7 @@ class Dynamics(ABC):
         """
         a = action.clamp(-1.0, 1.0)
         thrust = 0.5 * (a[:, 0] + 1.0) * self.quad.max_total_thrust
-        rates = a[:, 1:4] * torch.tensor(self.quad.omega_max, device=a.device)
+        rates = a[:, 1:4] * self._omega_max
         return thrust, rates
 
     def hover_action(self, n: int) -> torch.Tensor:

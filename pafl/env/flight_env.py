@@ -109,8 +109,6 @@ class FlightEnv(VecEnv):
         self.nonfinite_resets = 0
         self.terminal_pos = torch.zeros(n, 3, device=dev)  # where each env's last episode ended
         self._sdf_pos = torch.zeros(n, device=dev)  # clearance of the current positions
-        self._lo = torch.tensor(world.bounds_min, device=dev)
-        self._hi = torch.tensor(world.bounds_max, device=dev)
         dynamics.load_obstacles(world.geometry)  # a backend with a collision engine (pybullet) builds them
         self.reset_envs(torch.arange(n, device=dev))
 

@@ -65,6 +65,7 @@ class World:
     description: str = ""
     source_file: str = ""
     spec: dict[str, Any] = field(default_factory=dict, repr=False)
+    _bounds_cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def case(self, index: int) -> Case:
         if not 0 <= index < len(self.cases):
@@ -74,9 +75,11 @@ class World:
 
     def inside_bounds(self, p: torch.Tensor) -> torch.Tensor:
         """``(..., 3)`` -> ``(...)`` bool, True inside the flight volume."""
-        lo = torch.tensor(self.bounds_min, device=p.device, dtype=p.dtype)
-        hi = torch.tensor(self.bounds_max, device=p.device, dtype=p.dtype)
-        return ((p >= lo) & (p <= hi)).all(-1)
+        key = (p.device, p.dtype)
+        if self._bounds_cache.get("key") != key:  # built once per device, not every control step
+            self._bounds_cache = {"key": key, "lo": torch.tensor(self.bounds_min, device=p.device, dtype=p.dtype),
+                                  "hi": torch.tensor(self.bounds_max, device=p.device, dtype=p.dtype)}
+        return ((p >= self._bounds_cache["lo"]) & (p <= self._bounds_cache["hi"])).all(-1)
 
 
 def map_path(name_or_path: str) -> Path:
