@@ -4,9 +4,11 @@ One env instance flies ``num_envs`` vehicles on one world and case. Each control
 checked for NaN/inf, with probability ``action_repeat_prob`` replaced by the env's previous applied
 action (delay randomisation for training), mapped to CTBR and applied by the dynamics backend;
 progress s(p) is measured on the guiding path, the next target (waypoint, then goal) is reached when
-the swept segment of the step comes within ``waypoint_radius`` of it; contact is the swept segment
-coming within ``clearance`` of an obstacle; γ(t) is updated; the composer computes the reward.
-Episodes end on contact, leaving the bounds, reaching the goal after every waypoint, or the time
+the swept segment of the step comes within ``waypoint_radius`` of it, or, for a waypoint standing in
+a gate, crosses the gate's plane inside its opening (:mod:`pafl.worlds.gates`); contact is the
+swept segment coming within ``clearance`` of an obstacle; γ(t) is updated; the composer computes
+the reward. Episodes end on contact, leaving the bounds, missing a waypoint (progress more than
+``miss_margin`` m of path past it, unreached), reaching the goal after every waypoint, or the time
 limit (reported as ``time_outs``). Finished envs reset inside :meth:`step`; envs whose state turns
 non-finite are reset too and counted, so NaN never reaches the learner.
 """
@@ -27,6 +29,7 @@ from pafl.path import GuidingPath
 from pafl.path.guide import GammaConfig
 from pafl.rewards import RewardComposer, RewardState
 from pafl.worlds import World
+from pafl.worlds.gates import Openings
 
 OBS_GROUP = "teacher"
 
@@ -53,6 +56,9 @@ class EnvConfig:
         action_repeat_prob: per env and step, the probability that the vehicle applies the previous applied
             action instead of the new one (one-step delay randomisation, FlightBench's "50 % chance the previous
             action is applied"); 0 never repeats and draws nothing.
+        miss_margin: a waypoint counts as missed, and the episode ends, once progress s(p) lies this many
+            metres of guiding path beyond it while it is unreached; None never ends an episode so (the
+            vehicle may turn back for it). The goal is never missed: s(p) ends there.
     """
 
     num_envs: int = 1024
@@ -63,10 +69,13 @@ class EnvConfig:
     seed: int = 0
     gamma: GammaConfig = field(default_factory=GammaConfig)
     action_repeat_prob: float = 0.0
+    miss_margin: float | None = 1.0
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.action_repeat_prob <= 1.0:
             raise ValueError(f"env.action_repeat_prob={self.action_repeat_prob} must lie in [0, 1]")
+        if self.miss_margin is not None and self.miss_margin <= 0.0:
+            raise ValueError(f"env.miss_margin={self.miss_margin} must be positive (m of path) or null")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -98,6 +107,7 @@ class FlightEnv(VecEnv):
         dev, n = self.device, self.num_envs
         self.generator = torch.Generator(device=dev).manual_seed(cfg.seed)
         self.targets = torch.tensor(self.case.targets, device=dev)  # (T, 3)
+        self.openings = Openings(self.targets, self.case.target_gates, world.waypoint_radius)
         self.target_s = path.target_s.to(dev)
         self._start = torch.tensor(self.case.start, device=dev)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
@@ -152,11 +162,16 @@ class FlightEnv(VecEnv):
 
         s_prev = self.s
         self.s, path_dist = self.path.project(p, s_prev)
-        reached, closest = self._reached_target(p_prev, p)
+        n_targets = len(self.targets)
+        reached, offset = self.openings.reached(p_prev, p, self.target_idx.clamp(max=n_targets - 1))
         radius = self.world.waypoint_radius
-        wp_reward = torch.where(reached, torch.exp(-closest / radius), torch.zeros_like(closest))
+        wp_reward = torch.where(reached, torch.exp(-offset / radius), torch.zeros_like(offset))
         self.target_idx = self.target_idx + reached.long()
-        success = self.target_idx >= len(self.targets)
+        success = self.target_idx >= n_targets
+        missed = torch.zeros_like(success)
+        if self.cfg.miss_margin is not None and n_targets > 1:  # only waypoints can be missed
+            passed_s = self.target_s[self.target_idx.clamp(max=n_targets - 1)] + self.cfg.miss_margin
+            missed = (self.target_idx < n_targets - 1) & (self.s > passed_s)
         out = ~self.world.inside_bounds(p)
         crashed = self._swept_contact(p_prev, p) | out
         engine_contact = self.dyn.contacts()  # None unless the backend has its own collision engine
@@ -173,13 +188,14 @@ class FlightEnv(VecEnv):
                          omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)
         reward = self.rewards(rs)
         reward = torch.where(bad, torch.zeros_like(reward), reward)
-        time_out = (self.episode_length_buf >= self.max_episode_length) & ~success & ~crashed
-        dones = success | crashed | time_out | bad
+        missed &= ~crashed & ~success
+        time_out = (self.episode_length_buf >= self.max_episode_length) & ~success & ~crashed & ~missed
+        dones = success | crashed | missed | time_out | bad
         extras: dict = {"time_outs": time_out | bad}
         if dones.any():
             ids = dones.nonzero(as_tuple=False).squeeze(-1)
             self.nonfinite_resets += int(bad.sum())
-            extras["episode"] = self._episode_stats(ids, success, crashed, out, time_out)
+            extras["episode"] = self._episode_stats(ids, success, crashed, out, missed, time_out)
             self.terminal_pos[ids] = p[ids]
             self.reset_envs(ids)
         return self.get_observations(), reward, dones.float(), extras
@@ -208,14 +224,6 @@ class FlightEnv(VecEnv):
         self.episode_length_buf[ids] = 0
         self.last_action[ids] = self.dyn.hover_action(m)
         self.from_case_start[ids] = ~along
-
-    def _reached_target(self, a: torch.Tensor, b: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Whether segment a→b passes within ``waypoint_radius`` of each env's next target."""
-        tgt = self.targets[self.target_idx.clamp(max=len(self.targets) - 1)]
-        ab = b - a
-        t = (((tgt - a) * ab).sum(-1) / (ab * ab).sum(-1).clamp(min=1e-12)).clamp(0.0, 1.0)
-        closest = (a + t[:, None] * ab - tgt).norm(dim=-1)
-        return closest <= self.world.waypoint_radius, closest
 
     def _swept_contact(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
         """Contact along the step's segment; exact tests only where the endpoint SDFs cannot rule it out.
@@ -256,13 +264,14 @@ class FlightEnv(VecEnv):
         own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action), -1)
         return {"depth": depth.unsqueeze(1), "student": own}
 
-    def _episode_stats(self, ids, success, crashed, out, time_out) -> dict[str, torch.Tensor]:
+    def _episode_stats(self, ids, success, crashed, out, missed, time_out) -> dict[str, torch.Tensor]:
         stats = self.rewards.pop_episode_sums(ids)
         from_start = self.from_case_start[ids]
         self.curriculum.update(success[ids][from_start])
         stats["Episode/success"] = success[ids].float()
         stats["Episode/crash"] = crashed[ids].float()
         stats["Episode/out_of_bounds"] = out[ids].float()
+        stats["Episode/missed_waypoint"] = missed[ids].float()
         stats["Episode/time_out"] = time_out[ids].float()
         won = ids[success[ids] & from_start]
         if len(won):

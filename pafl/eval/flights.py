@@ -24,7 +24,7 @@ class Flight:
     """One evaluated episode. ``pos``/``vel``: ``(T, 3)`` from start to where it ended."""
 
     success: bool
-    outcome: str  # success | crash | out_of_bounds | time_out
+    outcome: str  # success | crash | out_of_bounds | missed_waypoint | time_out
     time_s: float
     pos: torch.Tensor
     vel: torch.Tensor
@@ -65,7 +65,7 @@ class CaseResult:
             "success_rate": self.success_rate,
             "time_mean_s": float(t.mean()) if len(t) else None,
             "time_std_s": float(t.std(unbiased=False)) if len(t) else None,
-            **{f"{o}_count": outcomes.count(o) for o in ("crash", "out_of_bounds", "time_out")},
+            **{f"{o}_count": outcomes.count(o) for o in ("crash", "out_of_bounds", "missed_waypoint", "time_out")},
             "guarded": guarded, "guard": self.guard,
             "interventions": len(taken),
             "guarded_crashes": sum(f.crashed for f in taken),
@@ -130,7 +130,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
             ids = done.nonzero().squeeze(-1).tolist()
             for k, i in enumerate(ids):
                 if alive[i]:
-                    for key in ("success", "out_of_bounds", "crash", "time_out"):
+                    for key in ("success", "out_of_bounds", "crash", "missed_waypoint", "time_out"):
                         if float(ep[f"Episode/{key}"][k]) > 0:
                             outcome[i] = key
                             break

@@ -18,6 +18,7 @@ import yaml
 
 from pafl.geometry import Geometry
 from pafl.registry import WORLDS
+from pafl.worlds.gates import GateOpening
 
 MAPS_DIR = Path(__file__).parent / "maps"
 _TOP_KEYS = {"name", "description", "bounds", "waypoint_radius", "episode_time_s", "obstacles", "cases"}
@@ -38,6 +39,12 @@ class Case:
     waypoints: tuple[tuple[float, float, float], ...] = ()
     start_yaw: float = 0.0  # rad
     source: str = ""
+    gates: tuple[GateOpening | None, ...] = ()  # per waypoint: the gate it stands in (empty: none)
+
+    @property
+    def target_gates(self) -> list[GateOpening | None]:
+        """Per target (waypoints then the goal): its gate, None where it is a point (sphere) target."""
+        return [*(self.gates or (None,) * len(self.waypoints)), None]
 
     @property
     def targets(self) -> list[tuple[float, float, float]]:
@@ -122,11 +129,11 @@ def world_from_spec(spec: Any, where: str, device: str = "cpu") -> World:
     if any(a >= b for a, b in zip(lo, hi)):
         raise WorldError(f"{where}: bounds.min {lo} must be below bounds.max {hi} on every axis")
     obstacles = _mapping(spec["obstacles"], f"{where}: obstacles", set(_GROUPS))
-    geometry = _geometry(obstacles, where, device)
+    geometry, openings = _geometry(obstacles, where, device)
     cases_raw = spec["cases"]
     if not isinstance(cases_raw, list) or not cases_raw:
         raise WorldError(f"{where}: cases must be a non-empty list")
-    cases = [_case(c, f"{where}: cases[{i}]", lo, hi) for i, c in enumerate(cases_raw)]
+    cases = [_case(c, f"{where}: cases[{i}]", lo, hi, openings) for i, c in enumerate(cases_raw)]
     return World(
         name=str(spec["name"]), geometry=geometry, bounds_min=lo, bounds_max=hi, cases=cases,
         waypoint_radius=_positive(spec.get("waypoint_radius", 0.3), f"{where}: waypoint_radius"),
@@ -143,8 +150,9 @@ def geometry_from_lists(cylinders: list, boxes: list, annuli: list, device: str 
 
 
 # ---------------------------------------------------------------------- parsing helpers
-def _geometry(obs: dict, where: str, device: str) -> Geometry:
-    cyl, boxes, ann = [], [], []
+def _geometry(obs: dict, where: str, device: str) -> tuple[Geometry, dict[str, GateOpening]]:
+    """The obstacles as a :class:`Geometry`, and the openings of the named gates."""
+    cyl, boxes, ann, openings = [], [], [], {}
     for i, row in enumerate(_list(obs.get("cylinders", []), f"{where}: obstacles.cylinders")):
         cx, cy, r, z0, z1 = _vec(row, 5, f"{where}: obstacles.cylinders[{i}] ([cx, cy, radius, z_min, z_max])")
         if r <= 0 or z1 <= z0:
@@ -162,7 +170,15 @@ def _geometry(obs: dict, where: str, device: str) -> Geometry:
                              f"{where}: obstacles.slabs[{i}]")
     for i, g in enumerate(_list(obs.get("rect_gates", []), f"{where}: obstacles.rect_gates")):
         k = f"{where}: obstacles.rect_gates[{i}]"
-        boxes += _rect_gate_boxes(_mapping(g, k, {"name", "center", "yaw_deg", "width", "height", "post"}), k)
+        g = _mapping(g, k, {"name", "center", "yaw_deg", "width", "height", "post"})
+        gate = GateOpening.rect(str(g.get("name", k)), _vec(g.get("center"), 3, f"{k}.center"),
+                                math.radians(_number(g.get("yaw_deg", 0.0), f"{k}.yaw_deg")),
+                                _positive(g.get("width", 2.0), f"{k}.width"),
+                                _positive(g.get("height", 2.0), f"{k}.height"),
+                                _positive(g.get("post", 0.03), f"{k}.post"))
+        boxes += _rect_gate_boxes(gate)
+        if "name" in g:
+            openings[gate.name] = gate
     for i, g in enumerate(_list(obs.get("circle_gates", []), f"{where}: obstacles.circle_gates")):
         k = f"{where}: obstacles.circle_gates[{i}]"
         g = _mapping(g, k, {"name", "center", "yaw_deg", "inner_radius", "outer_radius", "thickness"})
@@ -171,9 +187,11 @@ def _geometry(obs: dict, where: str, device: str) -> Geometry:
         r1 = _positive(g.get("outer_radius"), f"{k}.outer_radius")
         if r1 <= r0:
             raise WorldError(f"{k}: outer_radius must exceed inner_radius")
-        ann.append([*c, math.radians(_number(g.get("yaw_deg", 0.0), f"{k}.yaw_deg")), r0, r1,
-                    0.5 * _positive(g.get("thickness"), f"{k}.thickness")])
-    return geometry_from_lists(cyl, boxes, ann, device)
+        yaw = math.radians(_number(g.get("yaw_deg", 0.0), f"{k}.yaw_deg"))
+        ann.append([*c, yaw, r0, r1, 0.5 * _positive(g.get("thickness"), f"{k}.thickness")])
+        if "name" in g:
+            openings[str(g["name"])] = GateOpening.circle(str(g["name"]), c, yaw, r0)
+    return geometry_from_lists(cyl, boxes, ann, device), openings
 
 
 def _slab_boxes(sl: dict, where: str) -> list[list[float]]:
@@ -207,22 +225,19 @@ def _slab_boxes(sl: dict, where: str) -> list[list[float]]:
             for (a, b), (c, d) in cells]
 
 
-def _rect_gate_boxes(g: dict, where: str) -> list[list[float]]:
+def _rect_gate_boxes(g: GateOpening) -> list[list[float]]:
     """Two square posts at ±width/2 across the traversal direction plus a top bar (open bottom)."""
-    cx, cy, cz = _vec(g.get("center"), 3, f"{where}.center")
-    yaw = math.radians(_number(g.get("yaw_deg", 0.0), f"{where}.yaw_deg"))
-    w = _positive(g.get("width", 2.0), f"{where}.width")
-    h = _positive(g.get("height", 2.0), f"{where}.height")
-    t = _positive(g.get("post", 0.03), f"{where}.post")
-    lat = (-math.sin(yaw), math.cos(yaw))  # across the gate
-    posts = [[cx + s * 0.5 * w * lat[0], cy + s * 0.5 * w * lat[1], cz, 0.5 * t, 0.5 * t, 0.5 * h, yaw]
+    cx, cy, cz = g.center
+    w, h, t = g.width, g.height, g.post
+    lat = (-math.sin(g.yaw), math.cos(g.yaw))  # across the gate
+    posts = [[cx + s * 0.5 * w * lat[0], cy + s * 0.5 * w * lat[1], cz, 0.5 * t, 0.5 * t, 0.5 * h, g.yaw]
              for s in (-1.0, 1.0)]
-    bar = [cx, cy, cz + 0.5 * h - 0.5 * t, 0.5 * t, 0.5 * (w + t), 0.5 * t, yaw]
+    bar = [cx, cy, cz + 0.5 * h - 0.5 * t, 0.5 * t, 0.5 * (w + t), 0.5 * t, g.yaw]
     return [*posts, bar]
 
 
-def _case(c: Any, where: str, lo: tuple, hi: tuple) -> Case:
-    c = _mapping(c, where, {"name", "start", "goal", "waypoints", "start_yaw_deg", "source"})
+def _case(c: Any, where: str, lo: tuple, hi: tuple, openings: dict[str, GateOpening]) -> Case:
+    c = _mapping(c, where, {"name", "start", "goal", "waypoints", "gates", "start_yaw_deg", "source"})
     for key in ("start", "goal"):
         if key not in c:
             raise WorldError(f"{where}: missing key '{key}'")
@@ -232,7 +247,18 @@ def _case(c: Any, where: str, lo: tuple, hi: tuple) -> Case:
     for label, p in [("start", start), ("goal", goal), *((f"waypoints[{j}]", w) for j, w in enumerate(wps))]:
         if not all(a <= v <= b for a, v, b in zip(lo, p, hi)):
             raise WorldError(f"{where}.{label} {list(p)} lies outside the bounds {list(lo)}..{list(hi)}")
-    return Case(name=str(c.get("name", where)), start=start, goal=goal, waypoints=wps,
+    gates: tuple[GateOpening | None, ...] = ()
+    if c.get("gates") is not None:
+        names = _list(c["gates"], f"{where}.gates")
+        if len(names) != len(wps):
+            raise WorldError(f"{where}.gates names {len(names)} gates for {len(wps)} waypoints (one per waypoint, "
+                             "null for a waypoint without a gate)")
+        unknown = [g for g in names if g is not None and str(g) not in openings]
+        if unknown:
+            raise WorldError(f"{where}.gates: no gate named {unknown} in obstacles.rect_gates/circle_gates; "
+                             f"named gates: {sorted(openings)}")
+        gates = tuple(None if g is None else openings[str(g)] for g in names)
+    return Case(name=str(c.get("name", where)), start=start, goal=goal, waypoints=wps, gates=gates,
                 start_yaw=math.radians(_number(c.get("start_yaw_deg", 0.0), f"{where}.start_yaw_deg")),
                 source=str(c.get("source", "")))
 

@@ -11,7 +11,9 @@ description: >-
   'arena spec' block of that repository's sst.yaml, the best available public candidate for the paper's Racing
   MW track: start (-5, 4.5, 1.2), the seven gate waypoints in order (gate1_circ, gate2, gate3, gate4_circ,
   gate5, gate6, gate0), goal (-6, 0, 1.0); straight-line length through all waypoints 72.0 m. The source's
-  position tolerance diameter 0.6 m gives waypoint_radius 0.3 m; start yaw is the first entry of its
+  position tolerance diameter 0.6 m gives waypoint_radius 0.3 m, which applies to the goal and scales the
+  waypoint reward; each waypoint names its gate (case gates:) and is passed by flying through that gate's
+  opening in its traversal direction (pafl/worlds/gates.py); start yaw is the first entry of its
   gates_orientations (0 deg), the gate yaws equal the gates' yaw_deg.
 bounds: {min: [-7.0, -9.55, 0.0], max: [13.0, 10.45, 5.6]}   # flight volume; leaving it ends an episode
 waypoint_radius: 0.3      # m, a waypoint/goal counts as reached within this distance
@@ -98,4 +100,4 @@ obstacles:
     - {name: gate1_circ, center: [-0.656, -1.362, 3.9], yaw_deg: 0.0, inner_radius: 0.75, outer_radius: 1.0, thickness: 0.03}
     - {name: gate4_circ, center: [-2.388, -5.996, 3.9], yaw_deg: -180.0, inner_radius: 0.75, outer_radius: 1.0, thickness: 0.03}
 cases:
-  - {name: case0, start: [-5.0, 4.5, 1.2], goal: [-6.0, 0.0, 1.0], waypoints: [[-0.66, -1.36, 3.9], [8.67, 6.69, 1.0], [9.2, -3.6, 1.0], [-2.39, -6.0, 3.9], [-2.39, -6.23, 1.0], [4.23, -0.66, 1.0], [-2.66, 6.66, 1.0]], start_yaw_deg: 0.0, source: public (commented-out arena spec block of sst.yaml)}
+  - {name: case0, start: [-5.0, 4.5, 1.2], goal: [-6.0, 0.0, 1.0], waypoints: [[-0.66, -1.36, 3.9], [8.67, 6.69, 1.0], [9.2, -3.6, 1.0], [-2.39, -6.0, 3.9], [-2.39, -6.23, 1.0], [4.23, -0.66, 1.0], [-2.66, 6.66, 1.0]], gates: [gate1_circ, gate2, gate3, gate4_circ, gate5, gate6, gate0], start_yaw_deg: 0.0, source: public (commented-out arena spec block of sst.yaml)}
