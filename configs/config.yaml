@@ -48,7 +48,8 @@ eval:
   cases: all             # "all" or a list of case indices
   out_dir: null          # where pafl-eval writes results; null: <run dir>/eval (train.evaluate: always there)
   plots: true
-  paper: teacher_pa      # which policy of the paper's Table I the table quotes: teacher_pa, state_nonpa, student_pa
+  paper: teacher_pa      # which policy of the paper's Tables I/III the table quotes: teacher_pa, state_nonpa,
+                         # student_pa, student_nonpa (Racing MW only: Table III's non-PA vision row)
 
 hydra:
   run:

@@ -141,3 +141,25 @@ def test_bad_input_on_the_command_line_exits_2_with_the_message(tmp_path):
 def test_eval_missing_checkpoint_is_a_clear_error(tmp_path):
     p = run([str(BIN / "pafl-eval"), str(tmp_path / "nothing_here")], cwd=tmp_path, check=False)
     assert p.returncode == 2 and "does not exist" in p.stderr
+
+
+def test_ablation_smoke_fills_the_four_rows_of_table_iii(tmp_path):
+    """`pafl-ablation --profile smoke`: both teachers trained and evaluated, a student distilled from each, and
+    the comparison in the paper's order with each row's paper figure (toy budgets: the figures are not)."""
+    p = run([str(BIN / "pafl-ablation"), "--profile", "smoke"], cwd=tmp_path)
+    sweep = next((tmp_path / "runs" / "ablation").glob("smoke_*"))
+    rows = json.loads((sweep / "comparison.json").read_text())
+    assert [(r["job"], r["policy"]) for r in rows] == [("racing_mw_nopa", "teacher"), ("racing_mw_nopa", "student"),
+                                                       ("racing_mw_teacher", "teacher"),
+                                                       ("racing_mw_teacher", "student")]
+    assert [r["paper_policy"] for r in rows] == ["state_nonpa", "student_nonpa", "teacher_pa", "student_pa"]
+    assert [r["paper_success_pct"] for r in rows] == ["100", "70", "100", "100"]
+    table = (sweep / "comparison.md").read_text()
+    assert "| non-PA vision (student) |" in table and table in p.stdout
+    # the students were distilled from the sweep's own teachers
+    for job in ("racing_mw_nopa", "racing_mw_teacher"):
+        res = json.loads((sweep / f"{job}_student" / "results.json").read_text())
+        assert Path(res["teacher_checkpoint"]).parent == (sweep / job).resolve()
+    # --reuse takes those teachers without training again
+    p = run([str(BIN / "pafl-ablation"), "--profile", "smoke", "--reuse", str(sweep), "--teachers-only"], cwd=tmp_path)
+    assert "pafl-train" not in p.stdout and "PA state (teacher)" in p.stdout

@@ -1,9 +1,16 @@
-"""``pafl-ablation``: the perception-aware ablation on Racing MW as one Hydra multirun.
+"""``pafl-ablation``: the perception-aware ablation on Racing MW, all four rows of the paper's Table III.
 
-Trains and evaluates ``experiment=racing_mw_teacher`` (k_pa = 0.1) and ``experiment=racing_mw_nopa``
-(k_pa = 0) in one ``pafl-train -m`` sweep, then writes ``comparison.md`` / ``comparison.json`` in the
-sweep dir: success and flight time of both teachers beside the paper's Table III state rows.
-``--profile smoke`` shrinks every budget so that the whole loop runs in minutes.
+1. Trains and evaluates ``experiment=racing_mw_teacher`` (k_pa = 0.1) and ``experiment=racing_mw_nopa``
+   (k_pa = 0) in one ``pafl-train -m`` sweep (``<sweep>/<job>``).
+2. Distils a vision student from each teacher's last checkpoint with ``pafl-vision
+   experiment=racing_mw_student`` (``<sweep>/<job>_student``): frames, autoencoder, DAgger, evaluation.
+3. Writes ``comparison.md`` / ``comparison.json`` in the sweep dir: success and flight time of the two
+   teachers and their students beside the paper's Table III.
+
+``--profile smoke`` shrinks every budget so that the whole loop runs in about a minute;
+``--reuse <sweep dir>`` skips the teachers' training and takes theirs from that dir (one
+``<job>/`` run dir per teacher, evaluated by ``train.evaluate=true``); ``--teachers-only`` stops
+after step 1.
 """
 
 from __future__ import annotations
@@ -15,31 +22,68 @@ import sys
 import time
 from pathlib import Path
 
+JOBS = ("racing_mw_nopa", "racing_mw_teacher")
 PROFILES = {
-    "full": [],
-    "smoke": ["num_envs=64", "train.max_iterations=3", "algo.num_steps_per_env=16", "eval.runs_per_case=4",
-              "logger=none"],
+    "full": {"train": [], "vision": []},
+    "smoke": {
+        "train": ["num_envs=64", "train.max_iterations=3", "algo.num_steps_per_env=16", "eval.runs_per_case=4",
+                  "logger=none"],
+        "vision": ["student.hidden_dims=[32,32]", "student.collect.num_envs=8", "student.collect.steps=30",
+                   "encoder.latent_dim=16", "encoder.channels=[4,8,8]", "encoder.decoder_hidden=[32,64]",
+                   "encoder.train.epochs=1", "distill.rounds=1", "distill.steps_per_round=10", "distill.epochs=2",
+                   "distill.validate_runs=2", "eval.runs_per_case=2", "eval.plots=false"],
+    },
 }
-PAPER_III = {"racing_mw_teacher": ("PA state (teacher)", "100 %", "8.52"),
-             "racing_mw_nopa": ("non-PA state (teacher)", "100 %", "7.78")}
+# (job, policy) -> the row of the paper's Table III, in its order
+PAPER_III = {("racing_mw_nopa", "teacher"): ("non-PA state (teacher)", "100 %", "7.78"),
+             ("racing_mw_nopa", "student"): ("non-PA vision (student)", "70 %", "7.66"),
+             ("racing_mw_teacher", "teacher"): ("PA state (teacher)", "100 %", "8.52"),
+             ("racing_mw_teacher", "student"): ("PA vision (student)", "100 %", "8.34")}
+
+
+def _bin(name: str) -> str:
+    return str(Path(sys.executable).with_name(name))
+
+
+def train_teachers(sweep_dir: Path, overrides: list[str]) -> None:
+    cmd = [_bin("pafl-train"), "-m", "experiment=" + ",".join(JOBS), "train.evaluate=true",
+           "train.label=${run_name}", f"hydra.sweep.dir={sweep_dir}", "hydra.sweep.subdir=${run_name}", *overrides]
+    print("pafl-ablation:", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True)
+
+
+def distill_students(sweep_dir: Path, overrides: list[str]) -> None:
+    from pafl.training import latest_checkpoint
+
+    for job in JOBS:
+        ckpt = latest_checkpoint(sweep_dir / job)
+        cmd = [_bin("pafl-vision"), "experiment=racing_mw_student", f"student.teacher={ckpt.resolve()}",
+               f"hydra.run.dir={sweep_dir / (job + '_student')}", *overrides]
+        print("pafl-ablation:", " ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
 
 
 def comparison(sweep_dir: Path) -> list[dict]:
+    """Table III's rows found under ``sweep_dir``: each teacher's ``<job>/eval/results.json`` and each
+    student's row of ``<job>_student/results.json``, in the paper's order."""
     rows = []
-    order = list(PAPER_III)
-    found = sorted(sweep_dir.glob("*/eval/results.json"),
-                   key=lambda p: order.index(p.parent.parent.name) if p.parent.parent.name in order else len(order))
-    for res in found:
-        for r in json.loads(res.read_text())["cases"]:
-            r["job_dir"] = str(res.parent.parent)
-            rows.append(r)
+    for job in JOBS:
+        teacher = sweep_dir / job / "eval" / "results.json"
+        if teacher.is_file():
+            for r in json.loads(teacher.read_text())["cases"]:
+                rows.append({**r, "job": job, "policy": "teacher", "job_dir": str(teacher.parent.parent)})
+        student = sweep_dir / f"{job}_student" / "results.json"
+        if student.is_file():
+            for r in json.loads(student.read_text())["eval"]:
+                if r.get("label") == "student":
+                    rows.append({**r, "job": job, "policy": "student", "job_dir": str(student.parent)})
     return rows
 
 
 def comparison_table(rows: list[dict]) -> str:
     lines = ["| Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper (Table III) |", "|---|---|---|---|---|"]
     for r in rows:
-        name, ok, t_ref = PAPER_III.get(r.get("label", ""), (r.get("label", ""), "–", "–"))
+        name, ok, t_ref = PAPER_III.get((r.get("job"), r.get("policy")), (r.get("label", ""), "–", "–"))
         t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
         lines.append(f"| {name} | {100 * r['success_rate']:.0f} | {t} | {r['pmm_bound_s']:.2f} | {ok}, {t_ref} s |")
     return "\n".join(lines) + "\n"
@@ -48,17 +92,27 @@ def comparison_table(rows: list[dict]) -> str:
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-ablation", description=__doc__.splitlines()[0])
     ap.add_argument("--profile", choices=sorted(PROFILES), default="full")
-    ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for both jobs")
+    ap.add_argument("--reuse", type=Path, default=None, metavar="SWEEP_DIR",
+                    help="take the trained and evaluated teachers from this dir instead of training them")
+    ap.add_argument("--teachers-only", action="store_true", help="stop after the teachers (no students)")
+    ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for the teachers' training")
     args = ap.parse_args(argv)
-    sweep_dir = Path("runs/ablation") / f"{args.profile}_{time.strftime('%Y-%m-%d_%H-%M-%S')}"
-    cmd = [str(Path(sys.executable).with_name("pafl-train")), "-m", "experiment=racing_mw_teacher,racing_mw_nopa",
-           "train.evaluate=true", "train.label=${run_name}", f"hydra.sweep.dir={sweep_dir}",
-           "hydra.sweep.subdir=${run_name}", *PROFILES[args.profile], *args.overrides]
-    print("pafl-ablation:", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True)
+    profile = PROFILES[args.profile]
+    if args.reuse is not None:
+        sweep_dir = args.reuse
+        missing = [j for j in JOBS if not (sweep_dir / j / "eval" / "results.json").is_file()]
+        if missing:
+            raise SystemExit(f"pafl-ablation: --reuse {sweep_dir}: no evaluated teacher run for {missing} "
+                             f"(expected {sweep_dir}/<job>/eval/results.json)")
+    else:
+        sweep_dir = Path("runs/ablation") / f"{args.profile}_{time.strftime('%Y-%m-%d_%H-%M-%S')}"
+        train_teachers(sweep_dir, [*profile["train"], *args.overrides])
+    if not args.teachers_only:
+        distill_students(sweep_dir, profile["vision"])
     rows = comparison(sweep_dir)
-    if len(rows) < 2:
-        raise SystemExit(f"pafl-ablation: expected two evaluated jobs under {sweep_dir}, found {len(rows)}")
+    expected = len(JOBS) * (1 if args.teachers_only else 2)
+    if len(rows) < expected:
+        raise SystemExit(f"pafl-ablation: expected {expected} evaluated policies under {sweep_dir}, found {len(rows)}")
     (sweep_dir / "comparison.json").write_text(json.dumps(rows, indent=2))
     table = comparison_table(rows)
     (sweep_dir / "comparison.md").write_text(table)

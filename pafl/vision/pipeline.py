@@ -28,6 +28,8 @@ STUDENT_KEYS = {"name", "teacher", "hidden_dims", "activation", "inputs", "colle
 COLLECT_KEYS = {"num_envs", "steps", "start_spread"}
 ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
+# The paper's column for a student distilled from a teacher quoting ``eval.paper`` (Tables I and III).
+STUDENT_PAPER = {"teacher_pa": "student_pa", "state_nonpa": "student_nonpa"}
 
 
 def resolve_path(path: str | Path) -> Path:
@@ -61,8 +63,8 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
 
 
 def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
-    """The experiment's config with the teacher run's ``algo`` (from ``config.yaml`` beside the checkpoint);
-    fails where the teacher flew another world, drone or dynamics."""
+    """The experiment's config with the teacher run's ``algo`` and ``eval.paper`` (from ``config.yaml`` beside
+    the checkpoint); fails where the teacher flew another world, drone or dynamics."""
     f = checkpoint.parent / "config.yaml"
     if not f.is_file():
         raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
@@ -72,7 +74,13 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
         raise ValueError(f"teacher {checkpoint} was trained with other {differ} than this experiment's")
     out = copy.deepcopy(cfg)
     out["algo"] = copy.deepcopy(run["algo"])
+    out["eval"]["paper"] = (run.get("eval") or {}).get("paper", "teacher_pa")
     return out
+
+
+def student_paper(tcfg: dict[str, Any]) -> str:
+    """The paper column a student of the teacher config ``tcfg`` is compared with."""
+    return STUDENT_PAPER.get(tcfg["eval"]["paper"], "student_pa")
 
 
 def load_teacher(checkpoint: Path, actor_cfg: dict[str, Any], obs) -> torch.nn.Module:
@@ -160,7 +168,7 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     student_ckpt = save_student(student, run_dir / "student" / f"model_{rounds}.pt", enc_spec, h, w,
                                 info={"distill": name, "history": history})
     scfg = copy.deepcopy(cfg)
-    scfg["eval"]["paper"] = "student_pa"  # pafl-eval on the student dir quotes the paper's student column
+    scfg["eval"]["paper"] = student_paper(tcfg)  # pafl-eval on the student dir quotes the paper's student column
     (run_dir / "student" / "config.yaml").write_text(yaml.safe_dump(scfg, sort_keys=False))
     timings["distill_s"] = time.time() - t
     print(f"distill ({name}): {timings['distill_s']:.0f} s; {student_ckpt}", flush=True)
@@ -184,10 +192,8 @@ def evaluate_both(cfg, tcfg, teacher_ckpt: Path, student_ckpt: Path, run_dir: Pa
     from pafl.eval.evaluate import evaluate, markdown_table
     from pafl.vision.student import student_policy_loader
 
-    tcfg = copy.deepcopy(tcfg)
-    tcfg["eval"]["paper"] = "teacher_pa"
     scfg = copy.deepcopy(cfg)
-    scfg["eval"]["paper"] = "student_pa"
+    scfg["eval"]["paper"] = student_paper(tcfg)
     t_rows = evaluate(tcfg, teacher_ckpt, run_dir / "eval" / "teacher", label="teacher", progress=progress)
     s_rows = evaluate(scfg, student_ckpt, run_dir / "eval" / "student", label="student", progress=progress,
                       policy_loader=student_policy_loader)

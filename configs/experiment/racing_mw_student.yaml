@@ -1,0 +1,18 @@
+# @package _global_
+# The vision student on Racing MW (Table III vision rows), distilled by DAgger from a Racing MW teacher:
+# `pafl-vision experiment=racing_mw_student` (the shipped PA teacher) or
+# `pafl-vision experiment=racing_mw_student student.teacher=<run>/model_<it>.pt` (e.g. the k_pa = 0 teacher;
+# its run's eval.paper picks the paper's row). `make ablation` runs it after both teachers.
+defaults:
+  - columns_student
+  - override /world: racing_mw
+  - override /quad: planner
+  - _self_
+run_name: racing_mw_student
+env: {case: 0}
+student:
+  teacher: assets/racing_mw_teacher/model_1999.pt
+  # one flight of the 80 m track is ~9 s (450 steps): every collection pass covers the whole track
+  collect: {num_envs: 64, steps: 500}
+distill: {steps_per_round: 500}
+eval: {runs_per_case: 20, cases: [0]}
