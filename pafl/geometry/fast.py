@@ -17,7 +17,13 @@ import os
 
 import numba as nb
 import numpy as np
+import torch
 
+# numba's OpenMP layer shares libgomp with torch: launching its pool (nb.set_num_threads, or the first
+# parallel call) resets torch's intra-op thread count to every core (measured: OMP_NUM_THREADS=1 -> 2).
+# Two trainings side by side then each ran a spinning second libgomp thread on this 2-core machine,
+# 3-5x slower per PPO iteration. Torch's count is restored once the pool is up (end of this module).
+_TORCH_THREADS = torch.get_num_threads()
 nb.set_num_threads(min(nb.config.NUMBA_NUM_THREADS, int(os.environ.get("PAFL_NUMBA_THREADS", "1"))))
 _PAR = {"parallel": True, "cache": True, "fastmath": False, "nogil": True}
 
@@ -159,3 +165,14 @@ def segment_clear_kernel(a, b, clearance, cyl, box_c, box_h, box_yaw, ann, step,
                 if not ok:
                     break
         out[i] = ok
+
+
+
+@nb.njit(**_PAR)
+def _touch(x):
+    for i in nb.prange(x.shape[0]):
+        x[i] = 0.0
+
+
+_touch(np.zeros(1))  # the pool is up now
+torch.set_num_threads(_TORCH_THREADS)

@@ -125,7 +125,7 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
         return vision_env(c, num_envs, env_seed, world=world, camera=camera)
 
     env = make_env(n, seed)
-    # After the env's first numba call: numba's OpenMP layer resets torch's thread count on its first use.
+    # The student trains on student.threads torch threads (1: no oversubscription on a shared CPU).
     torch.set_num_threads(int(st.get("threads", 1)))
     teacher = load_teacher(ckpt, tcfg["algo"]["actor"], env.get_observations())
     timings: dict[str, float] = {}
