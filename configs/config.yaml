@@ -30,6 +30,8 @@ env:
   episode_time_s: null   # s, null takes the world's episode_time_s
   action_repeat_prob: 0.0  # per env and step, chance the previous applied action is applied again instead of
                            # the new one (one-step delay randomisation; FlightBench: 0.5); 0: never
+  miss_margin: 1.0       # m of guiding path: progress this far past an unreached waypoint ends the episode
+                         # (missed_waypoint); null: never (the vehicle may turn back for it)
   gamma:                 # γ(t): farthest collision-free point on the path
     clearance: 0.15
     start: 0.25

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 
 import pytest
 import torch
@@ -210,3 +211,40 @@ def test_every_start_in_the_spread_is_out_of_contact():
             pts = torch.tensor(case.start) + cube
             assert float(w.geometry.sdf(pts).min()) > env_cfg["clearance"] + 0.05, (name, case.name)
             assert w.inside_bounds(pts).all()
+
+
+@pytest.fixture(scope="module")
+def mw_env():
+    return _env("experiment=racing_mw_teacher", n=4)
+
+
+def test_a_gate_passed_off_centre_counts_and_pays_by_the_offset(mw_env):
+    env = mw_env
+    env.reset()
+    gate = env.case.gates[0]  # gate1_circ: inner radius 0.75 m, traversal along +x
+    c = torch.tensor(gate.center)
+    _place(env, 0, (c + torch.tensor([-0.1, 0.5, 0.0])).tolist(), vel=(10.0, 0.0, 0.0))
+    env.target_idx[0] = 0
+    before = float(env.rewards.episode_sums["waypoint"][0])
+    _, _, done, _ = env.step(_hover(env))  # 0.2 m along +x: through the disc 0.5 m beside its centre
+    assert float(done[0]) == 0.0 and int(env.target_idx[0]) == 1
+    paid = float(env.rewards.episode_sums["waypoint"][0]) - before
+    assert paid == pytest.approx(5.5 * math.exp(-0.5 / 0.3), rel=0.05)  # k_wp exp(-offset / waypoint_radius)
+    # 1.2 m beside the centre (outside the ring, clear of it) the same step crosses the plane: not passed
+    _place(env, 2, (c + torch.tensor([-0.1, 1.2, 0.0])).tolist(), vel=(10.0, 0.0, 0.0))
+    env.target_idx[2] = 0
+    _, _, done, _ = env.step(_hover(env))
+    assert float(done[2]) == 0.0 and int(env.target_idx[2]) == 0
+
+
+def test_progress_past_an_unreached_waypoint_ends_the_episode_as_missed(mw_env):
+    env = mw_env
+    env.reset()
+    s_past = float(env.target_s[0]) + 1.5  # 1.5 m of path beyond gate 1 (miss_margin 1.0 m)
+    p = env.path.point_at(torch.tensor([s_past]))[0]
+    _place(env, 1, p.tolist())
+    env.target_idx[1] = 0
+    _, _, done, extras = env.step(_hover(env))
+    assert float(done[1]) == 1.0 and not bool(extras["time_outs"][1])
+    ep = extras["episode"]
+    assert ep["Episode/missed_waypoint"].tolist() == [1.0] and ep["Episode/crash"].tolist() == [0.0]
