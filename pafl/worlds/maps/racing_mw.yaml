@@ -16,7 +16,7 @@ description: >-
   opening in its traversal direction (pafl/worlds/gates.py); start yaw is the first entry of its
   gates_orientations (0 deg), the gate yaws equal the gates' yaw_deg.
 bounds: {min: [-7.0, -9.55, 0.0], max: [13.0, 10.45, 5.6]}   # flight volume; leaving it ends an episode
-waypoint_radius: 0.3      # m, a waypoint/goal counts as reached within this distance
+waypoint_radius: 0.3      # m, the goal counts as reached within this distance (waypoints: through their gates); scales r_wp
 episode_time_s: 20.0       # time limit of one episode
 obstacles:
   cylinders:  # vertical finite cylinders: [cx, cy, radius, z_min, z_max]
