@@ -64,8 +64,8 @@ def test_racing_mw_names_a_gate_for_every_waypoint():
 def test_walking_the_guiding_path_passes_every_gate_in_order():
     """The guiding path goes through each gate forwards: walked in 0.2 m steps (10 m/s at 50 Hz) it
     passes every target in order, each within 1 m of path of its arc length (the env's miss margin)."""
-    from tests.helpers import composed
     from pafl.experiment import build_env
+    from tests.helpers import composed
 
     env = build_env(composed("experiment=racing_mw_teacher"), num_envs=1)
     s = torch.arange(0.0, float(env.path.length) + 0.2, 0.2).clamp(max=float(env.path.length))
