@@ -42,7 +42,10 @@ train:
   max_iterations: 1500   # PPO iterations (each num_envs x algo.num_steps_per_env env steps)
   resume: null           # path of a checkpoint (model_<it>.pt) or run dir to continue from
   init_at_random_ep_len: false
-  evaluate: false        # evaluate the last checkpoint after training (eval.* settings, <run dir>/eval)
+  select_from: null      # iteration: after training, fly every saved checkpoint from it on (and the newest) on
+                         # validation starts (seed + 5000, eval.runs_per_case per case) and keep the best
+                         # (<run dir>/selection.json; pafl-eval/pafl-ablation then take it); null: the newest
+  evaluate: false        # evaluate the last (or selected) checkpoint after training (eval.* settings, <run dir>/eval)
   label: null            # policy label in evaluation tables (null: run_name)
 
 eval:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import json
 import random
 from pathlib import Path
 from typing import Any
@@ -13,6 +14,8 @@ import yaml
 
 from pafl.experiment import build_env, validate
 from pafl.logging import runner_logger_cfg
+
+SELECTION_FILE = "selection.json"
 
 
 def seed_everything(seed: int) -> None:
@@ -35,15 +38,76 @@ def latest_checkpoint(path: str | Path) -> Path:
     if p.is_file():
         return p
     if p.is_dir():
-        ckpts = sorted(p.glob("model_*.pt"), key=lambda f: int(f.stem.split("_")[1]))
+        ckpts = sorted(p.glob("model_*.pt"), key=_iteration)
         if ckpts:
             return ckpts[-1]
         raise FileNotFoundError(f"checkpoint: no model_<it>.pt in run dir {p}")
     raise FileNotFoundError(f"checkpoint {p} does not exist")
 
 
+def _iteration(f: Path) -> int:
+    return int(f.stem.split("_")[1])
+
+
+def run_checkpoint(path: str | Path) -> Path:
+    """A checkpoint file; or a run dir's selected checkpoint (``selection.json``, :func:`select_checkpoint`),
+    else its newest ``model_<it>.pt``."""
+    p = Path(path)
+    sel = p / SELECTION_FILE
+    if p.is_dir() and sel.is_file():
+        chosen = p / json.loads(sel.read_text())["checkpoint"]
+        if not chosen.is_file():
+            raise FileNotFoundError(f"{sel} selects {chosen.name}, which is not in {p}")
+        return chosen
+    return latest_checkpoint(p)
+
+
+def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: int, progress: bool = True) -> Path:
+    """Fly each saved checkpoint from ``from_iteration`` on (and always the newest) on *validation* starts and
+    keep the best: highest success over ``eval.runs_per_case`` runs per evaluated case, then the lowest mean
+    flight time. Writes ``<run_dir>/selection.json`` (every candidate's score) and returns the choice.
+
+    Why: a PPO teacher's deterministic policy can differ a lot between neighbouring checkpoints (on Racing MW,
+    0-20 of 20 validation flights over iterations 1000-1999) while its stochastic training success stays
+    ~90 %. Validation starts are drawn with seed ``seed + 5000``, never the evaluation's ``seed + 1000 + case``.
+    """
+    from tqdm import tqdm
+
+    from pafl.eval.evaluate import load_policy
+    from pafl.eval.flights import evaluation_env, fly_case
+    from pafl.experiment import build_world
+
+    run_dir = Path(run_dir)
+    ckpts = sorted(run_dir.glob("model_*.pt"), key=_iteration)
+    if not ckpts:
+        raise FileNotFoundError(f"select: no model_<it>.pt in {run_dir}")
+    candidates = [f for f in ckpts if _iteration(f) >= from_iteration] or [ckpts[-1]]
+    if candidates[-1] != ckpts[-1]:
+        candidates.append(ckpts[-1])
+    vcfg = copy.deepcopy(cfg)
+    vcfg["seed"] = int(cfg.get("seed", 0)) + 5000
+    ev = cfg.get("eval", {})
+    world = build_world(cfg, str(cfg.get("device", "cpu")))
+    cases = range(len(world.cases)) if ev.get("cases", "all") == "all" else [int(c) for c in ev["cases"]]
+    runs = int(ev.get("runs_per_case", 20))
+    envs = {c: evaluation_env(vcfg, c, runs, world=world) for c in cases}
+    scores = []
+    for f in tqdm(candidates, desc=f"select {run_dir.name}", disable=not progress):
+        flights = [fl for c, env in envs.items() for fl in fly_case(env, load_policy(cfg, f, env))]
+        times = [fl.time_s for fl in flights if fl.success]
+        scores.append({"checkpoint": f.name, "iteration": _iteration(f),
+                       "success_rate": len(times) / len(flights),
+                       "time_mean_s": sum(times) / len(times) if times else None})
+    best = max(scores, key=lambda r: (r["success_rate"], -(r["time_mean_s"] or float("inf")), r["iteration"]))
+    (run_dir / SELECTION_FILE).write_text(json.dumps(
+        {"checkpoint": best["checkpoint"], "from_iteration": from_iteration, "validation_seed": vcfg["seed"],
+         "runs_per_case": runs, "cases": list(cases), "candidates": scores}, indent=2))
+    return run_dir / best["checkpoint"]
+
+
 def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
-    """Train a teacher; writes ``config.yaml`` and checkpoints to ``run_dir``; returns the last checkpoint."""
+    """Train a teacher; writes ``config.yaml`` and checkpoints to ``run_dir``; returns the last checkpoint, or
+    with ``train.select_from`` the one :func:`select_checkpoint` chose."""
     from rsl_rl.runners import OnPolicyRunner
 
     run_dir = Path(run_dir)
@@ -60,6 +124,9 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
         runner.load(str(resume_ckpt))
     runner.learn(int(cfg["train"]["max_iterations"]), init_at_random_ep_len=bool(cfg["train"]["init_at_random_ep_len"]))
     ckpt = latest_checkpoint(run_dir)
+    if cfg["train"].get("select_from") is not None:
+        ckpt = select_checkpoint(cfg, run_dir, int(cfg["train"]["select_from"]))
+        print(f"pafl-train: selected {ckpt.name} on validation starts ({run_dir / SELECTION_FILE})")
     if cfg["train"].get("evaluate", False):
         from pafl.eval.evaluate import evaluate, log_to_wandb
 

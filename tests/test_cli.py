@@ -61,6 +61,32 @@ def test_eval_writes_results_table_and_plots(tiny_run, tmp_path):
     assert len(list(out.glob("*.png"))) == 2
 
 
+def test_checkpoint_selection_on_validation_starts(tiny_run, tmp_path):
+    """pafl-eval --select-from flies each candidate on validation starts, writes selection.json with every score,
+    keeps the best by (success, -mean time, iteration), and a run dir then means that checkpoint."""
+    import shutil
+
+    from pafl.training import run_checkpoint
+
+    d = tmp_path / "run"
+    shutil.copytree(tiny_run, d)
+    out = tmp_path / "eval"
+    p = run([str(BIN / "pafl-eval"), str(d), "--select-from", "0", "eval.runs_per_case=2", "eval.cases=[0]",
+             "eval.plots=false", "--out", str(out), "--no-wandb"], cwd=tmp_path)
+    sel = json.loads((d / "selection.json").read_text())
+    assert [c["checkpoint"] for c in sel["candidates"]] == ["model_0.pt", "model_1.pt"]
+    assert sel["validation_seed"] == 5000 and sel["runs_per_case"] == 2 and sel["cases"] == [0]
+    best = max(sel["candidates"], key=lambda c: (c["success_rate"], -(c["time_mean_s"] or float("inf")),
+                                                 c["iteration"]))
+    assert sel["checkpoint"] == best["checkpoint"] and f"selected {best['checkpoint']}" in p.stdout
+    assert run_checkpoint(d) == d / best["checkpoint"]
+    assert json.loads((out / "results.json").read_text())["checkpoint"] == str(d / best["checkpoint"])
+    # past every saved iteration, the newest is the only candidate
+    run([str(BIN / "pafl-eval"), str(d), "--select-from", "99", "eval.runs_per_case=1", "eval.cases=[0]",
+         "eval.plots=false", "--out", str(out), "--no-wandb"], cwd=tmp_path)
+    assert [c["checkpoint"] for c in json.loads((d / "selection.json").read_text())["candidates"]] == ["model_1.pt"]
+
+
 def test_wandb_logger_runs_offline(tmp_path):
     d = tmp_path / "wb"
     run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY[1:], "logger=wandb", "train.max_iterations=1",

@@ -2,7 +2,7 @@
 
 1. Trains and evaluates ``experiment=racing_mw_teacher`` (k_pa = 0.1) and ``experiment=racing_mw_nopa``
    (k_pa = 0) in one ``pafl-train -m`` sweep (``<sweep>/<job>``).
-2. Distils a vision student from each teacher's last checkpoint with ``pafl-vision
+2. Distils a vision student from each teacher's selected (``train.select_from``) or last checkpoint with ``pafl-vision
    experiment=racing_mw_student`` (``<sweep>/<job>_student``): frames, autoencoder, DAgger, evaluation.
 3. Writes ``comparison.md`` / ``comparison.json`` in the sweep dir: success and flight time of the two
    teachers and their students beside the paper's Table III.
@@ -53,10 +53,10 @@ def train_teachers(sweep_dir: Path, overrides: list[str]) -> None:
 
 
 def distill_students(sweep_dir: Path, overrides: list[str]) -> None:
-    from pafl.training import latest_checkpoint
+    from pafl.training import run_checkpoint
 
     for job in JOBS:
-        ckpt = latest_checkpoint(sweep_dir / job)
+        ckpt = run_checkpoint(sweep_dir / job)  # the selected one (train.select_from), else the newest
         cmd = [_bin("pafl-vision"), "experiment=racing_mw_student", f"student.teacher={ckpt.resolve()}",
                f"hydra.run.dir={sweep_dir / (job + '_student')}", *overrides]
         print("pafl-ablation:", " ".join(cmd), flush=True)

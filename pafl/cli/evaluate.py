@@ -36,24 +36,32 @@ def apply_presets(cfg: dict, presets: list[str]) -> dict:
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-eval", description=__doc__.splitlines()[0])
-    ap.add_argument("checkpoint", help="model_<it>.pt, or a run dir (its newest checkpoint)")
+    ap.add_argument("checkpoint", help="model_<it>.pt, or a run dir (its selected checkpoint, else its newest)")
     ap.add_argument("overrides", nargs="*", help="key=value overrides of the run's config")
     ap.add_argument("--out", default=None, help="output folder (default: <run dir>/eval)")
     ap.add_argument("--label", default="teacher", help="policy label in the table")
     ap.add_argument("--no-wandb", action="store_true", help="do not add results to the run's wandb run")
+    ap.add_argument("--select-from", type=int, default=None, metavar="IT",
+                    help="with a run dir: first choose its best checkpoint from iteration IT on validation starts "
+                         "(writes <run dir>/selection.json; pafl.training.select_checkpoint)")
     ap.add_argument("--preset", action="append", default=[], metavar="GROUP=OPTION",
                     help="replace a config section by configs/GROUP/OPTION.yaml before the overrides (repeatable)")
     args = ap.parse_intermixed_args(argv)
     try:
         from pafl.cli.common import load_run_config
         from pafl.eval.evaluate import evaluate, log_to_wandb
-        from pafl.training import latest_checkpoint
+        from pafl.training import run_checkpoint, select_checkpoint
 
-        ckpt = latest_checkpoint(args.checkpoint)
+        ckpt = run_checkpoint(args.checkpoint)
         run_dir = ckpt.parent
         base = apply_presets(load_run_config(run_dir), args.preset)
         cfg = OmegaConf.merge(OmegaConf.create(base), OmegaConf.from_dotlist(args.overrides))
         cfg = OmegaConf.to_container(cfg, resolve=True)
+        if args.select_from is not None:
+            if not Path(args.checkpoint).is_dir():
+                raise ValueError("--select-from needs a run dir, not a checkpoint file")
+            ckpt = select_checkpoint(cfg, run_dir, args.select_from)
+            print(f"pafl-eval: selected {ckpt.name} on validation starts ({run_dir}/selection.json)")
         out = Path(args.out or cfg.get("eval", {}).get("out_dir") or run_dir / "eval")
         rows = evaluate(cfg, ckpt, out, label=args.label)
     except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
