@@ -6,7 +6,7 @@ STAMP     := $(VENV)/.installed
 PROFILE   ?= full
 export WANDB_MODE ?= offline
 
-.PHONY: install test test-all demo train train-racing-mw student latency bench ablation lint clean
+.PHONY: install test test-all demo train train-racing-mw student student-racing-mw latency bench ablation lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -38,6 +38,9 @@ train-racing-mw: $(STAMP)
 # The vision student on Columns: teacher checkpoint -> frames -> autoencoder -> DAgger -> evaluation.
 student: $(STAMP)
 	$(BIN)/pafl-vision experiment=columns_student
+
+student-racing-mw: $(STAMP)
+	$(BIN)/pafl-vision experiment=racing_mw_student
 
 latency: $(STAMP)
 	$(BIN)/pafl-latency $(or $(RUN),$(lastword $(sort $(wildcard runs/columns_student/*))))
