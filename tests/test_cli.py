@@ -180,6 +180,8 @@ def test_ablation_smoke_fills_the_four_rows_of_table_iii(tmp_path):
                                                        ("racing_mw_teacher", "student")]
     assert [r["paper_policy"] for r in rows] == ["state_nonpa", "student_nonpa", "teacher_pa", "student_pa"]
     assert [r["paper_success_pct"] for r in rows] == ["100", "70", "100", "100"]
+    assert all(r["yaw_error_deg_median"] is not None for r in rows) and "| Yaw error [°] |" in \
+        (sweep / "comparison.md").read_text()
     table = (sweep / "comparison.md").read_text()
     assert "| non-PA vision (student) |" in table and table in p.stdout
     # the students were distilled from the sweep's own teachers

@@ -11,7 +11,7 @@ defaults:
 run_name: racing_mw_student
 env: {case: 0}
 student:
-  teacher: assets/racing_mw_teacher/model_1800.pt   # iteration 1800, selected on validation starts
+  teacher: assets/racing_mw_teacher/model_2650.pt   # iteration 2650 (2000 + 1000 resumed), chosen on validation starts
   # one flight of the 80 m track is ~9 s (450 steps): every collection pass covers the whole track
   collect: {num_envs: 64, steps: 500}
 distill: {steps_per_round: 500}

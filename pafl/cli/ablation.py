@@ -65,27 +65,30 @@ def distill_students(sweep_dir: Path, overrides: list[str]) -> None:
 
 def comparison(sweep_dir: Path) -> list[dict]:
     """Table III's rows found under ``sweep_dir``: each teacher's ``<job>/eval/results.json`` and each
-    student's row of ``<job>_student/results.json``, in the paper's order."""
+    student's ``<job>_student/eval/student/results.json``, in the paper's order."""
     rows = []
     for job in JOBS:
         teacher = sweep_dir / job / "eval" / "results.json"
         if teacher.is_file():
             for r in json.loads(teacher.read_text())["cases"]:
                 rows.append({**r, "job": job, "policy": "teacher", "job_dir": str(teacher.parent.parent)})
-        student = sweep_dir / f"{job}_student" / "results.json"
+        student = sweep_dir / f"{job}_student" / "eval" / "student" / "results.json"  # pafl-vision's evaluation
         if student.is_file():
-            for r in json.loads(student.read_text())["eval"]:
-                if r.get("label") == "student":
-                    rows.append({**r, "job": job, "policy": "student", "job_dir": str(student.parent)})
+            for r in json.loads(student.read_text())["cases"]:
+                rows.append({**r, "job": job, "policy": "student", "job_dir": str(student.parents[2])})
     return rows
 
 
 def comparison_table(rows: list[dict]) -> str:
-    lines = ["| Policy | Success [%] | Flight time [s] | PMM bound [s] | Paper (Table III) |", "|---|---|---|---|---|"]
+    """Markdown; "Yaw error" is the median |yaw − θ_dir| over every step flown (the angle r_pa scores)."""
+    lines = ["| Policy | Success [%] | Flight time [s] | PMM bound [s] | Yaw error [°] | Paper (Table III) |",
+             "|---|---|---|---|---|---|"]
     for r in rows:
         name, ok, t_ref = PAPER_III.get((r.get("job"), r.get("policy")), (r.get("label", ""), "–", "–"))
         t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
-        lines.append(f"| {name} | {100 * r['success_rate']:.0f} | {t} | {r['pmm_bound_s']:.2f} | {ok}, {t_ref} s |")
+        yaw = r.get("yaw_error_deg_median")
+        lines.append(f"| {name} | {100 * r['success_rate']:.0f} | {t} | {r['pmm_bound_s']:.2f} | "
+                     f"{'–' if yaw is None else f'{yaw:.0f}'} | {ok}, {t_ref} s |")
     return "\n".join(lines) + "\n"
 
 

@@ -13,6 +13,7 @@ from pafl.dynamics import QuadParams
 from pafl.env import FlightEnv
 from pafl.env.flight_env import OBS_GROUP
 from pafl.experiment import build_env
+from pafl.math3d import wrap_angle, yaw_of
 from pafl.guards import Guard
 from pafl.transfer import Perturbations, TransferConfig
 
@@ -30,6 +31,7 @@ class Flight:
     vel: torch.Tensor
     guard_reasons: tuple[str, ...] = ()  # why the guard took over (empty: it did not)
     guard_margin_m: float | None = None  # at take-over: braking room to spare, m (Guard.assess; > 0: preventable)
+    yaw_error_deg: float | None = None  # median over the flight's steps of |yaw - direction of γ(t) - p(t)| (r_pa's angle)
 
     @property
     def crashed(self) -> bool:
@@ -63,6 +65,8 @@ class CaseResult:
         return {
             "world": self.world, "case": self.case, "case_name": self.case_name, "runs": len(self.flights),
             "success_rate": self.success_rate,
+            # how well the camera (body x) points along the visible path: median over every step of every flight
+            "yaw_error_deg_median": _median([f.yaw_error_deg for f in self.flights]),
             "time_mean_s": float(t.mean()) if len(t) else None,
             "time_std_s": float(t.std(unbiased=False)) if len(t) else None,
             **{f"{o}_count": outcomes.count(o) for o in ("crash", "out_of_bounds", "missed_waypoint", "time_out")},
@@ -101,6 +105,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
     pos = [env.dyn.state.pos.clone()]
     vel = [env.dyn.state.vel.clone()]
     length = torch.zeros(n, dtype=torch.long, device=env.device)
+    yaw_err = []  # per step (N,) |yaw - θ_dir| in degrees, NaN once an env's episode has ended
     outcome = ["time_out"] * n
     for _ in range(env.max_episode_length + 1):
         with torch.no_grad():
@@ -114,6 +119,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
             new = guard.active & ~was & alive
             if new.any():
                 margins[new] = judge.assess(env.dyn.state, new)
+        yaw_err.append(torch.where(alive, _yaw_error_deg(env), torch.full((n,), float("nan"), device=env.device)))
         obs, _, done, extras = env.step(action)
         done = done.bool()
         if transfer is not None:
@@ -138,14 +144,28 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
         if not alive.any():
             break
     P, V = torch.stack(pos, 1).cpu(), torch.stack(vel, 1).cpu()
+    Y = torch.stack(yaw_err, 1).nanmedian(dim=1).values.cpu()
     flights = []
     for i in range(n):
         steps = int(length[i])
         flights.append(Flight(success=outcome[i] == "success", outcome=outcome[i], time_s=steps * env.dt,
                               pos=P[i, : steps + 1], vel=V[i, : steps + 1],
                               guard_reasons=tuple(Guard.reasons(int(reasons[i]))),
-                              guard_margin_m=None if margins[i].isnan() else float(margins[i])))
+                              guard_margin_m=None if margins[i].isnan() else float(margins[i]),
+                              yaw_error_deg=None if Y[i].isnan() else float(Y[i])))
     return flights
+
+
+def _yaw_error_deg(env: FlightEnv) -> torch.Tensor:
+    """``(N,)`` |yaw − θ_dir| in degrees, θ_dir the direction of γ(t) − p(t): the angle r_pa = exp(−|·|) scores."""
+    st = env.dyn.state
+    d = env.path.point_at(env.gamma_s) - st.pos
+    return torch.rad2deg(wrap_angle(yaw_of(st.quat) - torch.atan2(d[:, 1], d[:, 0])).abs())
+
+
+def _median(values: list[float | None]) -> float | None:
+    v = [x for x in values if x is not None]
+    return float(torch.tensor(v).median()) if v else None
 
 
 def next_goal(env: FlightEnv) -> torch.Tensor:
