@@ -142,15 +142,17 @@ env:
   clearance: 0.15
   episode_time_s: null
   action_repeat_prob: 0.0
+  miss_margin: 1.0
   gamma:
     clearance: 0.15
     start: 0.25
     step: 0.2
     max_dist: 4.5
 train:
-  max_iterations: 2000
-  resume: null
+  max_iterations: 1000
+  resume: /work/main/runs/mw_v2/racing_mw_nopa/model_1999.pt
   init_at_random_ep_len: false
+  select_from: 1000
   evaluate: true
   label: racing_mw_nopa
 eval:

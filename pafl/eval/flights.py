@@ -13,8 +13,8 @@ from pafl.dynamics import QuadParams
 from pafl.env import FlightEnv
 from pafl.env.flight_env import OBS_GROUP
 from pafl.experiment import build_env
-from pafl.math3d import wrap_angle, yaw_of
 from pafl.guards import Guard
+from pafl.math3d import wrap_angle, yaw_of
 from pafl.transfer import Perturbations, TransferConfig
 
 Policy = Callable[[Any], torch.Tensor]
