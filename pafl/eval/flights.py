@@ -31,7 +31,7 @@ class Flight:
     vel: torch.Tensor
     guard_reasons: tuple[str, ...] = ()  # why the guard took over (empty: it did not)
     guard_margin_m: float | None = None  # at take-over: braking room to spare, m (Guard.assess; > 0: preventable)
-    yaw_error_deg: float | None = None  # median over the flight's steps of |yaw - direction of γ(t) - p(t)| (r_pa's angle)
+    yaw_error_deg: float | None = None  # median over the flight's steps of |yaw − θ_dir| (r_pa's angle), degrees
 
     @property
     def crashed(self) -> bool:
