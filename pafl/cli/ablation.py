@@ -80,7 +80,7 @@ def comparison(sweep_dir: Path) -> list[dict]:
 
 
 def comparison_table(rows: list[dict]) -> str:
-    """Markdown; "Yaw error" is the median |yaw − θ_dir| over every step flown (the angle r_pa scores)."""
+    """Markdown; "Yaw error" is the median over the flights of each flight's median |yaw − θ_dir| (r_pa's angle)."""
     lines = ["| Policy | Success [%] | Flight time [s] | PMM bound [s] | Yaw error [°] | Paper (Table III) |",
              "|---|---|---|---|---|---|"]
     for r in rows:

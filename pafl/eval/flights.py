@@ -65,7 +65,7 @@ class CaseResult:
         return {
             "world": self.world, "case": self.case, "case_name": self.case_name, "runs": len(self.flights),
             "success_rate": self.success_rate,
-            # how well the camera (body x) points along the visible path: median over every step of every flight
+            # how well the camera (body x) points along the visible path: median over flights of each flight's median
             "yaw_error_deg_median": _median([f.yaw_error_deg for f in self.flights]),
             "time_mean_s": float(t.mean()) if len(t) else None,
             "time_std_s": float(t.std(unbiased=False)) if len(t) else None,
