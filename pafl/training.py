@@ -67,9 +67,10 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     keep the best: highest success over ``eval.runs_per_case`` runs per evaluated case, then the lowest mean
     flight time. Writes ``<run_dir>/selection.json`` (every candidate's score) and returns the choice.
 
-    Why: a PPO teacher's deterministic policy can differ a lot between neighbouring checkpoints (on Racing MW,
-    0-20 of 20 validation flights over iterations 1000-1999) while its stochastic training success stays
-    ~90 %. Validation starts are drawn with seed ``seed + 5000``, never the evaluation's ``seed + 1000 + case``.
+    Why: a PPO teacher's deterministic policy can differ a lot between neighbouring checkpoints (Racing MW PA
+    teacher: 0-90 % of 20 validation flights over iterations 1000-1999, 25-100 % over 2000-2998, the latter
+    in assets/racing_mw_teacher/selection.json) while its stochastic training success stays 84-100 %.
+    Validation starts are drawn with seed ``seed + 5000``, never the evaluation's ``seed + 1000 + case``.
     """
     from tqdm import tqdm
 

@@ -9,6 +9,6 @@ defaults:
 run_name: racing_mw_teacher
 num_envs: 1024
 curriculum: {fraction: 0.8, min_fraction: 0.2, window: 1000}
-# Deterministic success varies between neighbouring checkpoints (0-20 of 20 validation flights over 1000-1999):
+# Deterministic success varies between neighbouring checkpoints (PA: 0-90 % of 20 validation flights over 1000-1999):
 # keep the best saved one from iteration 1000 on validation starts (pafl.training.select_checkpoint).
 train: {max_iterations: 2000, select_from: 1000, evaluate: true}

@@ -106,6 +106,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
     vel = [env.dyn.state.vel.clone()]
     length = torch.zeros(n, dtype=torch.long, device=env.device)
     yaw_err = []  # per step (N,) |yaw - θ_dir| in degrees, NaN once an env's episode has ended
+    ended_nan = torch.full((n,), float("nan"), device=env.device)
     outcome = ["time_out"] * n
     for _ in range(env.max_episode_length + 1):
         with torch.no_grad():
@@ -119,7 +120,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
             new = guard.active & ~was & alive
             if new.any():
                 margins[new] = judge.assess(env.dyn.state, new)
-        yaw_err.append(torch.where(alive, _yaw_error_deg(env), torch.full((n,), float("nan"), device=env.device)))
+        yaw_err.append(torch.where(alive, _yaw_error_deg(env), ended_nan))
         obs, _, done, extras = env.step(action)
         done = done.bool()
         if transfer is not None:

@@ -167,7 +167,6 @@ def segment_clear_kernel(a, b, clearance, cyl, box_c, box_h, box_yaw, ann, step,
         out[i] = ok
 
 
-
 @nb.njit(**_PAR)
 def _touch(x):
     for i in nb.prange(x.shape[0]):

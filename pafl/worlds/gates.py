@@ -97,10 +97,11 @@ class Openings:
         sa, sb = ((a - c) * n).sum(-1), ((b - c) * n).sum(-1)
         crossed = (sa < 0.0) & (sb >= 0.0)  # forward through the gate's plane on this step
         u = (-sa / (sb - sa).clamp(min=1e-12)).clamp(0.0, 1.0)  # where a→b meets the plane
-        rel = a + u[:, None] * ab - c
+        x = a + u[:, None] * ab  # the crossing point
+        rel = x - c
         x_lat, x_up = (rel * lat).sum(-1), rel[:, 2]
         inside = torch.where(kind == DISC, x_lat.square() + x_up.square() <= prm[:, 0].square(),
                              (x_lat.abs() <= prm[:, 1]) & (x_up >= prm[:, 2]) & (x_up <= prm[:, 3]))
         through = crossed & inside
-        offset = torch.where(kind == SPHERE, closest, (a + u[:, None] * ab - tgt).norm(dim=-1))
+        offset = torch.where(kind == SPHERE, closest, (x - tgt).norm(dim=-1))
         return torch.where(kind == SPHERE, sphere, through), offset
