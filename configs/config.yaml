@@ -24,7 +24,10 @@ device: cpu              # cpu, or cuda where present
 num_envs: 1024           # vehicles flown in parallel during training
 
 env:
-  case: 0                # index of the world's start/goal case trained on
+  case: 0                # index of the world's start/goal case trained on (the single-case form)
+  cases: null            # "all" or a list of case indices: each reset draws one (one policy flies all);
+                         # null: fly env.case only
+  case_sampler: {name: uniform}  # how a multi-case env draws cases: uniform, or balanced (more of the failing)
   start_spread: 0.25     # m, starts drawn uniformly in a cube of this half-width around the case start
   clearance: 0.15        # m, contact distance from an obstacle surface (ends the episode)
   episode_time_s: null   # s, null takes the world's episode_time_s
@@ -45,6 +48,9 @@ train:
   select_from: null      # iteration: after training, fly every saved checkpoint from it on (and the newest) on
                          # validation starts (seed + 5000, eval.runs_per_case per case) and keep the best
                          # (<run dir>/selection.json; pafl-eval/pafl-ablation then take it); null: the newest
+  validate_runs: 20      # at every saved checkpoint fly the deterministic policy this many times per evaluated
+                         # case on validation starts (seed + 5000): Eval/* in the logs, <run dir>/validation.json;
+                         # 0: off
   evaluate: false        # evaluate the last (or selected) checkpoint after training (eval.* settings, <run dir>/eval)
   label: null            # policy label in evaluation tables (null: run_name)
 

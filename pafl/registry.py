@@ -126,7 +126,9 @@ WORLDS = Registry("world")
 GUARDS = Registry("guard")
 SENSORS = Registry("sensor")
 BENCHMARKS = Registry("benchmark")
+CASE_SAMPLERS = Registry("case sampler")
 
 ALL: dict[str, Registry] = {
-    r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS)
+    r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS,
+                        CASE_SAMPLERS)
 }

@@ -16,6 +16,7 @@ from pafl.experiment import build_env, validate
 from pafl.logging import runner_logger_cfg
 
 SELECTION_FILE = "selection.json"
+VALIDATION_SEED_OFFSET = 5000  # validation starts: seed + 5000; evaluation: seed + 1000 + case
 
 
 def seed_everything(seed: int) -> None:
@@ -62,21 +63,54 @@ def run_checkpoint(path: str | Path) -> Path:
     return latest_checkpoint(p)
 
 
+def validation_envs(cfg: dict[str, Any], world=None) -> dict[int, Any]:
+    """One evaluation env per evaluated case (``eval.cases``), ``train.validate_runs`` vehicles (else
+    ``eval.runs_per_case``) on *validation* starts: seed ``seed + 5000``, never the evaluation's
+    ``seed + 1000 + case``."""
+    from pafl.eval.flights import evaluation_env
+    from pafl.experiment import build_world, eval_cases
+
+    vcfg = copy.deepcopy(cfg)
+    vcfg["seed"] = int(cfg.get("seed", 0)) + VALIDATION_SEED_OFFSET
+    world = world or build_world(cfg, str(cfg.get("device", "cpu")))
+    runs = int(cfg["train"].get("validate_runs") or cfg.get("eval", {}).get("runs_per_case", 20))
+    return {c: evaluation_env(vcfg, c, runs, world=world) for c in eval_cases(cfg, world)}
+
+
+def score_policy(envs: dict[int, Any], policy) -> dict[str, Any]:
+    """Fly ``policy`` once from every env's starts: overall and per-case success, mean time of successes."""
+    from pafl.eval.flights import fly_case
+
+    per_case = {c: fly_case(env, policy) for c, env in envs.items()}
+    flights = [f for fl in per_case.values() for f in fl]
+    times = [f.time_s for f in flights if f.success]
+    return {"success_rate": len(times) / len(flights), "runs": len(flights),
+            "time_mean_s": sum(times) / len(times) if times else None,
+            "cases": {c: sum(f.success for f in fl) / len(fl) for c, fl in per_case.items()}}
+
+
+def make_validator(cfg: dict[str, Any]):
+    """The :class:`~pafl.runner.PaflRunner` validator of a training config; None with ``train.validate_runs: 0``."""
+    if cfg["train"].get("validate_runs", 0) in (0, None):
+        return None
+    envs = validation_envs(cfg)
+    return lambda policy: score_policy(envs, policy)
+
+
 def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: int, progress: bool = True) -> Path:
     """Fly each saved checkpoint from ``from_iteration`` on (and always the newest) on *validation* starts and
-    keep the best: highest success over ``eval.runs_per_case`` runs per evaluated case, then the lowest mean
+    keep the best: highest success over the validation runs per evaluated case, then the lowest mean
     flight time. Writes ``<run_dir>/selection.json`` (every candidate's score) and returns the choice.
 
-    Why: a PPO teacher's deterministic policy can differ a lot between neighbouring checkpoints (Racing MW PA
-    teacher: 0-90 % of 20 validation flights over iterations 1000-1999, 25-100 % over 2000-2998, the latter
-    in assets/racing_mw_teacher/selection.json) while its stochastic training success stays 84-100 %.
-    Validation starts are drawn with seed ``seed + 5000``, never the evaluation's ``seed + 1000 + case``.
+    A safety net, not the method: training validates every saved checkpoint deterministically (``Eval/*``,
+    ``validation.json``), and the stabilised experiments keep neighbouring checkpoints within a few points.
+    Why it exists: a PPO teacher's deterministic policy can differ a lot between neighbouring checkpoints
+    (Racing MW PA teacher before stabilisation: 25-100 % over iterations 2000-2998,
+    assets/racing_mw_teacher/selection.json) while its stochastic training success stays 84-100 %.
     """
     from tqdm import tqdm
 
     from pafl.eval.evaluate import load_policy
-    from pafl.eval.flights import evaluation_env, fly_case
-    from pafl.experiment import build_world
 
     run_dir = Path(run_dir)
     ckpts = sorted(run_dir.glob("model_*.pt"), key=_iteration)
@@ -85,31 +119,25 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     candidates = [f for f in ckpts if _iteration(f) >= from_iteration] or [ckpts[-1]]
     if candidates[-1] != ckpts[-1]:
         candidates.append(ckpts[-1])
-    vcfg = copy.deepcopy(cfg)
-    vcfg["seed"] = int(cfg.get("seed", 0)) + 5000
-    ev = cfg.get("eval", {})
-    world = build_world(cfg, str(cfg.get("device", "cpu")))
-    cases = range(len(world.cases)) if ev.get("cases", "all") == "all" else [int(c) for c in ev["cases"]]
-    runs = int(ev.get("runs_per_case", 20))
-    envs = {c: evaluation_env(vcfg, c, runs, world=world) for c in cases}
+    envs = validation_envs(cfg)
     scores = []
     for f in tqdm(candidates, desc=f"select {run_dir.name}", disable=not progress):
-        flights = [fl for c, env in envs.items() for fl in fly_case(env, load_policy(cfg, f, env))]
-        times = [fl.time_s for fl in flights if fl.success]
-        scores.append({"checkpoint": f.name, "iteration": _iteration(f),
-                       "success_rate": len(times) / len(flights),
-                       "time_mean_s": sum(times) / len(times) if times else None})
+        r = score_policy(envs, load_policy(cfg, f, next(iter(envs.values()))))
+        scores.append({"checkpoint": f.name, "iteration": _iteration(f), "success_rate": r["success_rate"],
+                       "time_mean_s": r["time_mean_s"]})
     best = max(scores, key=lambda r: (r["success_rate"], -(r["time_mean_s"] or float("inf")), r["iteration"]))
     (run_dir / SELECTION_FILE).write_text(json.dumps(
-        {"checkpoint": best["checkpoint"], "from_iteration": from_iteration, "validation_seed": vcfg["seed"],
-         "runs_per_case": runs, "cases": list(cases), "candidates": scores}, indent=2))
+        {"checkpoint": best["checkpoint"], "from_iteration": from_iteration,
+         "validation_seed": int(cfg.get("seed", 0)) + VALIDATION_SEED_OFFSET,
+         "runs_per_case": next(iter(envs.values())).num_envs, "cases": list(envs),
+         "candidates": scores}, indent=2))
     return run_dir / best["checkpoint"]
 
 
 def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
     """Train a teacher; writes ``config.yaml`` and checkpoints to ``run_dir``; returns the last checkpoint, or
     with ``train.select_from`` the one :func:`select_checkpoint` chose."""
-    from rsl_rl.runners import OnPolicyRunner
+    from pafl.runner import PaflRunner
 
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -119,8 +147,8 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     seed_everything(int(cfg["seed"]))
     env = build_env(cfg)
-    runner = OnPolicyRunner(env, runner_config(cfg, str(cfg.get("run_name", "run"))), log_dir=str(run_dir),
-                            device=str(cfg["device"]))
+    runner = PaflRunner(env, runner_config(cfg, str(cfg.get("run_name", "run"))), log_dir=str(run_dir),
+                        device=str(cfg["device"]), validator=make_validator(cfg))
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
     runner.learn(int(cfg["train"]["max_iterations"]), init_at_random_ep_len=bool(cfg["train"]["init_at_random_ep_len"]))

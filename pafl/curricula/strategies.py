@@ -13,15 +13,26 @@ from pafl.registry import CURRICULA
 
 
 class Curriculum:
-    """Interface: ``along_path`` picks resets that start along the path; ``update`` sees outcomes."""
+    """Interface: ``along_path`` picks resets that start along the path; ``update`` sees outcomes.
 
-    def along_path(self, n: int, generator: torch.Generator, device: torch.device) -> tuple[torch.Tensor, torch.Tensor]:
-        """For ``n`` resets: a mask ``(n,)`` of those that start along the path, and their path
-        fraction ``(n,)`` in [0, 1)."""
+    A multi-case env calls :meth:`setup` with its number of cases and passes each reset's and outcome's case
+    slot (0..num_cases-1), so a strategy may keep its state per case.
+    """
+
+    num_cases: int = 1
+
+    def setup(self, num_cases: int) -> None:
+        self.num_cases = num_cases
+
+    def along_path(self, n: int, generator: torch.Generator, device: torch.device,
+                   slot: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """For ``n`` resets (of case slots ``slot`` ``(n,)``): a mask ``(n,)`` of those that start along the
+        path, and their path fraction ``(n,)`` in [0, 1)."""
         return torch.zeros(n, dtype=torch.bool, device=device), torch.zeros(n, device=device)
 
-    def update(self, success: torch.Tensor) -> None:
-        """Outcomes ``(M,)`` bool of episodes that started at the case start and just ended."""
+    def update(self, success: torch.Tensor, slot: torch.Tensor | None = None) -> None:
+        """Outcomes ``(M,)`` bool of episodes that started at the case start and just ended (their case slots
+        ``slot`` ``(M,)``)."""
 
     def state(self) -> dict[str, float]:
         """Scalars to log under ``Curriculum/``."""
@@ -40,6 +51,7 @@ class PathStarts(Curriculum):
     The share begins at ``fraction`` and is multiplied by ``decay`` each time the success rate of
     episodes from the case start, over the last ``window`` of them, reaches ``success_to_advance``;
     it never goes below ``min_fraction``. Long tracks (Racing MW) learn their later gates early.
+    In a multi-case env every case keeps its own share, window and advances.
 
     Args:
         fraction: initial share of resets along the path.
@@ -56,21 +68,38 @@ class PathStarts(Curriculum):
             raise ValueError("path_starts: need 0 <= min_fraction <= fraction <= 1 and 0 < decay <= 1")
         self.fraction, self.decay, self.min_fraction = fraction, decay, min_fraction
         self.success_to_advance, self.window, self.max_progress = success_to_advance, window, max_progress
-        self._seen, self._won, self.advances = 0, 0, 0
+        self.setup(1)
 
-    def along_path(self, n, generator, device):
+    def setup(self, num_cases: int) -> None:
+        super().setup(num_cases)
+        self.fractions = [self.fraction] * num_cases
+        self._seen, self._won, self._advances = [0] * num_cases, [0] * num_cases, [0] * num_cases
+
+    @property
+    def advances(self) -> int:
+        return sum(self._advances)
+
+    def along_path(self, n, generator, device, slot=None):
         u = torch.rand(n, generator=generator, device=device)
         frac = torch.rand(n, generator=generator, device=device) * self.max_progress
-        return u < self.fraction, frac
+        share = torch.tensor(self.fractions, device=device)[slot if slot is not None else 0]
+        return u < share, frac
 
-    def update(self, success: torch.Tensor) -> None:
-        self._seen += int(success.numel())
-        self._won += int(success.sum())
-        if self._seen >= self.window:
-            if self._won / self._seen >= self.success_to_advance and self.fraction > self.min_fraction:
-                self.fraction = max(self.min_fraction, self.fraction * self.decay)
-                self.advances += 1
-            self._seen, self._won = 0, 0
+    def update(self, success: torch.Tensor, slot: torch.Tensor | None = None) -> None:
+        slots = slot.tolist() if slot is not None else [0] * int(success.numel())
+        for c in set(slots):
+            won = success[slot == c] if slot is not None else success
+            self._seen[c] += int(won.numel())
+            self._won[c] += int(won.sum())
+            if self._seen[c] >= self.window:
+                if self._won[c] / self._seen[c] >= self.success_to_advance and self.fractions[c] > self.min_fraction:
+                    self.fractions[c] = max(self.min_fraction, self.fractions[c] * self.decay)
+                    self._advances[c] += 1
+                self._seen[c], self._won[c] = 0, 0
 
     def state(self):
-        return {"Curriculum/path_start_fraction": self.fraction, "Curriculum/advances": float(self.advances)}
+        out = {"Curriculum/path_start_fraction": sum(self.fractions) / self.num_cases,
+               "Curriculum/advances": float(self.advances)}
+        if self.num_cases > 1:
+            out.update({f"Curriculum/path_start_fraction_case{c}": f for c, f in enumerate(self.fractions)})
+        return out

@@ -1,6 +1,9 @@
 """FlightEnv: a batched minimum-time flight task behind rsl-rl's :class:`VecEnv`.
 
-One env instance flies ``num_envs`` vehicles on one world and case. Each control step: actions are
+One env instance flies ``num_envs`` vehicles on one world, on one case or on several (``env.cases``): then
+every env draws its case at each reset (a registered case sampler, :mod:`pafl.curricula.cases`) and follows
+that case's guiding path, γ(t), waypoints and gates; observations keep their shape, so one policy flies
+every case. Each control step: actions are
 checked for NaN/inf, with probability ``action_repeat_prob`` replaced by the env's previous applied
 action (delay randomisation for training), mapped to CTBR and applied by the dynamics backend;
 progress s(p) is measured on the guiding path, the next target (waypoint, then goal) is reached when
@@ -22,7 +25,7 @@ import torch
 from rsl_rl.env import VecEnv
 from tensordict import TensorDict
 
-from pafl.curricula import Curriculum
+from pafl.curricula import CaseSampler, Curriculum, UniformCases
 from pafl.dynamics import Dynamics
 from pafl.math3d import quat_from_yaw, quat_to_matrix, yaw_of
 from pafl.path import GuidingPath
@@ -47,7 +50,9 @@ class EnvConfig:
 
     Attributes:
         num_envs: vehicles flown in parallel.
-        case: index of the world's start/goal case.
+        case: index of the world's start/goal case (the single-case form).
+        cases: None (fly ``case``), ``"all"`` or a list of case indices: each reset draws one of them.
+        case_sampler: how a multi-case env draws a case per reset: ``{"name": <registered>, **params}``.
         start_spread: starts are drawn uniformly in a cube of this half-width around the case start.
         clearance: contact distance from an obstacle surface (m).
         episode_time_s: time limit; None takes the world's.
@@ -63,6 +68,8 @@ class EnvConfig:
 
     num_envs: int = 1024
     case: int = 0
+    cases: str | list[int] | None = None
+    case_sampler: dict = field(default_factory=lambda: {"name": "uniform"})
     start_spread: float = 0.25
     clearance: float = 0.15
     episode_time_s: float | None = None
@@ -93,7 +100,8 @@ class FlightEnv(VecEnv):
     num_obs = 35
 
     def __init__(self, world: World, path: GuidingPath, dynamics: Dynamics, rewards: RewardComposer,
-                 curriculum: Curriculum, cfg: EnvConfig, sensor: Sensor | None = None):
+                 curriculum: Curriculum, cfg: EnvConfig, sensor: Sensor | None = None,
+                 cases: list[int] | None = None, case_sampler: CaseSampler | None = None):
         self.world, self.path, self.dyn, self.rewards, self.curriculum = world, path, dynamics, rewards, curriculum
         self.sensor = sensor
         self.cfg = cfg
@@ -101,15 +109,20 @@ class FlightEnv(VecEnv):
         self.num_actions = 4
         self.device = dynamics.device
         self.dt = dynamics.dt
-        self.case = world.case(cfg.case)
+        self.cases = list(cases) if cases is not None else [cfg.case]  # world case index per slot
+        if path.num_cases != len(self.cases):
+            raise ValueError(f"{path.num_cases} guiding paths for {len(self.cases)} cases {self.cases}")
+        self.case = world.case(self.cases[0])
+        self.multi_case = len(self.cases) > 1
+        self.case_sampler = case_sampler or UniformCases()
+        self.case_sampler.setup(len(self.cases), dynamics.device)
+        curriculum.setup(len(self.cases))
         t_ep = cfg.episode_time_s or world.episode_time_s
         self.max_episode_length = int(round(t_ep / self.dt))
         dev, n = self.device, self.num_envs
         self.generator = torch.Generator(device=dev).manual_seed(cfg.seed)
-        self.targets = torch.tensor(self.case.targets, device=dev)  # (T, 3)
-        self.openings = Openings(self.targets, self.case.target_gates, world.waypoint_radius)
-        self.target_s = path.target_s.to(dev)
-        self._start = torch.tensor(self.case.start, device=dev)
+        self._set_targets(world, path)
+        self.slot = torch.zeros(n, dtype=torch.long, device=dev)  # each env's case slot (index into self.cases)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
         self.target_idx = torch.zeros(n, dtype=torch.long, device=dev)
         self.s = torch.zeros(n, device=dev)
@@ -161,16 +174,17 @@ class FlightEnv(VecEnv):
         self.last_action = actions
 
         s_prev = self.s
-        self.s, path_dist = self.path.project(p, s_prev)
-        n_targets = len(self.targets)
-        reached, offset = self.openings.reached(p_prev, p, self.target_idx.clamp(max=n_targets - 1))
+        case = self.case_arg
+        self.s, path_dist = self.path.project(p, s_prev, case=case)
+        n_targets = self._n_targets[self.slot]  # (N,) per env's case
+        reached, offset = self.openings.reached(p_prev, p, self._target_flat_idx())
         radius = self.world.waypoint_radius
         wp_reward = torch.where(reached, torch.exp(-offset / radius), torch.zeros_like(offset))
         self.target_idx = self.target_idx + reached.long()
         success = self.target_idx >= n_targets
         missed = torch.zeros_like(success)
-        if self.cfg.miss_margin is not None and n_targets > 1:  # only waypoints can be missed
-            passed_s = self.target_s[self.target_idx.clamp(max=n_targets - 1)] + self.cfg.miss_margin
+        if self.cfg.miss_margin is not None and self._any_waypoints:  # only waypoints can be missed
+            passed_s = self._target_s_flat[self._target_flat_idx()] + self.cfg.miss_margin
             missed = (self.target_idx < n_targets - 1) & (self.s > passed_s)
         out = ~self.world.inside_bounds(p)
         crashed = self._swept_contact(p_prev, p) | out
@@ -178,11 +192,11 @@ class FlightEnv(VecEnv):
         if engine_contact is not None:
             crashed |= engine_contact
         crashed &= ~success
-        self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma)
-        gamma = self.path.point_at(self.gamma_s)
+        self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma, case=case)
+        gamma = self.path.point_at(self.gamma_s, case)
         d = gamma - p
         rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist,
-                         path_length=self.path.length, waypoint=wp_reward,
+                         path_length=self._path_length(), waypoint=wp_reward,
                          collided=crashed.float(),
                          success=success.float(),
                          omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)
@@ -200,27 +214,90 @@ class FlightEnv(VecEnv):
             self.reset_envs(ids)
         return self.get_observations(), reward, dones.float(), extras
 
+    # ------------------------------------------------------------------ cases
+    @property
+    def case_arg(self) -> torch.Tensor | None:
+        """What path queries take as ``case``: each env's slot in a multi-case env, None in a single-case one."""
+        return self.slot if self.multi_case else None
+
+    @property
+    def case_index(self) -> torch.Tensor:
+        """``(N,)`` long: the world case index each env flies."""
+        return self._case_ids[self.slot]
+
+    def _set_targets(self, world: World, path: GuidingPath) -> None:
+        """Every case's targets in one flat table (gate openings included), indexed per env by slot."""
+        dev = self.device
+        cases = [world.case(c) for c in self.cases]
+        flat = [t for c in cases for t in c.targets]
+        gates = [g for c in cases for g in c.target_gates]
+        counts = [len(c.targets) for c in cases]
+        self._case_ids = torch.tensor(self.cases, device=dev)
+        self._n_targets = torch.tensor(counts, device=dev)
+        self._target_off = torch.tensor([sum(counts[:i]) for i in range(len(counts))], device=dev)
+        self._any_waypoints = max(counts) > 1
+        self._targets_flat = torch.tensor(flat, device=dev)  # (sum T, 3)
+        self.openings = Openings(self._targets_flat, gates, world.waypoint_radius)
+        ts = [p.target_s.to(dev) for p in path.paths]
+        self._target_s_flat = torch.cat(ts)
+        pad = torch.full((len(ts), max(counts)), float("inf"), device=dev)
+        for i, t in enumerate(ts):
+            pad[i, : len(t)] = t
+        self._target_s_pad = pad  # (C, T_max), inf past a case's last target
+        self.targets = torch.tensor(self.case.targets, device=dev)  # the first case's (T, 3), for one-case callers
+        self.target_s = ts[0]
+        self._starts = torch.tensor([c.start for c in cases], device=dev)
+        self._start_yaws = torch.tensor([c.start_yaw for c in cases], device=dev)
+
+    def _target_flat_idx(self) -> torch.Tensor:
+        """``(N,)`` row of each env's next target in the flat target table (the goal once all are passed)."""
+        return self._target_off[self.slot] + torch.minimum(self.target_idx, self._n_targets[self.slot] - 1)
+
+    def next_target(self) -> torch.Tensor:
+        """``(N, 3)`` each env's next target (its goal once every waypoint is passed)."""
+        return self._targets_flat[self._target_flat_idx()]
+
+    def goal(self) -> torch.Tensor:
+        """``(N, 3)`` each env's goal."""
+        return self._targets_flat[self._target_off[self.slot] + self._n_targets[self.slot] - 1]
+
+    def heading_to_goal(self) -> torch.Tensor:
+        """``(N,)`` bool: every waypoint passed, the goal is next."""
+        return self.target_idx >= self._n_targets[self.slot] - 1
+
+    def _path_length(self) -> float | torch.Tensor:
+        """The guiding path's length: a float for one case, ``(N,)`` m per env for several."""
+        return self.path.length_of(self.slot, self.num_envs) if self.multi_case else self.path.length
+
     # ------------------------------------------------------------------ internals
     def reset_envs(self, ids: torch.Tensor) -> None:
-        """Reset ``ids``: around the case start, or along the path where the curriculum says."""
+        """Reset ``ids``: draw each one's case (multi-case), then start around the case start, or along the
+        path where the curriculum says."""
         m, dev, g = len(ids), self.device, self.generator
         spread = self.cfg.start_spread
-        pos = self._start + (torch.rand(m, 3, generator=g, device=dev) * 2 - 1) * spread
-        yaw = torch.full((m,), self.case.start_yaw, device=dev)
-        along, frac = self.curriculum.along_path(m, g, dev)
+        if self.multi_case:  # a single-case env draws nothing here, so its random stream is unchanged
+            self.slot[ids] = self.case_sampler.sample(m, g, dev)
+        slot = self.slot[ids]
+        case = slot if self.multi_case else None
+        pos = self._starts[slot] + (torch.rand(m, 3, generator=g, device=dev) * 2 - 1) * spread
+        yaw = self._start_yaws[slot].clone()
+        along, frac = self.curriculum.along_path(m, g, dev, slot)
+        length = self.path.length_of(case, m)
         s0 = torch.zeros(m, device=dev)
         if along.any():
-            s_along = frac[along] * self.path.length
-            pos[along] = self.path.point_at(s_along)
-            tan = self.path.tangent_at(s_along)
+            s_along = frac[along] * length[along]
+            c_along = case[along] if case is not None else None
+            pos[along] = self.path.point_at(s_along, c_along)
+            tan = self.path.tangent_at(s_along, c_along)
             yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
             s0[along] = s_along
-        s0, _ = self.path.project(pos, s0)
+        s0, _ = self.path.project(pos, s0, case=case)
         self.dyn.reset(ids, pos, quat_from_yaw(yaw))
         self._sdf_pos[ids] = self.world.geometry.sdf(pos)
         self.s[ids] = s0
-        self.gamma_s[ids] = (s0 + self.cfg.gamma.start).clamp(max=self.path.length)
-        self.target_idx[ids] = torch.searchsorted(self.target_s, s0.contiguous(), right=True)
+        self.gamma_s[ids] = torch.minimum(s0 + self.cfg.gamma.start, length)
+        self.target_idx[ids] = torch.searchsorted(self._target_s_pad[slot], s0[:, None].contiguous(),
+                                                  right=True).squeeze(-1)
         self.episode_length_buf[ids] = 0
         self.last_action[ids] = self.dyn.hover_action(m)
         self.from_case_start[ids] = ~along
@@ -247,12 +324,13 @@ class FlightEnv(VecEnv):
         path tangent at s, progress fraction. Vectors in the world frame except omega (body frame); SI units."""
         st = self.dyn.state
         p = st.pos
-        tgt = self.targets[self.target_idx.clamp(max=len(self.targets) - 1)]
-        gamma = self.path.point_at(self.gamma_s)
-        on_path = self.path.point_at(self.s)
-        tangent = self.path.tangent_at(self.s)
+        case = self.case_arg
+        tgt = self.next_target()
+        gamma = self.path.point_at(self.gamma_s, case)
+        on_path = self.path.point_at(self.s, case)
+        tangent = self.path.tangent_at(self.s, case)
         rot = quat_to_matrix(st.quat).reshape(-1, 9)
-        frac = (self.s / self.path.length)[:, None]
+        frac = (self.s / self._path_length())[:, None]
         return torch.cat((p, st.vel, rot, st.omega, self.last_action, tgt - p, gamma - p, on_path - p,
                           tangent, frac), dim=-1)
 
@@ -267,7 +345,9 @@ class FlightEnv(VecEnv):
     def _episode_stats(self, ids, success, crashed, out, missed, time_out) -> dict[str, torch.Tensor]:
         stats = self.rewards.pop_episode_sums(ids)
         from_start = self.from_case_start[ids]
-        self.curriculum.update(success[ids][from_start])
+        slot = self.slot[ids]
+        self.curriculum.update(success[ids][from_start], slot[from_start])
+        self.case_sampler.update(slot[from_start], success[ids][from_start])
         stats["Episode/success"] = success[ids].float()
         stats["Episode/crash"] = crashed[ids].float()
         stats["Episode/out_of_bounds"] = out[ids].float()
@@ -278,7 +358,12 @@ class FlightEnv(VecEnv):
             stats["Episode/flight_time_s"] = self.episode_length_buf[won].float() * self.dt
         if from_start.any():
             stats["Episode/success_from_case_start"] = success[ids][from_start].float()
-        for k, v in self.curriculum.state().items():
+        if self.multi_case:
+            for i, c in enumerate(self.cases):
+                mine = from_start & (slot == i)
+                if mine.any():
+                    stats[f"Episode/success_case{c}"] = success[ids][mine].float()
+        for k, v in {**self.curriculum.state(), **self.case_sampler.state()}.items():
             stats[k] = torch.tensor([v], device=self.device)
         stats["Env/nonfinite_resets"] = torch.tensor([float(self.nonfinite_resets)], device=self.device)
         return stats

@@ -160,7 +160,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
 def _yaw_error_deg(env: FlightEnv) -> torch.Tensor:
     """``(N,)`` |yaw − θ_dir| in degrees, θ_dir the direction of γ(t) − p(t): the angle r_pa = exp(−|·|) scores."""
     st = env.dyn.state
-    d = env.path.point_at(env.gamma_s) - st.pos
+    d = env.path.point_at(env.gamma_s, env.case_arg) - st.pos
     return torch.rad2deg(wrap_angle(yaw_of(st.quat) - torch.atan2(d[:, 1], d[:, 0])).abs())
 
 
@@ -171,9 +171,8 @@ def _median(values: list[float | None]) -> float | None:
 
 def next_goal(env: FlightEnv) -> torch.Tensor:
     """``(N, 3)``: the goal of the envs whose next target is the goal (every waypoint passed), NaN rows elsewhere."""
-    last = len(env.targets) - 1
-    goal = env.targets[last].expand(env.num_envs, 3)
-    return torch.where((env.target_idx >= last)[:, None], goal, torch.full_like(goal, float("nan")))
+    goal = env.goal()
+    return torch.where(env.heading_to_goal()[:, None], goal, torch.full_like(goal, float("nan")))
 
 
 def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) -> FlightEnv:
