@@ -51,6 +51,8 @@ train:
   validate_runs: 20      # at every saved checkpoint fly the deterministic policy this many times per evaluated
                          # case on validation starts (seed + 5000): Eval/* in the logs, <run dir>/validation.json;
                          # 0: off
+  anneal: null           # {desired_kl: 0.002, entropy_coef: 0.0, iterations: null}: shrink PPO's KL target
+                         # geometrically and the entropy bonus linearly over `iterations` (null: max_iterations)
   evaluate: false        # evaluate the last (or selected) checkpoint after training (eval.* settings, <run dir>/eval)
   label: null            # policy label in evaluation tables (null: run_name)
 

@@ -19,6 +19,8 @@ class BenchArgs:
     steps: int = 50
     repeats: int = 5
     world: str = "columns"
+    experiment: str | None = None  # train: the experiment whose settings are timed
+    overrides: tuple[str, ...] = ()  # train: Hydra overrides on top of the experiment
 
 
 def median_rate(fn: Callable[[], object], items_per_call: int, calls: int, repeats: int) -> tuple[float, list[float]]:
@@ -88,3 +90,49 @@ def bench_backends(args: BenchArgs) -> None:
             emit(metric, rate[name], "env-steps/s", backend=name, substeps=env.dyn.substeps, **same,
                  runs=[round(r) for r in runs])
         emit(f"{metric}_ratio_analytic_over_pybullet", rate["analytic"] / rate["pybullet"], "x", **same)
+
+
+@BENCHMARKS.register("train")
+def bench_train(args: BenchArgs) -> None:
+    """One PPO iteration at an experiment's settings (``--experiment``, default columns_teacher; its
+    num_envs and algo), split as rsl-rl's runner splits it: collection (policy act + env step + storage)
+    and update (returns + PPO epochs). Median over ``repeats`` iterations after one warm-up."""
+    from pafl.cli.common import compose
+    from pafl.experiment import build_env
+    from pafl.runner import PaflRunner
+    from pafl.training import runner_config
+
+    exp = args.experiment or "columns_teacher"
+    cfg = compose([f"experiment={exp}", "logger=none", *args.overrides])
+    env = build_env(cfg)
+    runner = PaflRunner(env, runner_config(cfg, "bench"), log_dir=None, device=str(cfg["device"]))
+    steps = int(cfg["algo"]["num_steps_per_env"])
+    obs = env.get_observations()
+    runner.alg.train_mode()
+
+    def iteration() -> tuple[float, float]:
+        nonlocal obs
+        t0 = time.perf_counter()
+        with torch.inference_mode():
+            for _ in range(steps):
+                obs, rew, dones, extras = env.step(runner.alg.act(obs))
+                runner.alg.process_env_step(obs, rew, dones, extras)
+            t1 = time.perf_counter()
+            runner.alg.compute_returns(obs)
+        runner.alg.update()
+        return t1 - t0, time.perf_counter() - t1
+
+    iteration()
+    times = [iteration() for _ in range(args.repeats)]
+    collect = statistics.median(t[0] for t in times)
+    update = statistics.median(t[1] for t in times)
+    n = env.num_envs * steps
+    algo = cfg["algo"]["algorithm"]
+    same = {"experiment": exp, "num_envs": env.num_envs, "steps_per_env": steps, "threads": torch.get_num_threads(),
+            "epochs": algo["num_learning_epochs"], "mini_batches": algo["num_mini_batches"],
+            "activation": cfg["algo"]["actor"]["activation"], "overrides": list(args.overrides)}
+    emit("train_collection_env_steps_per_s", n / collect, "env-steps/s", seconds=round(collect, 3), **same)
+    emit("train_update_samples_per_s", n * algo["num_learning_epochs"] / update, "samples/s",
+         seconds=round(update, 3), **same)
+    emit("train_seconds_per_iteration", collect + update, "s", update_share=round(update / (collect + update), 3),
+         **same)

@@ -35,7 +35,7 @@ def split_name(section: Mapping[str, Any], where: str) -> tuple[str, dict[str, A
 
 
 _SECTION_KEYS = {
-    "train": {"max_iterations", "resume", "init_at_random_ep_len", "select_from", "validate_runs", "evaluate",
+    "train": {"max_iterations", "resume", "init_at_random_ep_len", "select_from", "validate_runs", "anneal", "evaluate",
               "label"},
     "eval": {"runs_per_case", "cases", "out_dir", "plots", "paper"},
     "logger": {"type", "project", "mode"},

@@ -127,8 +127,9 @@ GUARDS = Registry("guard")
 SENSORS = Registry("sensor")
 BENCHMARKS = Registry("benchmark")
 CASE_SAMPLERS = Registry("case sampler")
+STUDENTS = Registry("student")
 
 ALL: dict[str, Registry] = {
     r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS,
-                        CASE_SAMPLERS)
+                        CASE_SAMPLERS, STUDENTS)
 }

@@ -5,16 +5,30 @@ can differ a lot between neighbouring checkpoints (docs/results.md), so every ti
 checkpoint, :class:`PaflRunner` flies the deterministic policy on fixed validation starts and logs
 ``Eval/success_rate``, ``Eval/time_mean_s`` (and per case ``Eval/success_case<c>``) to the run's writer
 (wandb and tensorboard alike), and appends the record to ``<run dir>/validation.json``.
+
+It also anneals PPO's trust region (``train.anneal``): the adaptive schedule's ``desired_kl`` shrinks
+geometrically and the entropy bonus linearly towards their final values over a number of iterations, so
+that late updates are small and neighbouring checkpoints fly alike (``Train/desired_kl`` is logged).
+
+Checkpoints are read as weights only and written atomically (:class:`pafl.checkpoints.SafeCheckpoints`); they
+carry the curriculum's and case sampler's state, which a resume takes back. SIGINT or SIGTERM during
+:meth:`PaflRunner.learn` stops after the current iteration, saves, closes the logger and raises
+:class:`pafl.signals.TrainingInterrupted`.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import sys
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from rsl_rl.runners import OnPolicyRunner
+from rsl_rl.runners import DistillationRunner, OnPolicyRunner
+
+from pafl.checkpoints import SafeCheckpoints
+from pafl.signals import StopOnSignal, StopRequested, TrainingInterrupted
 
 VALIDATION_FILE = "validation.json"
 
@@ -22,20 +36,88 @@ VALIDATION_FILE = "validation.json"
 Validator = Callable[[Callable[[Any], Any]], dict[str, Any]]
 
 
-class PaflRunner(OnPolicyRunner):
-    """rsl-rl's on-policy runner with a validation hook on every save.
+class Anneal:
+    """PPO's step size over training: ``desired_kl`` from the algorithm's value to ``desired_kl`` geometrically,
+    ``entropy_coef`` to ``entropy_coef`` linearly, over ``iterations`` (then held).
+
+    Args:
+        iterations: length of the schedule, in PPO iterations from iteration 0.
+        desired_kl: final KL target of the adaptive learning-rate schedule (None: unchanged).
+        entropy_coef: final entropy bonus (None: unchanged).
+    """
+
+    def __init__(self, iterations: int, desired_kl: float | None = None, entropy_coef: float | None = None):
+        if iterations < 1:
+            raise ValueError(f"train.anneal.iterations={iterations} must be >= 1")
+        if desired_kl is not None and desired_kl <= 0:
+            raise ValueError(f"train.anneal.desired_kl={desired_kl} must be positive")
+        if entropy_coef is not None and entropy_coef < 0:
+            raise ValueError(f"train.anneal.entropy_coef={entropy_coef} must be >= 0")
+        self.iterations, self.kl_end, self.ent_end = iterations, desired_kl, entropy_coef
+
+    def start_from(self, alg) -> None:
+        self.kl_start, self.ent_start = alg.desired_kl, alg.entropy_coef
+
+    def apply(self, alg, it: int) -> None:
+        f = min(1.0, max(0.0, it / self.iterations))
+        if self.kl_end is not None and self.kl_start:
+            alg.desired_kl = self.kl_start * (self.kl_end / self.kl_start) ** f
+        if self.ent_end is not None:
+            alg.entropy_coef = self.ent_start + (self.ent_end - self.ent_start) * f
+
+
+class SafeOnPolicyRunner(SafeCheckpoints, OnPolicyRunner):
+    """rsl-rl's on-policy runner with weights-only loads and atomic saves (what evaluation loads through)."""
+
+
+class PaflDistillationRunner(SafeCheckpoints, DistillationRunner):
+    """rsl-rl's distillation runner with weights-only loads (the teacher checkpoint) and atomic saves."""
+
+
+class PaflRunner(SafeOnPolicyRunner):
+    """rsl-rl's on-policy runner with a validation hook on every save, the env's curriculum state in each
+    checkpoint, and a clean stop on SIGINT/SIGTERM.
 
     Args:
         validator: flies a deterministic policy and scores it (:func:`pafl.training.make_validator`);
             None validates nothing.
+        anneal: PPO step-size schedule (:class:`Anneal`); None keeps the algorithm's settings.
         Others as :class:`rsl_rl.runners.OnPolicyRunner`.
     """
 
     def __init__(self, env, train_cfg: dict, log_dir: str | None = None, device: str = "cpu",
-                 validator: Validator | None = None) -> None:
+                 validator: Validator | None = None, anneal: Anneal | None = None) -> None:
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.validator = validator
         self._validated: set[int] = set()
+        self.anneal = anneal
+        if anneal is not None:
+            anneal.start_from(self.alg)
+            update = self.alg.update
+
+            def annealed_update():
+                anneal.apply(self.alg, self.current_learning_iteration)
+                if self.logger.writer is not None:
+                    self.logger.writer.add_scalar("Train/desired_kl", self.alg.desired_kl,
+                                                  self.current_learning_iteration)
+                return update()
+
+            self.alg.update = annealed_update
+
+    def _configure_multi_gpu(self) -> None:
+        """Under torchrun on the CPU: rsl-rl's data-parallel setup on a gloo process group (its own wants
+        NCCL on ``cuda:<LOCAL_RANK>``, which it keeps for CUDA devices). See :mod:`pafl.distributed`."""
+        from pafl.distributed import init_cpu_process_group, world_from_env
+
+        world = world_from_env()
+        if not world.is_distributed or str(self.device).startswith("cuda"):
+            super()._configure_multi_gpu()
+            return
+        self.gpu_world_size, self.is_distributed = world.world_size, True
+        self.gpu_local_rank, self.gpu_global_rank = world.local_rank, world.rank
+        self.cfg["multi_gpu"] = {"global_rank": world.rank, "local_rank": world.local_rank,
+                                 "world_size": world.world_size}
+        init_cpu_process_group(world)
 
     def save(self, path: str, infos: dict | None = None) -> None:
         super().save(path, infos)
@@ -48,7 +130,9 @@ class PaflRunner(OnPolicyRunner):
         f = Path(self.logger.log_dir) / VALIDATION_FILE
         history = json.loads(f.read_text()) if f.is_file() else []
         history = [r for r in history if r["iteration"] != it] + [record]
-        f.write_text(json.dumps(history, indent=1))
+        tmp = f.with_name(f".{f.name}.{os.getpid()}.tmp")
+        tmp.write_text(json.dumps(history, indent=1))
+        tmp.replace(f)
         w = self.logger.writer
         if w is not None:
             w.add_scalar("Eval/success_rate", record["success_rate"], it)
@@ -56,6 +140,57 @@ class PaflRunner(OnPolicyRunner):
                 w.add_scalar("Eval/time_mean_s", record["time_mean_s"], it)
             for c, rate in record.get("cases", {}).items():
                 w.add_scalar(f"Eval/success_case{c}", rate, it)
+
+    def learn(self, num_learning_iterations: int, init_at_random_ep_len: bool = False) -> None:
+        """rsl-rl's learning loop; a SIGINT/SIGTERM stops it after the iteration in progress, with a checkpoint
+        of that iteration and the logger closed (:class:`~pafl.signals.TrainingInterrupted`)."""
+        log = self.logger.log
+
+        def log_then_check(*args, **kwargs):
+            log(*args, **kwargs)
+            stop.check()
+
+        with StopOnSignal() as stop:
+            self.logger.log = log_then_check  # called once per iteration, after the update
+            try:
+                super().learn(num_learning_iterations, init_at_random_ep_len=init_at_random_ep_len)
+            except StopRequested as s:
+                raise self._stop(s.signum) from None
+            finally:
+                del self.logger.log
+
+    def _stop(self, signum: int) -> TrainingInterrupted:
+        """Save the iteration just finished (without validating it) and close the logger."""
+        it, path = self.current_learning_iteration, None
+        if self.logger.writer is not None and self.logger.log_dir is not None:
+            path = os.path.join(self.logger.log_dir, f"model_{it}.pt")
+            SafeCheckpoints.save(self, path)
+            self.logger.stop_logging_writer()
+        sys.stdout.flush()
+        return TrainingInterrupted(signum, path, it)
+
+    def checkpoint_infos(self) -> dict[str, Any]:
+        env = self.env
+        return {name: {"class": type(obj).__name__, "state": obj.state_dict()}
+                for name, obj in (("curriculum", getattr(env, "curriculum", None)),
+                                  ("case_sampler", getattr(env, "case_sampler", None)))
+                if hasattr(obj, "state_dict")}
+
+    def restore_infos(self, infos: dict[str, Any]) -> None:
+        """Give the env's curriculum and case sampler their saved state; a different strategy than the one
+        saved (a resume that changes the curriculum) starts fresh, with a warning."""
+        for name in ("curriculum", "case_sampler"):
+            obj, saved = getattr(self.env, name, None), infos.get(name)
+            if obj is None or not isinstance(saved, dict):
+                continue
+            if saved.get("class") != type(obj).__name__:
+                print(f"pafl: warning: the checkpoint's {name} is {saved.get('class')}, this run's "
+                      f"{type(obj).__name__}: it starts fresh", file=sys.stderr)
+                continue
+            try:
+                obj.load_state_dict(saved.get("state") or {})
+            except ValueError as e:
+                print(f"pafl: warning: {name} starts fresh: {e}", file=sys.stderr)
 
     def validate(self) -> dict[str, Any]:
         """Fly the current deterministic policy through the validator, then return to training mode."""

@@ -35,19 +35,37 @@ def runner_config(cfg: dict[str, Any], run_name: str) -> dict[str, Any]:
 
 def latest_checkpoint(path: str | Path) -> Path:
     """A checkpoint file, or the newest ``model_<it>.pt`` of a run dir."""
+    from pafl.checkpoints import run_checkpoints
+
     p = Path(path)
     if p.is_file():
         return p
     if p.is_dir():
-        ckpts = sorted(p.glob("model_*.pt"), key=_iteration)
+        ckpts = run_checkpoints(p)
         if ckpts:
             return ckpts[-1]
         raise FileNotFoundError(f"checkpoint: no model_<it>.pt in run dir {p}")
     raise FileNotFoundError(f"checkpoint {p} does not exist")
 
 
+def resume_checkpoint(path: str | Path) -> Path:
+    """``train.resume``: a checkpoint file (it must load), or a run dir's newest checkpoint that loads, each
+    damaged newer one skipped with a warning naming it (a run killed while writing one)."""
+    import sys
+
+    from pafl.checkpoints import load_checkpoint, newest_usable
+
+    p = Path(path)
+    if p.is_dir():
+        return newest_usable(p, warn=lambda m: print(f"pafl-train: warning: {m}", file=sys.stderr))
+    load_checkpoint(p)
+    return p
+
+
 def _iteration(f: Path) -> int:
-    return int(f.stem.split("_")[1])
+    from pafl.checkpoints import iteration_of
+
+    return iteration_of(f)
 
 
 def run_checkpoint(path: str | Path) -> Path:
@@ -97,6 +115,23 @@ def make_validator(cfg: dict[str, Any]):
     return lambda policy: score_policy(envs, policy)
 
 
+def make_anneal(cfg: dict[str, Any]):
+    """``train.anneal`` -> :class:`~pafl.runner.Anneal` (None when absent); its ``iterations`` default to
+    ``train.max_iterations``."""
+    from pafl.runner import Anneal
+
+    spec = cfg["train"].get("anneal")
+    if not spec:
+        return None
+    spec = dict(spec)
+    unknown = set(spec) - {"iterations", "desired_kl", "entropy_coef"}
+    if unknown:
+        raise ValueError(f"train.anneal: unknown key(s) {sorted(unknown)}; allowed: desired_kl, entropy_coef, "
+                         "iterations")
+    spec.setdefault("iterations", int(cfg["train"]["max_iterations"]))
+    return Anneal(**spec)
+
+
 def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: int, progress: bool = True) -> Path:
     """Fly each saved checkpoint from ``from_iteration`` on (and always the newest) on *validation* starts and
     keep the best: highest success over the validation runs per evaluated case, then the lowest mean
@@ -113,7 +148,9 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     from pafl.eval.evaluate import load_policy
 
     run_dir = Path(run_dir)
-    ckpts = sorted(run_dir.glob("model_*.pt"), key=_iteration)
+    from pafl.checkpoints import run_checkpoints
+
+    ckpts = run_checkpoints(run_dir)
     if not ckpts:
         raise FileNotFoundError(f"select: no model_<it>.pt in {run_dir}")
     candidates = [f for f in ckpts if _iteration(f) >= from_iteration] or [ckpts[-1]]
@@ -140,15 +177,15 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
     from pafl.runner import PaflRunner
 
     run_dir = Path(run_dir)
-    run_dir.mkdir(parents=True, exist_ok=True)
     resume = cfg["train"].get("resume")
-    resume_ckpt = latest_checkpoint(resume) if resume else None  # fail on a missing checkpoint now
     validate(cfg)
+    resume_ckpt = resume_checkpoint(resume) if resume else None  # fail on a missing or damaged checkpoint now
+    run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     seed_everything(int(cfg["seed"]))
     env = build_env(cfg)
     runner = PaflRunner(env, runner_config(cfg, str(cfg.get("run_name", "run"))), log_dir=str(run_dir),
-                        device=str(cfg["device"]), validator=make_validator(cfg))
+                        device=str(cfg["device"]), validator=make_validator(cfg), anneal=make_anneal(cfg))
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
     runner.learn(int(cfg["train"]["max_iterations"]), init_at_random_ep_len=bool(cfg["train"]["init_at_random_ep_len"]))

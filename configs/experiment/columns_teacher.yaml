@@ -1,11 +1,15 @@
 # @package _global_
-# The perception-aware teacher on Columns case 0 with the planner's drone (Table I, first row).
+# Table I teacher for Columns: one perception-aware policy for all four cases (env.cases: all), trained with
+# the stabilised PPO settings of configs/experiment/_stable_ppo.yaml (larger batches, fewer epochs, an
+# annealed trust region and entropy bonus, deterministic validation at every checkpoint).
+# The non-PA ablation is experiment=columns_nopa (reward.terms.perception_aware.weight=0).
 defaults:
+  - _stable_ppo
   - override /world: columns
   - override /quad: planner
   - override /reward: pa
   - override /curriculum: path_starts
+  - _self_
 run_name: columns_teacher
-num_envs: 1024
-env: {case: 0}
-train: {max_iterations: 501}   # iterations 0..500, ~12 min here; model_500.pt is the shipped teacher
+env: {cases: all}
+train: {max_iterations: 501}

@@ -8,4 +8,5 @@ collect:                     # the teacher-flown frames (autoencoder data, disti
   num_envs: 64               # vehicles flown at once (also each DAgger round's)
   steps: 300                 # control steps (50 Hz); records = num_envs x steps
   start_spread: null         # m, null: env.start_spread; wider starts show the student more states
+  action_noise: 0.0          # std of Gaussian noise added to the teacher's flown action (labels stay clean; DART)
 threads: 1                   # torch threads while training (1: no oversubscription on a shared CPU, ~3-20x faster here)

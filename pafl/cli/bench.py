@@ -20,9 +20,12 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--steps", type=int, default=50, help="steps per timed block")
     ap.add_argument("--repeats", type=int, default=5, help="timed blocks; the median is reported")
     ap.add_argument("--world", default="columns")
+    ap.add_argument("--experiment", default=None, help="experiment whose settings `train` times (columns_teacher)")
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="Hydra overrides for `train` on top of --experiment (e.g. algo.num_learning_epochs=3)")
     ap.add_argument("--only", nargs="*", default=None, help=f"benchmarks to run (of: {', '.join(BENCHMARKS.names())})")
     args = ap.parse_args(argv)
-    bargs = BenchArgs(args.num_envs, args.steps, args.repeats, args.world)
+    bargs = BenchArgs(args.num_envs, args.steps, args.repeats, args.world, args.experiment, tuple(args.set))
     for name in args.only or BENCHMARKS.names():
         BENCHMARKS.get(name)(bargs)
 

@@ -32,6 +32,15 @@ class CaseSampler:
         """Scalars to log under ``Curriculum/``."""
         return {}
 
+    def state_dict(self) -> dict[str, list]:
+        """What a resumed run needs to go on sampling as this one did (saved in checkpoints); plain lists."""
+        return {}
+
+    def load_state_dict(self, state: dict[str, list]) -> None:
+        """Take back :meth:`state_dict` (after :meth:`setup`); a state of another shape raises ValueError."""
+        if state:
+            raise ValueError(f"{type(self).__name__} keeps no state; got {sorted(state)}")
+
 
 @CASE_SAMPLERS.register("uniform")
 class UniformCases(CaseSampler):
@@ -71,6 +80,14 @@ class BalancedCases(CaseSampler):
         seen = torch.zeros_like(self.success).index_add_(0, slot, torch.ones_like(success, dtype=torch.float))
         had = seen > 0
         self.success[had] = (1 - self.ema) * self.success[had] + self.ema * won[had] / seen[had]
+
+    def state_dict(self):
+        return {"success": self.success.tolist()}
+
+    def load_state_dict(self, state):
+        if sorted(state) != ["success"] or len(state["success"]) != self.num_cases:
+            raise ValueError(f"balanced: a saved state {sorted(state)} does not fit this env's {self.num_cases} case(s)")
+        self.success = torch.tensor(state["success"], dtype=self.success.dtype, device=self.success.device)
 
     def state(self):
         return {f"Curriculum/case{c}_success_ema": float(v) for c, v in enumerate(self.success)}

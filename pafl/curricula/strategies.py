@@ -38,6 +38,15 @@ class Curriculum:
         """Scalars to log under ``Curriculum/``."""
         return {}
 
+    def state_dict(self) -> dict[str, list]:
+        """What a resumed run needs to go on where this one stopped (saved in checkpoints); plain lists."""
+        return {}
+
+    def load_state_dict(self, state: dict[str, list]) -> None:
+        """Take back :meth:`state_dict` (after :meth:`setup`); a state of another shape raises ValueError."""
+        if state:
+            raise ValueError(f"{type(self).__name__} keeps no state; got {sorted(state)}")
+
 
 @CURRICULA.register("none")
 class NoCurriculum(Curriculum):
@@ -96,6 +105,19 @@ class PathStarts(Curriculum):
                     self.fractions[c] = max(self.min_fraction, self.fractions[c] * self.decay)
                     self._advances[c] += 1
                 self._seen[c], self._won[c] = 0, 0
+
+    def state_dict(self):
+        return {"fractions": list(self.fractions), "seen": list(self._seen), "won": list(self._won),
+                "advances": list(self._advances)}
+
+    def load_state_dict(self, state):
+        if sorted(state) != ["advances", "fractions", "seen", "won"] or any(len(v) != self.num_cases
+                                                                            for v in state.values()):
+            raise ValueError(f"path_starts: a saved state for {len(state.get('fractions', []))} case(s) and keys "
+                             f"{sorted(state)} does not fit this env's {self.num_cases} case(s)")
+        self.fractions = [float(f) for f in state["fractions"]]
+        self._seen, self._won = [int(v) for v in state["seen"]], [int(v) for v in state["won"]]
+        self._advances = [int(v) for v in state["advances"]]
 
     def state(self):
         out = {"Curriculum/path_start_fraction": sum(self.fractions) / self.num_cases,

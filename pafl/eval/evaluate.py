@@ -21,12 +21,11 @@ PolicyLoader = Callable[[dict[str, Any], "str | Path", Any], Callable[[Any], Any
 
 
 def load_policy(cfg: dict[str, Any], checkpoint: str | Path, env):
-    """The deterministic actor of a PPO checkpoint, through rsl-rl's runner (no logging)."""
-    from rsl_rl.runners import OnPolicyRunner
-
+    """The deterministic actor of a PPO checkpoint, through rsl-rl's runner (no logging; weights-only load)."""
+    from pafl.runner import SafeOnPolicyRunner
     from pafl.training import runner_config
 
-    runner = OnPolicyRunner(env, runner_config(cfg, "eval") | {"logger": "tensorboard"}, log_dir=None,
+    runner = SafeOnPolicyRunner(env, runner_config(cfg, "eval") | {"logger": "tensorboard"}, log_dir=None,
                             device=str(cfg.get("device", "cpu")))
     runner.load(str(checkpoint), map_location=str(cfg.get("device", "cpu")))
     return runner.get_inference_policy()

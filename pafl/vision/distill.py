@@ -224,7 +224,7 @@ class RslDistillation:
                 "teacher": copy.deepcopy(teacher_actor)}
 
     def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
-        from rsl_rl.runners import DistillationRunner
+        from pafl.runner import PaflDistillationRunner
 
         history: list[dict[str, Any]] = []
         if self.bc_epochs > 0:
@@ -233,7 +233,7 @@ class RslDistillation:
         log_dir = ctx.run_dir / "rsl_distillation"
         init = save_student(ctx.student, log_dir / "init_student.pt", ctx.encoder_spec, *ctx.image_hw)
         env = ctx.make_env(ctx.num_envs, ctx.seed + 1)
-        runner = DistillationRunner(env, self.runner_config(init, ctx.teacher_actor), log_dir=str(log_dir),
+        runner = PaflDistillationRunner(env, self.runner_config(init, ctx.teacher_actor), log_dir=str(log_dir),
                                     device=str(env.device))
         runner.load(str(ctx.teacher_checkpoint), map_location=str(env.device))
         runner.learn(self.iterations)

@@ -89,7 +89,12 @@ def load_teacher(checkpoint: Path, actor_cfg: dict[str, Any], obs) -> torch.nn.M
 
     cls, kw = resolve_class(actor_cfg)
     actor = cls(obs, {"teacher": ["teacher"]}, "teacher", 4, **kw)
-    actor.load_state_dict(torch.load(str(checkpoint), map_location="cpu", weights_only=False)["actor_state_dict"])
+    from pafl.checkpoints import CheckpointError, load_checkpoint
+
+    state = load_checkpoint(checkpoint, map_location="cpu")
+    if not isinstance(state, dict) or "actor_state_dict" not in state:
+        raise CheckpointError(f"checkpoint {checkpoint} is not a PPO teacher checkpoint (no actor_state_dict)")
+    actor.load_state_dict(state["actor_state_dict"])
     return actor.eval()
 
 

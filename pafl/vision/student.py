@@ -7,9 +7,14 @@ the paper's ``(velocity, rotation)`` (v, R(q)), optionally ``body_rates`` (gyro)
 teacher-flown frames (:meth:`StudentPolicy.fit_normaliser`); R(q) and the last action enter as they are.
 The output lives in the teacher's action space (the env clamps it to [-1, 1]).
 
+Students are registry entries (``STUDENTS``: ``mlp`` here, ``gru`` in :mod:`pafl.vision.recurrent`), built
+from ``encoder, latent_dim, max_range`` and their YAML parameters. A recurrent one carries a hidden state
+from step to step: :meth:`StudentPolicy.actor` gives the ``obs -> action`` callable that holds it and whose
+``reset(done)`` zeroes it where an episode ended (a feed-forward student's actor has nothing to reset).
+
 A student checkpoint (``model_<k>.pt`` in ``<run>/student/``) holds ``kind: pafl_student``, the
-encoder's registry spec, the image size and range, the MLP's shape and inputs and the state dict, so
-that :func:`load_student` rebuilds it without the run's config.
+student's registry name and parameters, the encoder's registry spec, the image size and range and the
+state dict, so that :func:`load_student` rebuilds it without the run's config.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ from rsl_rl.modules import MLP
 from tensordict import TensorDict
 
 from pafl.math3d import quat_to_matrix
+from pafl.registry import STUDENTS
 from pafl.vision.autoencoder import build_encoder, depth_to_input, frozen_encoder
 
 KIND = "pafl_student"
@@ -45,6 +51,7 @@ def state_columns(inputs: tuple[str, ...] | list[str]) -> list[int]:
     return [c for k, (a, b, _) in STATE_LAYOUT.items() if k in inputs for c in range(a, b)]
 
 
+@STUDENTS.register("mlp")
 class StudentPolicy(nn.Module):
     """Student MLP on the frozen encoder's embedding and the chosen parts of the vehicle state.
 
@@ -55,6 +62,9 @@ class StudentPolicy(nn.Module):
         hidden_dims: MLP hidden widths. activation: their activation (rsl-rl names: elu, relu, ...).
         inputs: parts of :data:`STATE_LAYOUT` the MLP sees (default: the paper's v and R(q)).
     """
+
+    name = "mlp"
+    is_recurrent = False
 
     def __init__(self, encoder: nn.Module, latent_dim: int, max_range: float,
                  hidden_dims: tuple[int, ...] = (256, 256), activation: str = "elu",
@@ -72,7 +82,32 @@ class StudentPolicy(nn.Module):
         self.register_buffer("s_mean", torch.zeros(STATE_DIM))
         self.register_buffer("s_std", torch.ones(STATE_DIM))
         self.register_buffer("columns", torch.tensor(cols, dtype=torch.long))
-        self.mlp = MLP(self.latent_dim + len(cols), 4, self.hidden_dims, self.activation)
+        self.feature_dim = self.latent_dim + len(cols)
+        self.mlp = MLP(self._head_input_dim(), 4, self.hidden_dims, self.activation)
+
+    def _head_input_dim(self) -> int:
+        return self.feature_dim
+
+    def spec(self) -> dict[str, Any]:
+        """The registry parameters that rebuild this student (beside ``encoder, latent_dim, max_range``)."""
+        return {"hidden_dims": list(self.hidden_dims), "activation": self.activation, "inputs": list(self.inputs)}
+
+    def trainable(self) -> list[nn.Parameter]:
+        """What distillation trains (everything but the frozen encoder)."""
+        return [p for p in self.parameters() if p.requires_grad]
+
+    def reset_head(self, seed: int) -> None:
+        """Re-initialise the trainable layers (DAgger's refit from scratch), seeded."""
+        frozen = {id(m) for m in self.encoder.modules()}
+        with torch.random.fork_rng():
+            torch.manual_seed(seed)
+            for m in self.modules():
+                if id(m) not in frozen and hasattr(m, "reset_parameters"):
+                    m.reset_parameters()
+
+    def actor(self) -> StudentActor:
+        """``obs -> action`` for one env's vehicles, with ``reset(done)`` (a no-op here: no state)."""
+        return StudentActor(self)
 
     def train(self, mode: bool = True) -> StudentPolicy:
         super().train(mode)
@@ -113,6 +148,42 @@ class StudentPolicy(nn.Module):
         """The env's observation groups ``depth`` and ``student`` -> actions ``(N, 4)``."""
         return self(depth_to_input(obs["depth"], self.max_range), obs["student"])
 
+    def sequence(self, z: torch.Tensor, state: torch.Tensor, starts: torch.Tensor,
+                 h: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor | None]:
+        """Raw z ``(T, B, latent)``, state ``(T, B, 19)``, episode starts ``(T, B)`` -> actions ``(T, B, 4)``
+        and the carried state (None here: a feed-forward student acts on each step alone)."""
+        return self.head(z, state), None
+
+
+class StudentActor:
+    """The callable that flies a student: ``obs -> (N, 4)`` actions, holding a recurrent student's hidden
+    state ``(layers, N, hidden)`` between calls (zeros at the first call) and zeroing the rows of
+    vehicles whose episode ended (:meth:`reset`). Callers that fly a policy through several episodes
+    (``collect``, ``fly_case``) call ``reset(done)`` after each env step."""
+
+    def __init__(self, student: StudentPolicy) -> None:
+        self.student = student
+        self.h: torch.Tensor | None = None
+
+    def __call__(self, obs: TensorDict) -> torch.Tensor:
+        x = depth_to_input(obs["depth"], self.student.max_range)
+        if not self.student.is_recurrent:
+            return self.student(x, obs["student"])
+        n = x.shape[0]
+        if self.h is None or self.h.shape[1] != n:
+            self.h = self.student.initial_state(n, x.device)
+        action, self.h = self.student(x, obs["student"], self.h)
+        return action
+
+    def reset(self, done: torch.Tensor | None = None) -> None:
+        """Zero the hidden state of the vehicles where ``done`` ``(N,)`` is set (None: all)."""
+        if self.h is None:
+            return
+        if done is None:
+            self.h = None
+        else:
+            self.h = torch.where(done.bool().view(1, -1, 1), torch.zeros_like(self.h), self.h)
+
     def preprocess(self, depth_m: torch.Tensor, vel: torch.Tensor, quat: torch.Tensor,
                    omega: torch.Tensor | None = None, last_action: torch.Tensor | None = None
                    ) -> tuple[torch.Tensor, torch.Tensor]:
@@ -148,41 +219,49 @@ def preprocess_numpy(depth_m: np.ndarray, vel: np.ndarray, quat: np.ndarray, max
     return x.reshape(1, 1, *depth_m.shape), state[None]
 
 
-def new_student(autoencoder: nn.Module, max_range: float, hidden_dims, activation: str,
-                inputs: tuple[str, ...] = PAPER_INPUTS) -> StudentPolicy:
-    """A student around a frozen copy of ``autoencoder.encoder``."""
-    return StudentPolicy(frozen_encoder(autoencoder), autoencoder.latent_dim, max_range, hidden_dims, activation,
-                         tuple(inputs))
+def build_student(name: str, encoder: nn.Module, latent_dim: int, max_range: float, **params: Any) -> StudentPolicy:
+    """The registered student ``name`` (``STUDENTS``) around ``encoder``; ``params`` checked by signature."""
+    import pafl.vision.recurrent  # noqa: F401  (registers "gru")
+
+    if "inputs" in params:
+        params["inputs"] = tuple(params["inputs"])
+    return STUDENTS.build(name, encoder=encoder, latent_dim=int(latent_dim), max_range=float(max_range), **params)
+
+
+def new_student(autoencoder: nn.Module, max_range: float, hidden_dims=(256, 256), activation: str = "elu",
+                inputs: tuple[str, ...] = PAPER_INPUTS, name: str = "mlp", **params: Any) -> StudentPolicy:
+    """A student ``name`` around a frozen copy of ``autoencoder.encoder``."""
+    return build_student(name, frozen_encoder(autoencoder), autoencoder.latent_dim, max_range,
+                         hidden_dims=tuple(hidden_dims), activation=activation, inputs=tuple(inputs), **params)
 
 
 def save_student(student: StudentPolicy, path: str | Path, encoder_spec: dict[str, Any], height: int, width: int,
                  info: dict[str, Any] | None = None) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    torch.save({"kind": KIND, "encoder": dict(encoder_spec), "height": int(height), "width": int(width),
-                "latent_dim": student.latent_dim, "max_range": student.max_range,
-                "hidden_dims": student.hidden_dims, "activation": student.activation, "inputs": student.inputs,
-                "state_dict": student.state_dict(), "info": info or {}}, path)
+    torch.save({"kind": KIND, "student": student.name, "params": student.spec(), "encoder": dict(encoder_spec),
+                "height": int(height), "width": int(width), "latent_dim": student.latent_dim,
+                "max_range": student.max_range, "state_dict": student.state_dict(), "info": info or {}}, path)
     return path
 
 
 def is_student_checkpoint(path: str | Path) -> bool:
     """Whether ``path`` is a :func:`save_student` checkpoint (a PPO checkpoint is not)."""
     try:
-        ck = torch.load(str(path), map_location="cpu", weights_only=False)
-    except Exception:
+        ck = load_checkpoint(path, map_location="cpu")  # weights only: a file that needs code is refused
+    except FileNotFoundError:
         return False
     return isinstance(ck, dict) and ck.get("kind") == KIND
 
 
 def load_student(path: str | Path, device: str = "cpu") -> tuple[StudentPolicy, dict[str, Any]]:
     """A saved student (eval mode) and its checkpoint dict (without the weights)."""
-    ck = torch.load(str(path), map_location=device, weights_only=False)
+    ck = load_checkpoint(path, map_location=device)
     if not (isinstance(ck, dict) and ck.get("kind") == KIND):
         raise ValueError(f"{path} is not a pafl student checkpoint (kind '{KIND}')")
     ae = build_encoder(ck["encoder"], ck["height"], ck["width"])
-    student = StudentPolicy(ae.encoder, ck["latent_dim"], ck["max_range"], ck["hidden_dims"], ck["activation"],
-                            tuple(ck["inputs"]))
+    params = ck.get("params") or {k: ck[k] for k in ("hidden_dims", "activation", "inputs")}  # older: MLP keys
+    student = build_student(ck.get("student", "mlp"), ae.encoder, ck["latent_dim"], ck["max_range"], **params)
     student.load_state_dict(ck["state_dict"])
     meta = {k: v for k, v in ck.items() if k != "state_dict"}
     return student.to(device).eval(), meta
@@ -190,7 +269,8 @@ def load_student(path: str | Path, device: str = "cpu") -> tuple[StudentPolicy, 
 
 def student_policy_loader(cfg: dict[str, Any], checkpoint: str | Path, env):
     """``evaluate``'s policy loader for students: attaches the configured camera to ``env`` (if it has none)
-    and returns ``obs -> action``. Fails when the camera does not match the one the student learnt on."""
+    and returns its :meth:`~StudentPolicy.actor` (``obs -> action``, ``reset(done)``). Fails when the camera does
+    not match the one the student learnt on."""
     from pafl.vision.data import attach_camera
 
     student, meta = load_student(checkpoint, str(cfg.get("device", "cpu")))
@@ -199,4 +279,4 @@ def student_policy_loader(cfg: dict[str, Any], checkpoint: str | Path, env):
     if shape != (meta["height"], meta["width"]) or abs(rng - meta["max_range"]) > 1e-6:
         raise ValueError(f"student {checkpoint} learnt on {meta['height']}x{meta['width']} images, range "
                          f"{meta['max_range']} m; the configured camera gives {shape[0]}x{shape[1]}, {rng} m")
-    return student.act
+    return student.actor()

@@ -1,0 +1,16 @@
+# @package _global_
+# Stabilised PPO for the Table I teachers (docs/results.md, "Training that holds still", has the measurement):
+# - twice the batch (2048 envs x 32 steps) at 3 epochs instead of 5: the update costs what it did per
+#   iteration while each gradient sees twice the samples (pafl-bench --only train);
+# - train.anneal: the adaptive schedule's KL target shrinks 0.01 -> 0.002 and the entropy bonus 0.005 -> 0
+#   over training, so late updates are small and neighbouring checkpoints fly alike;
+# - value bootstrapping on time-outs (the env's time_outs, rsl-rl's PPO) and observation normalisation stay on;
+# - deterministic validation (20 flights per case) at every checkpoint, every 25 iterations: Eval/* curves and
+#   validation.json, from which the spread of the last 5 checkpoints is read.
+num_envs: 2048
+algo:
+  save_interval: 25
+  algorithm: {num_learning_epochs: 3, num_mini_batches: 4}
+train:
+  validate_runs: 20
+  anneal: {desired_kl: 0.002, entropy_coef: 0.0}
