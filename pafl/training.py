@@ -171,24 +171,35 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     return run_dir / best["checkpoint"]
 
 
-def train(cfg: dict[str, Any], run_dir: str | Path) -> Path:
+def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     """Train a teacher; writes ``config.yaml`` and checkpoints to ``run_dir``; returns the last checkpoint, or
-    with ``train.select_from`` the one :func:`select_checkpoint` chose."""
+    with ``train.select_from`` the one :func:`select_checkpoint` chose. Under torchrun every process trains
+    (:mod:`pafl.distributed`) and rank 0 alone writes, selects, evaluates and returns; the others return None."""
+    from pafl import distributed
     from pafl.runner import PaflRunner
 
+    world = distributed.world_from_env()  # torchrun's processes; one process otherwise
+    distributed.check(cfg, world)
     run_dir = Path(run_dir)
     resume = cfg["train"].get("resume")
     validate(cfg)
     resume_ckpt = resume_checkpoint(resume) if resume else None  # fail on a missing or damaged checkpoint now
     run_dir.mkdir(parents=True, exist_ok=True)
-    (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-    seed_everything(int(cfg["seed"]))
-    env = build_env(cfg)
+    if world.is_main:  # rank 0 alone writes the run dir
+        (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+    local = distributed.rank_config(cfg, world)  # this process's device (cuda:<LOCAL_RANK>) and seed
+    seed_everything(int(local["seed"]))
+    env = build_env(local)
+    starts = env.dyn.state.pos[:2].clone()
     runner = PaflRunner(env, runner_config(cfg, str(cfg.get("run_name", "run"))), log_dir=str(run_dir),
-                        device=str(cfg["device"]), validator=make_validator(cfg), anneal=make_anneal(cfg))
+                        device=str(local["device"]), validator=make_validator(cfg) if world.is_main else None,
+                        anneal=make_anneal(cfg))
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
     runner.learn(int(cfg["train"]["max_iterations"]), init_at_random_ep_len=bool(cfg["train"]["init_at_random_ep_len"]))
+    distributed.finish(runner, world, run_dir, int(local["seed"]), starts)  # distributed.json; no-op in one process
+    if not world.is_main:
+        return None
     ckpt = latest_checkpoint(run_dir)
     if cfg["train"].get("select_from") is not None:
         ckpt = select_checkpoint(cfg, run_dir, int(cfg["train"]["select_from"]))

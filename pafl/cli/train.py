@@ -11,7 +11,8 @@ def _train(cfg: dict[str, Any], run_dir: str) -> None:
     from pafl.training import train
 
     ckpt = train(cfg, run_dir)
-    print(f"pafl-train: done; last checkpoint {ckpt}")
+    if ckpt is not None:  # None on torchrun's ranks other than 0, which write nothing
+        print(f"pafl-train: done; last checkpoint {ckpt}")
 
 
 main = hydra_main("pafl-train", _train)
