@@ -19,6 +19,7 @@ from pafl.path import GuidingPath, PathError
 from pafl.path.prm import PRMConfig, cached_path
 from pafl.registry import CASE_SAMPLERS, CURRICULA, DYNAMICS, WORLDS, RegistryError
 from pafl.rewards import RewardComposer
+from pafl.validation import check_values
 from pafl.worlds import World
 
 _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
@@ -49,12 +50,14 @@ def _check_keys(section: Mapping[str, Any] | None, allowed: set[str], where: str
 
 
 def check_root(cfg: Mapping[str, Any]) -> None:
-    """Reject unknown keys at the top level and in the sections that no registry checks."""
+    """Reject unknown keys at the top level and in the sections that no registry checks, and values of the
+    wrong type or out of range anywhere (:func:`pafl.validation.check_values`)."""
     _check_keys(cfg, _ROOT_KEYS, "config")
     for name, allowed in _SECTION_KEYS.items():
         _check_keys(cfg.get(name), allowed, name)
     _check_keys(cfg.get("path"), set(PRMConfig.__dataclass_fields__), "path")
     _check_keys((cfg.get("env") or {}).get("gamma"), set(GammaConfig.__dataclass_fields__), "env.gamma")
+    check_values(cfg)  # every numeric and enumerated value: type, sign, range (pafl.validation)
 
 
 def case_indices(spec: Any, world: World, key: str) -> list[int]:

@@ -9,10 +9,11 @@ apply on top (OmegaConf dotlist), e.g. ``eval.runs_per_case=50 eval.cases=[0] wo
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
 from omegaconf import OmegaConf
+
+from pafl.cli.common import USER_ERRORS, report_error
 
 
 def apply_presets(cfg: dict, presets: list[str]) -> dict:
@@ -64,9 +65,8 @@ def main(argv: list[str] | None = None) -> None:
             print(f"pafl-eval: selected {ckpt.name} on validation starts ({run_dir}/selection.json)")
         out = Path(args.out or cfg.get("eval", {}).get("out_dir") or run_dir / "eval")
         rows = evaluate(cfg, ckpt, out, label=args.label)
-    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
-        print(f"pafl-eval: error: {e}", file=sys.stderr)
-        raise SystemExit(2) from None
+    except USER_ERRORS as e:
+        raise report_error("pafl-eval", e) from None
     print((out / "table.md").read_text())
     print(f"pafl-eval: results in {out}/results.json, table in {out}/table.md")
     if not args.no_wandb and cfg.get("logger", {}).get("type") == "wandb" and log_to_wandb(run_dir, rows):

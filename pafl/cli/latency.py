@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
 
 
@@ -53,6 +52,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--backends", nargs="*", default=["eager", "torchscript", "onnx"])
     ap.add_argument("--out", default=None, help="output folder (default: <student dir>/latency)")
     args = ap.parse_args(argv)
+    from pafl.cli.common import USER_ERRORS, report_error
+
     try:
         from pafl.vision.latency import BACKENDS, markdown_table, measure, write
         from pafl.vision.student import load_student
@@ -66,9 +67,8 @@ def main(argv: list[str] | None = None) -> None:
         out = Path(args.out) if args.out else ckpt.parent / "latency"
         rows = measure(student, frame, own, quat, calls=args.calls, warmup=args.warmup, threads=args.threads,
                        backends=tuple(args.backends), export_dir=out)
-    except (KeyError, ValueError, FileNotFoundError, RuntimeError) as e:
-        print(f"pafl-latency: error: {e}", file=sys.stderr)
-        raise SystemExit(2) from None
+    except USER_ERRORS as e:
+        raise report_error("pafl-latency", e) from None
     for r in rows:
         print(json.dumps({**r, "checkpoint": str(ckpt), "input": source}))
     write(rows, out)

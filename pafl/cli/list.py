@@ -29,7 +29,14 @@ def describe() -> str:
 
 
 def main() -> None:
-    print(describe())
+    from pafl.cli.common import report_error
+    from pafl.registry import RegistryError
+
+    try:
+        text = describe()
+    except RegistryError as e:  # a plugin that fails to import: one line, not its traceback
+        raise report_error("pafl-list", e) from None
+    print(text)
 
 
 if __name__ == "__main__":

@@ -86,7 +86,8 @@ class BalancedCases(CaseSampler):
 
     def load_state_dict(self, state):
         if sorted(state) != ["success"] or len(state["success"]) != self.num_cases:
-            raise ValueError(f"balanced: a saved state {sorted(state)} does not fit this env's {self.num_cases} case(s)")
+            raise ValueError(f"balanced: a saved state {sorted(state)} does not fit this env's "
+                             f"{self.num_cases} case(s)")
         self.success = torch.tensor(state["success"], dtype=self.success.dtype, device=self.success.device)
 
     def state(self):

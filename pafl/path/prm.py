@@ -15,6 +15,7 @@ import hashlib
 import heapq
 import json
 import os
+import sys
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -87,14 +88,27 @@ def cached_path(world: World, case: Case, cfg: PRMConfig = PRMConfig(), cache_di
                         default=str).encode())
     f = root / f"{world.name}-{case.name}-{h.hexdigest()[:16]}.pt"
     if f.is_file():
-        d = torch.load(f)
-        return GuidingPath(d["vertices"], d["target_s"]).to(world.geometry.device)
+        cached = _read_cache(f)
+        if cached is not None:
+            return cached.to(world.geometry.device)
     path, _ = plan_path(world, case, cfg)
     root.mkdir(parents=True, exist_ok=True)
     tmp = f.with_suffix(f".{os.getpid()}.tmp")  # unique per process; the rename is atomic
     torch.save({"vertices": path.vertices.cpu(), "target_s": path.target_s.cpu()}, tmp)
     tmp.replace(f)
     return path
+
+
+def _read_cache(f: Path) -> GuidingPath | None:
+    """A cached path, or None (with a warning naming the file) when the file is damaged: it is planned again."""
+    from pafl.checkpoints import CheckpointError, load_checkpoint
+
+    try:
+        d = load_checkpoint(f)
+        return GuidingPath(d["vertices"], d["target_s"])
+    except (CheckpointError, KeyError, TypeError, ValueError, IndexError, RuntimeError):
+        print(f"pafl: warning: guiding-path cache file {f} is damaged; planning the path again", file=sys.stderr)
+        return None
 
 
 # ---------------------------------------------------------------------- one leg
