@@ -28,6 +28,7 @@ import torch.nn as nn
 from rsl_rl.modules import MLP
 from tensordict import TensorDict
 
+from pafl.checkpoints import load_checkpoint, save_atomic
 from pafl.math3d import quat_to_matrix
 from pafl.registry import STUDENTS
 from pafl.vision.autoencoder import build_encoder, depth_to_input, frozen_encoder
@@ -239,7 +240,7 @@ def save_student(student: StudentPolicy, path: str | Path, encoder_spec: dict[st
                  info: dict[str, Any] | None = None) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    torch.save({"kind": KIND, "student": student.name, "params": student.spec(), "encoder": dict(encoder_spec),
+    save_atomic({"kind": KIND, "student": student.name, "params": student.spec(), "encoder": dict(encoder_spec),
                 "height": int(height), "width": int(width), "latent_dim": student.latent_dim,
                 "max_range": student.max_range, "state_dict": student.state_dict(), "info": info or {}}, path)
     return path
