@@ -1,0 +1,8 @@
+# The shipped policies of Table I (pafl-table1, make table1): world -> paper policy -> run dir (relative to the
+# repository root). Each run dir holds config.yaml and its checkpoint (the one selection.json names, else the
+# newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
+columns:
+  teacher_pa: assets/columns_teacher
+racing_mw:
+  state_nonpa: assets/racing_mw_nopa
+  teacher_pa: assets/racing_mw_teacher

@@ -1,0 +1,73 @@
+"""``pafl-table1``: Table I from the shipped checkpoints (``assets/table1.yaml``): every case of every world,
+20 runs per case from uniform starts, written to ``<out>/table1.json`` and ``<out>/table1.md``.
+
+``--train`` first retrains every listed teacher from its experiment (``pafl-train experiment=<world>_teacher``
+and ``<world>_nopa``, one after the other: hours on a laptop), then builds the table from those runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+from pathlib import Path
+
+from pafl.cli.common import USER_ERRORS, report_error
+
+MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
+# which experiment retrains which manifest entry
+EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
+
+
+def retrain(manifest: dict, out: Path) -> dict:
+    """Train each teacher of the manifest again; returns the manifest pointing at the new runs."""
+    fresh: dict = {}
+    for world, policies in manifest.items():
+        for policy, run in policies.items():
+            if policy not in EXPERIMENTS:
+                fresh.setdefault(world, {})[policy] = run  # students: pafl-vision, not retrained here
+                continue
+            exp = EXPERIMENTS[policy].format(world=world)
+            run_dir = out / "train" / exp
+            cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={exp}", f"hydra.run.dir={run_dir}"]
+            print("pafl-table1:", " ".join(cmd), flush=True)
+            subprocess.run(cmd, check=True)
+            fresh.setdefault(world, {})[policy] = run_dir
+    return fresh
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog="pafl-table1", description=__doc__.splitlines()[0])
+    ap.add_argument("--out", default="runs/table1", help="output folder (table1.json, table1.md, per-policy eval)")
+    ap.add_argument("--manifest", default=str(MANIFEST), help="world -> policy -> run dir (YAML)")
+    ap.add_argument("--runs", type=int, default=20, help="runs per case")
+    ap.add_argument("--worlds", nargs="*", default=None, help="only these worlds of the manifest")
+    ap.add_argument("--policies", nargs="*", default=None, help="only these policies (e.g. teacher_pa)")
+    ap.add_argument("--plots", action="store_true", help="also write the trajectory plots of every case")
+    ap.add_argument("--train", action="store_true", help="retrain every teacher first (hours)")
+    args = ap.parse_args(argv)
+    try:
+        from pafl.eval.table1 import build_table, load_manifest
+
+        if args.runs < 1:
+            raise ValueError(f"--runs={args.runs}: need at least 1 run per case")
+        manifest = load_manifest(args.manifest)
+        if args.worlds:
+            unknown = set(args.worlds) - set(manifest)
+            if unknown:
+                raise ValueError(f"--worlds: {sorted(unknown)} not in {args.manifest} (has {sorted(manifest)})")
+            manifest = {w: manifest[w] for w in args.worlds}
+        if args.policies:
+            manifest = {w: {p: r for p, r in ps.items() if p in args.policies} for w, ps in manifest.items()}
+        out = Path(args.out)
+        if args.train:
+            manifest = retrain(manifest, out)
+        rows = build_table(manifest, out, runs=args.runs, plots=args.plots)
+    except USER_ERRORS as e:
+        raise report_error("pafl-table1", e) from None
+    print((out / "table1.md").read_text())
+    print(f"pafl-table1: {len(rows)} rows in {out}/table1.json and {out}/table1.md")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,132 @@
+"""Table I: every case of every world, flown by every shipped policy, beside the paper's figures.
+
+The shipped policies are listed in ``assets/table1.yaml`` (world -> policy -> run dir); each run dir holds
+its resolved ``config.yaml`` and checkpoint (the selected one where ``selection.json`` says). Policy names
+are the paper's CSV columns: ``state_nonpa``, ``teacher_pa``, ``student_pa``, ``student_nonpa``;
+non-learned rows (``classical``) come from a registered policy loader instead of a checkpoint.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pafl.eval.stats import wilson_interval
+
+POLICIES = ("classical", "state_nonpa", "teacher_pa", "student_pa", "student_nonpa")
+ROW_KEYS = ("world", "case", "policy", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s",
+            "paper_success_pct", "paper_time_s")
+WORLD_TITLES = {"columns": "Columns", "office": "Office", "racing": "Racing", "racing_mw": "Racing MW"}
+
+
+def load_manifest(path: str | Path) -> dict[str, dict[str, Path]]:
+    """``assets/table1.yaml`` -> {world: {policy: run dir}}, paths relative to the manifest's folder's parent."""
+    p = Path(path)
+    if not p.is_file():
+        raise FileNotFoundError(f"table1: no manifest {p}")
+    raw = yaml.safe_load(p.read_text()) or {}
+    root = p.resolve().parent.parent
+    out: dict[str, dict[str, Path]] = {}
+    for world, policies in raw.items():
+        for policy, run in (policies or {}).items():
+            if policy not in POLICIES:
+                raise ValueError(f"{p}: {world}.{policy}: unknown policy; use one of {', '.join(POLICIES)}")
+            out.setdefault(str(world), {})[policy] = root / str(run)
+    return out
+
+
+def table_rows(world: str, policy: str, summaries: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """:func:`pafl.eval.evaluate.evaluate` summaries -> Table I rows (``ROW_KEYS`` plus runs and a 95 % Wilson
+    interval of the success rate)."""
+    rows = []
+    for s in summaries:
+        n = int(s["runs"])
+        k = int(round(s["success_rate"] * n))
+        lo, hi = wilson_interval(k, n)
+        rows.append({"world": world, "case": int(s["case"]), "policy": policy,
+                     "success_rate": s["success_rate"], "runs": n, "success_ci95": [round(lo, 3), round(hi, 3)],
+                     "time_mean_s": s["time_mean_s"], "time_std_s": s["time_std_s"],
+                     "pmm_bound_s": s["pmm_bound_s"],
+                     "time_over_pmm": (s["time_mean_s"] / s["pmm_bound_s"]) if s["time_mean_s"] else None,
+                     "paper_success_pct": _num(s.get("paper_success_pct")),
+                     "paper_time_s": _num(s.get("paper_time_s"))})
+    return rows
+
+
+def _num(v: Any) -> float | None:
+    return float(v) if v not in (None, "") else None
+
+
+def fly_policy(run_dir: Path, policy: str, out_dir: Path, runs: int, plots: bool, progress: bool,
+               overrides: dict[str, Any] | None = None) -> list[dict[str, Any]]:
+    """Evaluate one shipped run on every case of its world: the paper column ``policy`` beside it."""
+    from pafl.cli.common import load_run_config
+    from pafl.eval.evaluate import evaluate
+    from pafl.training import run_checkpoint
+
+    ckpt = run_checkpoint(run_dir)
+    cfg = copy.deepcopy(load_run_config(ckpt.parent))
+    cfg.setdefault("eval", {}).update({"runs_per_case": runs, "cases": "all", "plots": plots, "paper": policy})
+    cfg["logger"] = {"type": "none"}
+    for k, v in (overrides or {}).items():
+        cfg[k] = v
+    return evaluate(cfg, ckpt, out_dir, label=policy, progress=progress)
+
+
+def build_table(manifest: dict[str, dict[str, Path]], out: Path, runs: int = 20, plots: bool = False,
+                progress: bool = True, extra: Callable[[str, Path], list[dict[str, Any]]] | None = None
+                ) -> list[dict[str, Any]]:
+    """Fly every manifest entry; ``extra(world, out_dir)`` adds non-checkpoint rows (the classical row).
+    Writes ``<out>/table1.json`` and ``<out>/table1.md``; returns the rows."""
+    out.mkdir(parents=True, exist_ok=True)
+    rows: list[dict[str, Any]] = []
+    for world, policies in manifest.items():
+        if extra is not None:
+            rows += extra(world, out / f"{world}_classical")
+        for policy, run_dir in policies.items():
+            if not run_dir.exists():
+                print(f"pafl-table1: {world}.{policy}: {run_dir} is missing; row left out")
+                continue
+            summaries = fly_policy(run_dir, policy, out / f"{world}_{policy}", runs, plots, progress)
+            rows += table_rows(world, policy, summaries)
+    rows.sort(key=lambda r: (list(WORLD_TITLES).index(r["world"]) if r["world"] in WORLD_TITLES else 99,
+                             r["case"], POLICIES.index(r["policy"])))
+    (out / "table1.json").write_text(json.dumps(rows, indent=1))
+    (out / "table1.md").write_text(markdown(rows, runs))
+    return rows
+
+
+def markdown(rows: list[dict[str, Any]], runs: int) -> str:
+    """Shaped like the paper's Table I: a line per world and case, a column per policy; each cell the success
+    rate (95 % Wilson interval) and mean ± std flight time, the paper's figures beneath in brackets."""
+    policies = [p for p in POLICIES if any(r["policy"] == p for r in rows)]
+    cells: dict[tuple[str, int], dict[str, dict[str, Any]]] = {}
+    for r in rows:
+        cells.setdefault((r["world"], r["case"]), {})[r["policy"]] = r
+    head = "| World | Case | PMM bound [s] | " + " | ".join(policies) + " |"
+    lines = [f"Table I as flown by pafl: {runs} runs per case from uniform starts. Each cell: success % "
+             "[95 % Wilson interval], flight time mean ± std (s); below, the paper's (success %, time s).", "",
+             head, "|" + "---|" * (3 + len(policies))]
+    for (world, case), by_policy in cells.items():
+        bound = next(iter(by_policy.values()))["pmm_bound_s"]
+        row = [WORLD_TITLES.get(world, world), str(case), f"{bound:.2f}"]
+        for p in policies:
+            r = by_policy.get(p)
+            row.append(_cell(r) if r else "–")
+        lines.append("| " + " | ".join(row) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def _cell(r: dict[str, Any]) -> str:
+    lo, hi = r["success_ci95"]
+    t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
+    paper = ""
+    if r.get("paper_success_pct") is not None:
+        pt = f", {r['paper_time_s']:.2f}" if r.get("paper_time_s") is not None else ""
+        paper = f"<br>(paper {r['paper_success_pct']:.0f}{pt})"
+    return f"{100 * r['success_rate']:.0f} [{100 * lo:.0f}–{100 * hi:.0f}], {t}{paper}"
