@@ -6,7 +6,7 @@ STAMP     := $(VENV)/.installed
 PROFILE   ?= full
 export WANDB_MODE ?= offline
 
-.PHONY: install test test-all demo train train-racing-mw student student-racing-mw latency bench ablation lint clean
+.PHONY: install test test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -28,9 +28,17 @@ test-all: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/pafl-eval assets/columns_teacher --out runs/demo --no-wandb
 
-# Reproduce the shipped teacher (Columns case 0, planner's drone).
+# Reproduce the shipped showcase teacher (Columns case 0 only, planner's drone).
 train: $(STAMP)
-	$(BIN)/pafl-train experiment=columns_teacher
+	$(BIN)/pafl-train experiment=columns_case0_teacher
+
+# Table I from the shipped checkpoints (assets/table1.yaml): every case of every world, 20 runs each.
+table1: $(STAMP)
+	$(BIN)/pafl-table1 --out runs/table1
+
+# Retrain every Table I teacher (PA and k_pa = 0 per world, one after the other: hours), then the table.
+train-table1: $(STAMP)
+	$(BIN)/pafl-table1 --train --out runs/table1_retrained
 
 train-racing-mw: $(STAMP)
 	$(BIN)/pafl-train experiment=racing_mw_teacher

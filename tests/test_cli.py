@@ -13,7 +13,8 @@ import pytest
 
 BIN = Path(sys.executable).parent
 REPO = Path(__file__).resolve().parents[1]
-TINY = ["logger=none", "num_envs=16", "algo.num_steps_per_env=8", "train.max_iterations=2", "algo.save_interval=1"]
+TINY = ["logger=none", "num_envs=16", "algo.num_steps_per_env=8", "train.max_iterations=2", "algo.save_interval=1",
+        "train.validate_runs=2"]
 
 
 def run(cmd: list[str], cwd: Path, check: bool = True) -> subprocess.CompletedProcess:
@@ -191,3 +192,22 @@ def test_ablation_smoke_fills_the_four_rows_of_table_iii(tmp_path):
     # --reuse takes those teachers without training again
     p = run([str(BIN / "pafl-ablation"), "--profile", "smoke", "--reuse", str(sweep), "--teachers-only"], cwd=tmp_path)
     assert "pafl-train" not in p.stdout and "PA state (teacher)" in p.stdout
+
+
+def test_table1_from_a_manifest(tiny_run, tmp_path):
+    """pafl-table1 flies every case of the manifest's world and writes both files with every row key."""
+    manifest = tmp_path / "assets" / "table1.yaml"
+    manifest.parent.mkdir()
+    manifest.write_text(f"columns:\n  teacher_pa: {tiny_run}\n")
+    out = tmp_path / "t1"
+    run([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--out", str(out), "--runs", "2"], cwd=tmp_path)
+    rows = json.loads((out / "table1.json").read_text())
+    assert [(r["world"], r["case"], r["policy"]) for r in rows] == [("columns", c, "teacher_pa") for c in range(4)]
+    for key in ("world", "case", "policy", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s",
+                "paper_success_pct", "paper_time_s"):
+        assert all(key in r for r in rows), key
+    assert rows[0]["paper_success_pct"] == 100.0 and rows[0]["paper_time_s"] == 1.16  # the paper's Columns case 0
+    md = (out / "table1.md").read_text()
+    assert md.count("| Columns |") == 4 and "teacher_pa" in md
+    bad = run([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--worlds", "mars"], cwd=tmp_path, check=False)
+    assert bad.returncode != 0 and "--worlds" in bad.stderr and "mars" in bad.stderr

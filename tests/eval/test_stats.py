@@ -1,0 +1,22 @@
+"""Wilson intervals against hand-computed values."""
+
+import pytest
+
+from pafl.eval.stats import wilson_interval
+
+
+def test_wilson_all_successes_of_twenty():
+    lo, hi = wilson_interval(20, 20)
+    # centre (1 + z²/40) / (1 + z²/20), half z·sqrt(z²/1600) / (1 + z²/20), z = 1.96
+    assert lo == pytest.approx(0.8389, abs=1e-3) and hi == 1.0
+
+
+def test_wilson_half_of_twenty():
+    lo, hi = wilson_interval(10, 20)
+    assert (lo, hi) == pytest.approx((0.2993, 0.7007), abs=1e-3)
+
+
+def test_wilson_rejects_impossible_counts():
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    with pytest.raises(ValueError):
+        wilson_interval(5, 4)
