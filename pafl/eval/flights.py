@@ -94,6 +94,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
     """
     judge = judge or guard
     n = env.num_envs
+    reset = getattr(policy, "reset", None)
     obs, _ = env.reset()
     if transfer is not None:
         obs[OBS_GROUP] = transfer.reset(obs[OBS_GROUP])
@@ -123,6 +124,8 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
         yaw_err.append(torch.where(alive, _yaw_error_deg(env), ended_nan))
         obs, _, done, extras = env.step(action)
         done = done.bool()
+        if reset is not None:  # a policy with a hidden state (a recurrent student's actor) starts each episode afresh
+            reset(done)
         if transfer is not None:
             obs[OBS_GROUP] = transfer.observe(obs[OBS_GROUP], done)
         if guard is not None and done.any():

@@ -18,7 +18,14 @@ field              shape          dtype       meaning
 
 :func:`collect` flies ``env.num_envs`` vehicles for ``steps`` control steps. Each step, each vehicle flies
 the teacher's action with probability ``beta`` and the student's otherwise (DAgger's mixture
-``π_i = β π* + (1 - β) π̂_i``); labels are always the teacher's.
+``π_i = β π* + (1 - β) π̂_i``); labels are always the teacher's. ``action_noise`` > 0 adds Gaussian noise to
+the teacher's flown action (DART, Laskey et al. 2017: the data then shows how the teacher recovers from
+small errors; the label stays the clean action). A student with a hidden state is reset where ``done``.
+
+Each call is one *collection*: its shards carry ``collection`` (a running number) and ``num_envs``, and its
+records are step-major (record ``t · num_envs + v`` is vehicle ``v`` at step ``t``), so
+:meth:`FrameStore.collections` gives every vehicle's stream in time order (what a recurrent student and a
+held-out split by vehicle need).
 """
 
 from __future__ import annotations
@@ -104,6 +111,20 @@ class FrameStore:
         self.index["shards"].append({"name": name, "count": count, **(meta or {})})
         (self.root / INDEX).write_text(json.dumps(self.index, indent=1))
 
+    def collections(self) -> list[np.ndarray]:
+        """Per collection, the record indices as ``(T, num_envs)``: column ``v`` is vehicle ``v``'s stream in time
+        order. Shards without collection metadata count as one step of ``count`` vehicles each."""
+        out: dict[Any, list[np.ndarray]] = {}
+        start = 0
+        for i, sh in enumerate(self.index["shards"]):
+            n = int(sh.get("num_envs", sh["count"]))
+            if sh["count"] % n:
+                raise ValueError(f"frame store: shard {sh['name']} holds {sh['count']} records, not steps of {n}")
+            key = sh.get("collection", f"shard{i}")
+            out.setdefault(key, []).append(np.arange(start, start + sh["count"]).reshape(-1, n))
+            start += sh["count"]
+        return [np.concatenate(v) for v in out.values()]
+
     def load(self, field: str, shards: list[int] | None = None) -> np.ndarray:
         """One field of the chosen shards (all by default), concatenated into memory."""
         if field not in self.fields:
@@ -116,7 +137,7 @@ class FrameStore:
 
 def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy | None = None,
             beta: float = 1.0, generator: torch.Generator | None = None, meta: dict[str, Any] | None = None,
-            progress: bool = True, shard_records: int = 50_000) -> dict[str, float]:
+            progress: bool = True, shard_records: int = 50_000, action_noise: float = 0.0) -> dict[str, float]:
     """Fly ``steps`` control steps of ``env.num_envs`` vehicles and append their records to ``store``.
 
     Args:
@@ -124,12 +145,14 @@ def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy
         teacher: obs -> ``(N, 4)`` labels (and the flown action where the teacher flies).
         store: where the records go (its fields: :func:`record_fields`).
         steps: control steps; ``steps * env.num_envs`` records.
-        student: obs -> ``(N, 4)``; needed when ``beta < 1``.
+        student: obs -> ``(N, 4)``; needed when ``beta < 1``; its ``reset(done)``, where it has one, is called
+            after every step (a recurrent student's hidden state).
         beta: probability, per vehicle and step, that the teacher's action is flown.
         generator: draws the teacher/student choice (None: seeded with 0).
         meta: extra keys of the written shards' index entries (e.g. the DAgger round).
         progress: show a tqdm bar.
         shard_records: at most this many records per shard.
+        action_noise: std of the Gaussian noise added to the teacher's flown action (action units; 0: none).
 
     Returns:
         ``records``, ``episodes`` (ended), ``success_rate`` over ended episodes, ``student_share``.
@@ -144,6 +167,9 @@ def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy
           f"{human_bytes(bytes_per_record(store.fields))} = {human_bytes(n * steps * bytes_per_record(store.fields))}"
           f" -> {store.root} (beta {beta:.3f})", flush=True)
     buf: dict[str, list[np.ndarray]] = {k: [] for k in store.fields}
+    meta = {**(meta or {}), "collection": 1 + max((int(s.get("collection", -1)) for s in store.shards), default=-1),
+            "num_envs": n}
+    reset = getattr(student, "reset", None)
     obs = env.get_observations()
     ended = wins = flown_by_student = 0
     shard_steps = max(1, shard_records // n)
@@ -151,15 +177,19 @@ def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy
         with torch.inference_mode():
             a_teacher = teacher(obs)
             flown, from_student = a_teacher, torch.zeros(n, dtype=torch.bool, device=env.device)
+            if action_noise > 0.0:
+                flown = a_teacher + action_noise * torch.randn(a_teacher.shape, generator=g, device=env.device)
             if beta < 1.0:
                 from_student = torch.rand(n, generator=g, device=env.device) >= beta
-                flown = torch.where(from_student[:, None], student(obs), a_teacher)
+                flown = torch.where(from_student[:, None], student(obs), flown)
         st = env.dyn.state
         rec = {"depth": obs["depth"], "student": obs["student"], "teacher": obs["teacher"],
                "pose": torch.cat((st.pos, st.quat), -1), "teacher_action": a_teacher, "action": flown,
                "from_student": from_student}
         obs, _, done, extras = env.step(flown)
         rec["done"] = done.bool()
+        if reset is not None:
+            reset(rec["done"])
         for k, v in rec.items():
             buf[k].append(v.detach().cpu().numpy().astype(store.fields[k][1]))
         if "episode" in extras:

@@ -17,6 +17,8 @@ The loss is the paper's ``‖a_teacher − a_student‖²`` with the teacher's a
 from __future__ import annotations
 
 import copy
+import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -29,6 +31,7 @@ from tensordict import TensorDict
 from pafl.registry import DISTILLERS
 from pafl.vision.autoencoder import depth_to_input
 from pafl.vision.data import FrameStore, collect
+from pafl.vision.fit import FitConfig, fit_student
 from pafl.vision.student import StudentPolicy, save_student
 
 
@@ -47,6 +50,7 @@ class DistillContext:
         run_dir: where a distiller may write (rsl-rl's logs).
         encoder_spec, image_hw: what :func:`save_student` needs.
         seed: base seed. progress: tqdm bars.
+        action_noise: std of the noise on the teacher's flown actions in every collection (``student.collect``).
     """
 
     teacher: Callable[[TensorDict], torch.Tensor]
@@ -61,6 +65,7 @@ class DistillContext:
     image_hw: tuple[int, int]
     seed: int = 0
     progress: bool = True
+    action_noise: float = 0.0
     _z: dict[str, torch.Tensor] = field(default_factory=dict)
 
     def embeddings(self, batch_size: int = 2048) -> torch.Tensor:
@@ -76,37 +81,29 @@ class DistillContext:
         return torch.cat(out)
 
 
-def fit_student(ctx: DistillContext, epochs: int, batch_size: int, lr: float, weight_decay: float = 0.0,
-                seed: int = 0) -> float:
-    """Fit the student's MLP to the clipped teacher labels of every stored record; returns the last epoch's
-    mean squared action error."""
-    z = ctx.embeddings()
-    state = torch.from_numpy(ctx.store.load("student"))
-    target = torch.from_numpy(ctx.store.load("teacher_action")).clamp(-1.0, 1.0)
-    g = torch.Generator().manual_seed(seed)
-    opt = torch.optim.Adam(ctx.student.mlp.parameters(), lr=lr, weight_decay=weight_decay)
-    ctx.student.train()
-    last = float("nan")
-    for _ in range(epochs):
-        total = 0.0
-        for idx in torch.randperm(len(z), generator=g).split(batch_size):
-            loss = torch.nn.functional.mse_loss(ctx.student.head(z[idx], state[idx]), target[idx])
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-            total += float(loss.detach()) * len(idx)
-        last = total / len(z)
-    ctx.student.eval()
-    return last
-
-
 def validate(ctx: DistillContext, runs: int, seed: int) -> float:
     """Success rate of the student flying alone, one episode each of ``runs`` vehicles from the case start
-    (its own seed, apart from the evaluation's)."""
+    (its own seed, apart from the evaluation's; the same seed gives the same starts)."""
     from pafl.eval.flights import fly_case
 
-    flights = fly_case(ctx.make_env(runs, seed), ctx.student.act)
+    flights = fly_case(ctx.make_env(runs, seed), ctx.student.actor())
     return sum(f.success for f in flights) / max(1, len(flights))
+
+
+def wilson95(successes: float, n: int) -> list[float]:
+    """Wilson's 95 % interval of a success rate ``successes / n``: ``[low, high]``."""
+    if n <= 0:
+        return [0.0, 1.0]
+    z, p = 1.959964, successes / n
+    mid = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
+    return [max(0.0, mid - half), min(1.0, mid + half)]
+
+
+def _fit(ctx: DistillContext, fit: FitConfig, seed: int) -> dict[str, Any]:
+    out = fit_student(ctx.student, ctx.embeddings(), ctx.store, fit, seed)
+    return {k: v for k, v in out.items() if k != "heldout_curve"} | {"heldout_curve": [round(v, 6) for v in
+                                                                                         out["heldout_curve"]]}
 
 
 @DISTILLERS.register("bc")
@@ -114,13 +111,16 @@ class BehaviourCloning:
     """Behaviour cloning on teacher rollouts: the teacher-flown frames (plus ``extra_steps`` more).
 
     Args:
-        epochs: passes over the data. batch_size, lr, weight_decay: Adam's.
+        epochs, batch_size, lr, weight_decay, lr_schedule, min_lr_ratio, holdout, patience: the fit
+            (:class:`~pafl.vision.fit.FitConfig`).
         extra_steps: further teacher-flown control steps to collect first (0: round 0 only).
     """
 
     def __init__(self, epochs: int = 30, batch_size: int = 512, lr: float = 1e-3, weight_decay: float = 0.0,
+                 lr_schedule: str = "cosine", min_lr_ratio: float = 0.05, holdout: float = 0.1, patience: int = 0,
                  extra_steps: int = 0) -> None:
-        self.epochs, self.batch_size, self.lr, self.wd = int(epochs), int(batch_size), float(lr), float(weight_decay)
+        self.fit = FitConfig(int(epochs), int(batch_size), float(lr), float(weight_decay), str(lr_schedule),
+                             float(min_lr_ratio), float(holdout), int(patience))
         self.extra_steps = int(extra_steps)
 
     def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
@@ -128,10 +128,11 @@ class BehaviourCloning:
         if self.extra_steps > 0:
             env = ctx.make_env(ctx.num_envs, ctx.seed + 1)
             stats = collect(env, ctx.teacher, ctx.store, self.extra_steps, meta={"round": 0, "beta": 1.0},
-                            progress=ctx.progress)
-        loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed)
-        print(f"bc: {len(ctx.store)} records, action mse {loss:.5f}", flush=True)
-        return [{"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": loss, **stats}]
+                            progress=ctx.progress, action_noise=ctx.action_noise)
+        fit = _fit(ctx, self.fit, ctx.seed)
+        print(f"bc: {len(ctx.store)} records, action mse {fit['train_mse']:.5f} (held-out {fit['heldout_mse']:.5f},"
+              f" epoch {fit['best_epoch']})", flush=True)
+        return [{"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": fit["train_mse"], **fit, **stats}]
 
 
 @DISTILLERS.register("dagger")
@@ -142,53 +143,88 @@ class DAgger:
         rounds: rounds after the teacher-flown round 0.
         beta0, decay: ``β_i = beta0 · decay^(i-1)``, the share of teacher actions flown in round ``i``.
         steps_per_round: control steps collected per round (x the collection env's vehicles).
-        epochs: passes over the aggregate after each round (and after round 0).
-        batch_size, lr, weight_decay: Adam's (the optimiser restarts each round; the weights carry on).
-        validate_runs: after each fit, the student flies this many episodes alone; the best round's
-            weights are kept (DAgger's "best policy on validation"; ties go to the later round). 0: the last.
+        epochs, batch_size, lr, weight_decay, lr_schedule, min_lr_ratio, holdout, patience: the fit after
+            each round (and after round 0) on the aggregate (:class:`~pafl.vision.fit.FitConfig`).
+        refit: ``warm`` (each round's fit starts from the last round's weights, a fresh optimiser) or
+            ``scratch`` (re-initialised each round, as Ross et al.'s DAgger trains a new policy per round).
+        validate_runs: after each fit, the student flies this many episodes alone, from the same starts
+            every round (so rounds differ only by their weights); the best round's weights are kept
+            (ties go to the later round). 0: the last round is kept.
     """
 
     def __init__(self, rounds: int = 6, beta0: float = 0.5, decay: float = 0.5, steps_per_round: int = 200,
                  epochs: int = 30, batch_size: int = 512, lr: float = 1e-3, weight_decay: float = 0.0,
-                 validate_runs: int = 32) -> None:
+                 lr_schedule: str = "cosine", min_lr_ratio: float = 0.05, holdout: float = 0.1, patience: int = 0,
+                 refit: str = "warm", validate_runs: int = 64) -> None:
         if not (0.0 <= beta0 <= 1.0 and 0.0 <= decay <= 1.0):
             raise ValueError(f"dagger: beta0 and decay must lie in [0, 1] (got {beta0}, {decay})")
+        if refit not in ("warm", "scratch"):
+            raise ValueError(f"distill.refit: 'warm' or 'scratch' (got {refit!r})")
         self.rounds, self.beta0, self.decay = int(rounds), float(beta0), float(decay)
-        self.steps_per_round, self.epochs = int(steps_per_round), int(epochs)
-        self.batch_size, self.lr, self.wd = int(batch_size), float(lr), float(weight_decay)
-        self.validate_runs = int(validate_runs)
+        self.steps_per_round = int(steps_per_round)
+        self.fit = FitConfig(int(epochs), int(batch_size), float(lr), float(weight_decay), str(lr_schedule),
+                             float(min_lr_ratio), float(holdout), int(patience))
+        self.refit, self.validate_runs = refit, int(validate_runs)
 
     def betas(self) -> list[float]:
         """``[β_1, ..., β_rounds]``."""
         return [self.beta0 * self.decay ** (i - 1) for i in range(1, self.rounds + 1)]
 
+    def _round(self, ctx: DistillContext, i: int, beta: float) -> dict[str, Any]:
+        """Collect round ``i`` (not round 0: the pipeline's teacher frames), refit, validate: the history row."""
+        stats: dict[str, Any] = {"beta": beta}
+        if i > 0:
+            env = ctx.make_env(ctx.num_envs, ctx.seed + 100 * i)
+            g = torch.Generator(device=env.device).manual_seed(ctx.seed + i)
+            stats = collect(env, ctx.teacher, ctx.store, self.steps_per_round, student=ctx.student.actor(),
+                            beta=beta, generator=g, meta={"round": i, "beta": beta}, progress=ctx.progress,
+                            action_noise=ctx.action_noise)
+            if self.refit == "scratch":
+                ctx.student.reset_head(ctx.seed + i)
+        fit = _fit(ctx, self.fit, ctx.seed + i)
+        row = {"round": i, **stats, "aggregate_records": len(ctx.store), "action_mse": fit["train_mse"], **fit}
+        if self.validate_runs > 0:
+            rate = validate(ctx, self.validate_runs, ctx.seed + 500)
+            row |= {"validation_success": rate, "validation_runs": self.validate_runs,
+                    "validation_ci95": wilson95(rate * self.validate_runs, self.validate_runs)}
+        return row
+
     def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
         history: list[dict[str, Any]] = []
         best: tuple[float, int, dict] | None = None
         for i, beta in enumerate([1.0, *self.betas()]):
-            stats: dict[str, Any] = {"beta": beta}
-            if i > 0:
-                env = ctx.make_env(ctx.num_envs, ctx.seed + 100 * i)
-                g = torch.Generator(device=env.device).manual_seed(ctx.seed + i)
-                stats = collect(env, ctx.teacher, ctx.store, self.steps_per_round, student=ctx.student.act,
-                                beta=beta, generator=g, meta={"round": i, "beta": beta}, progress=ctx.progress)
-            loss = fit_student(ctx, self.epochs, self.batch_size, self.lr, self.wd, ctx.seed + i)
-            row = {"round": i, **stats, "aggregate_records": len(ctx.store), "action_mse": loss}
-            msg = (f"dagger round {i}: beta {beta:.3f}, {len(ctx.store)} records, action mse {loss:.5f}"
-                   + (f", mixture rollouts {stats['success_rate']:.2f} success over {stats['episodes']} episodes"
+            row = self._round(ctx, i, beta)
+            msg = (f"dagger round {i}: beta {beta:.3f}, {len(ctx.store)} records, action mse {row['action_mse']:.5f}"
+                   f" (held-out {row['heldout_mse']:.5f}, epoch {row['best_epoch']}/{row['epochs_run']})"
+                   + (f", mixture rollouts {row['success_rate']:.2f} success over {row['episodes']} episodes"
                       if i > 0 else ""))
-            if self.validate_runs > 0:
-                row["validation_success"] = validate(ctx, self.validate_runs, ctx.seed + 500 + i)
+            if "validation_success" in row:
                 msg += f", student alone {row['validation_success']:.2f} over {self.validate_runs} runs"
                 if best is None or row["validation_success"] >= best[0]:
-                    best = (row["validation_success"], i, copy.deepcopy(ctx.student.mlp.state_dict()))
+                    best = (row["validation_success"], i, copy.deepcopy(ctx.student.state_dict()))
             history.append(row)
             print(msg, flush=True)
+            write_validation(ctx.run_dir, history, None)
         if best is not None:
-            ctx.student.mlp.load_state_dict(best[2])
+            ctx.student.load_state_dict(best[2])
             history.append({"round": self.rounds, "kept_round": best[1], "validation_success": best[0]})
             print(f"dagger: kept round {best[1]} (student alone {best[0]:.2f})", flush=True)
+        write_validation(ctx.run_dir, history, best[1] if best is not None else None)
         return history
+
+
+def write_validation(run_dir: Path, history: list[dict[str, Any]], kept: int | None) -> Path:
+    """``<run_dir>/distill/validation.json``: each round's validation success (and its Wilson interval),
+    held-out and training loss, and the spread (max − min, points) of the last three rounds' success."""
+    rows = [{k: r.get(k) for k in ("round", "beta", "validation_success", "validation_runs", "validation_ci95",
+                                   "heldout_mse", "train_mse", "best_epoch", "epochs_run", "aggregate_records")}
+            for r in history if "kept_round" not in r]
+    rates = [r["validation_success"] for r in rows if r["validation_success"] is not None]
+    spread = 100.0 * (max(rates[-3:]) - min(rates[-3:])) if len(rates) >= 3 else None
+    out = Path(run_dir) / "distill" / "validation.json"
+    out.parent.mkdir(parents=True, exist_ok=True)
+    out.write_text(json.dumps({"rounds": rows, "kept_round": kept, "last3_spread_points": spread}, indent=2))
+    return out
 
 
 @DISTILLERS.register("rsl_distillation")
@@ -228,8 +264,8 @@ class RslDistillation:
 
         history: list[dict[str, Any]] = []
         if self.bc_epochs > 0:
-            loss = fit_student(ctx, self.bc_epochs, 512, 1e-3, 0.0, ctx.seed)
-            history.append({"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": loss})
+            fit = _fit(ctx, FitConfig(epochs=self.bc_epochs), ctx.seed)
+            history.append({"round": 0, "beta": 1.0, "records": len(ctx.store), "action_mse": fit["train_mse"], **fit})
         log_dir = ctx.run_dir / "rsl_distillation"
         init = save_student(ctx.student, log_dir / "init_student.pt", ctx.encoder_spec, *ctx.image_hw)
         env = ctx.make_env(ctx.num_envs, ctx.seed + 1)

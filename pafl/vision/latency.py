@@ -7,7 +7,11 @@
 * Inference: inputs -> 4 actions (encoder, normaliser, MLP).
 
 Backends: ``eager`` (PyTorch), ``torchscript`` (traced and frozen), ``onnx`` (exported with
-``torch.onnx``, run by ONNX Runtime; skipped with a reason where onnx/onnxruntime are missing). Each
+``torch.onnx``, run by ONNX Runtime; skipped with a reason where onnx/onnxruntime are missing).
+A recurrent student (``student: gru``) is exported with its hidden state as an explicit input and output:
+inputs ``depth, state, h``, outputs ``action, h_out`` (``h`` of shape ``(layers, 1, rnn_hidden_dim)``,
+zeros at an episode's first step; the caller feeds ``h_out`` back). Exporting it without ``h`` fails
+(:func:`export_inputs`). Each
 component is timed per call with ``perf_counter_ns`` over ``calls`` calls after ``warmup`` calls, on
 ``threads`` threads; medians and standard deviations in ms.
 """
@@ -47,24 +51,48 @@ def _stats(samples: list[float]) -> dict[str, float]:
             "std_ms": statistics.pstdev(samples), "p99_ms": float(np.percentile(samples, 99))}
 
 
-def torch_backend(student: StudentPolicy, kind: str, export_dir: Path | None, x, state) -> Callable:
-    """``(x, state) -> action`` for ``eager`` or ``torchscript`` (the traced, frozen module is saved)."""
+def export_inputs(student: StudentPolicy, *inputs: torch.Tensor) -> tuple[torch.Tensor, ...]:
+    """The example inputs an export traces: ``(x, state)`` for a feed-forward student, ``(x, state, h)`` for a
+    recurrent one; anything else fails with what is missing."""
+    want = 3 if student.is_recurrent else 2
+    if len(inputs) != want:
+        if student.is_recurrent:
+            raise ValueError(f"student {student.name}: a recurrent student is exported with its hidden state: "
+                             f"inputs (depth, state, h), h of shape ({student.rnn_num_layers}, 1, "
+                             f"{student.rnn_hidden_dim}) (student.rnn_num_layers, student.rnn_hidden_dim); got "
+                             f"{len(inputs)} input(s)")
+        raise ValueError(f"student {student.name}: exported with inputs (depth, state); got {len(inputs)}")
+    return tuple(inputs)
+
+
+def example_inputs(student: StudentPolicy, x: torch.Tensor, state: torch.Tensor) -> tuple[torch.Tensor, ...]:
+    """``(x, state)``, and a zero hidden state for a recurrent student."""
+    return (x, state, student.initial_state(1)) if student.is_recurrent else (x, state)
+
+
+def torch_backend(student: StudentPolicy, kind: str, export_dir: Path | None, *inputs: torch.Tensor) -> Callable:
+    """``(*inputs) -> action`` (recurrent: ``(action, h_out)``) for ``eager`` or ``torchscript`` (the traced,
+    frozen module is saved)."""
     student = student.eval()
+    inputs = export_inputs(student, *inputs)
     if kind == "eager":
         return student
-    traced = torch.jit.freeze(torch.jit.trace(student, (x, state)))
+    traced = torch.jit.freeze(torch.jit.trace(student, inputs))
     if export_dir is not None:
         traced.save(str(export_dir / "student.torchscript.pt"))
     return traced
 
 
-def onnx_session(student: StudentPolicy, export_dir: Path, x, state):
+def onnx_session(student: StudentPolicy, export_dir: Path, *inputs: torch.Tensor):
     """Export to ``student.onnx`` and open a one-thread ONNX Runtime session (ImportError where missing)."""
     import onnxruntime as ort
 
+    inputs = tuple(t.clone() for t in export_inputs(student, *inputs))  # normal tensors, not inference-mode ones
     path = export_dir / "student.onnx"
-    torch.onnx.export(student.eval(), (x, state), str(path), input_names=["depth", "state"],
-                      output_names=["action"], opset_version=18, dynamo=False)
+    names = (["depth", "state", "h"], ["action", "h_out"]) if student.is_recurrent else (["depth", "state"], ["action"])
+    with torch.no_grad():
+        torch.onnx.export(student.eval(), inputs, str(path), input_names=names[0], output_names=names[1],
+                          opset_version=18, dynamo=False)
     opts = ort.SessionOptions()
     opts.intra_op_num_threads = 1
     opts.inter_op_num_threads = 1
@@ -82,7 +110,7 @@ def backend_calls(student: StudentPolicy, kind: str, frame: np.ndarray, own: np.
     args = (torch.from_numpy(frame), torch.from_numpy(vel), torch.from_numpy(quat), torch.from_numpy(omega),
             torch.from_numpy(last))
     with torch.inference_mode():
-        x, state = student.preprocess(*args)
+        inputs = example_inputs(student, *student.preprocess(*args))
 
     def pre():
         xn, sn = preprocess_numpy(frame, vel, quat, student.max_range, omega, last)
@@ -91,19 +119,25 @@ def backend_calls(student: StudentPolicy, kind: str, frame: np.ndarray, own: np.
     if kind == "onnx":
         if export is None:
             raise RuntimeError("onnx needs an export dir")
-        sess = onnx_session(student, export, x, state)
-        feed = {"depth": x.numpy(), "state": state.numpy()}
+        sess = onnx_session(student, export, *inputs)
+        feed = dict(zip(("depth", "state", "h"), (t.numpy() for t in inputs)))
         return (lambda: preprocess_numpy(frame, vel, quat, student.max_range, omega, last),
-                lambda: sess.run(None, feed), sess.run(None, feed)[0])
+                lambda: sess.run(None, feed), np.concatenate([o.reshape(-1) for o in sess.run(None, feed)]))
     with torch.inference_mode():
-        net = torch_backend(student, kind, export, x, state)
-        out = net(x, state).numpy()
+        net = torch_backend(student, kind, export, *inputs)
+        out = _flat(net(*inputs))
 
     def inf():
         with torch.inference_mode():
-            return net(x, state)
+            return net(*inputs)
 
     return pre, inf, out
+
+
+def _flat(out) -> np.ndarray:
+    """An action, or a recurrent student's ``(action, h_out)``, as one flat array (to compare backends)."""
+    parts = out if isinstance(out, tuple) else (out,)
+    return np.concatenate([p.detach().numpy().reshape(-1) for p in parts])
 
 
 def measure(student: StudentPolicy, frame: np.ndarray, own: np.ndarray, quat: np.ndarray, calls: int = 1000,

@@ -22,10 +22,10 @@ import torch
 import yaml
 
 from pafl.experiment import build_world, check_root, split_name
-from pafl.registry import DISTILLERS, RegistryError
+from pafl.registry import DISTILLERS, STUDENTS, RegistryError
 
-STUDENT_KEYS = {"name", "teacher", "hidden_dims", "activation", "inputs", "collect", "threads"}
-COLLECT_KEYS = {"num_envs", "steps", "start_spread"}
+PIPELINE_KEYS = {"name", "teacher", "collect", "threads"}  # student.*: the rest are the registered model's
+COLLECT_KEYS = {"num_envs", "steps", "start_spread", "action_noise"}
 ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
 # The paper's column for a student distilled from a teacher quoting ``eval.paper`` (Tables I and III).
@@ -41,14 +41,25 @@ def resolve_path(path: str | Path) -> Path:
     return root / p if (root / p).exists() else p
 
 
+def student_params(st: dict[str, Any]) -> dict[str, Any]:
+    """The registered student's parameters: ``student`` less the pipeline's keys."""
+    return {k: copy.deepcopy(v) for k, v in st.items() if k not in PIPELINE_KEYS}
+
+
 def check_vision_config(cfg: dict[str, Any]) -> None:
-    """Fail on unknown keys of ``student``, ``student.collect``, ``encoder.train`` and on a missing teacher."""
+    """Fail before any work on: unknown keys of ``student`` (the registered model's signature), ``student.collect``,
+    ``encoder.train``; a camera outside its bounds (``sensor.camera``); a missing teacher checkpoint, or one
+    whose run (its ``config.yaml``) flew another world, drone or dynamics (``student.teacher``); a distiller
+    that cannot train the student."""
+    import pafl.vision.recurrent  # noqa: F401  (registers "gru")
+
     check_root(cfg)
     st = cfg.get("student") or {}
-    unknown = set(st) - STUDENT_KEYS
-    if unknown or st.get("name") != "mlp":
-        raise RegistryError(f"student: need name 'mlp' (got {st.get('name')!r}); unknown key(s) {sorted(unknown)}; "
-                            f"allowed: {sorted(STUDENT_KEYS)}")
+    name = st.get("name")
+    if name in (None, "none"):
+        raise RegistryError(f"student: the vision pipeline needs a student (registered: "
+                            f"{', '.join(STUDENTS.names())})")
+    STUDENTS.check_params(name, student_params(st), provided=("encoder", "latent_dim", "max_range"))
     if set(st.get("collect", {})) - COLLECT_KEYS:
         raise RegistryError(f"student.collect: unknown key(s) {sorted(set(st['collect']) - COLLECT_KEYS)}; "
                             f"allowed: {sorted(COLLECT_KEYS)}")
@@ -56,10 +67,31 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
     if set(enc_train) - ENCODER_TRAIN_KEYS:
         raise RegistryError(f"encoder.train: unknown key(s) {sorted(set(enc_train) - ENCODER_TRAIN_KEYS)}; "
                             f"allowed: {sorted(ENCODER_TRAIN_KEYS)}")
-    name, params = split_name(cfg["distill"], "distill")
-    DISTILLERS.check_params(name, params)
-    if not resolve_path(st["teacher"]).is_file():
-        raise FileNotFoundError(f"student.teacher: no checkpoint at {st['teacher']}")
+    if float(st.get("collect", {}).get("action_noise") or 0.0) < 0.0:
+        raise ValueError(f"student.collect.action_noise: a standard deviation >= 0 (got {st['collect']['action_noise']})")
+    check_camera(cfg)
+    d_name, params = split_name(cfg["distill"], "distill")
+    DISTILLERS.check_params(d_name, params)
+    if d_name == "rsl_distillation" and STUDENTS.get(name).is_recurrent:
+        raise RegistryError(f"distill: rsl_distillation trains feed-forward students only; student '{name}' is "
+                            "recurrent (use distill=dagger or distill=bc)")
+    ckpt = resolve_path(st.get("teacher", ""))
+    if not st.get("teacher") or not ckpt.is_file():
+        raise FileNotFoundError(f"student.teacher: no checkpoint at {st.get('teacher')!r}")
+    teacher_config(cfg, ckpt)
+
+
+def check_camera(cfg: dict[str, Any]) -> None:
+    """``sensor.camera`` within its bounds (field of view in (0°, 180°), ...), with the full key in the message."""
+    from pafl.sensors.depth import CameraConfig
+
+    sensor = cfg.get("sensor") or {}
+    if sensor.get("name", "none") == "none":
+        raise ValueError("the vision pipeline needs a camera: set sensor=depth")
+    try:
+        CameraConfig.from_dict(sensor.get("camera") or {})
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"sensor.camera: {e}".replace("camera: vfov_deg", "sensor.camera.vfov_deg")) from None
 
 
 def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
@@ -71,7 +103,11 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     run = yaml.safe_load(f.read_text())
     differ = [k for k in TEACHER_MUST_MATCH if run.get(k) != cfg.get(k)]
     if differ:
-        raise ValueError(f"teacher {checkpoint} was trained with other {differ} than this experiment's")
+        k = differ[0]
+        what = {"world": lambda c: (c.get("world") or {}).get("file") or (c.get("world") or {}).get("name")
+                }.get(k, lambda c: "see its config.yaml")
+        raise ValueError(f"student.teacher: {checkpoint} was trained with other {differ} than this experiment's "
+                         f"(its {k}: {what(run)!r}; this experiment's: {what(cfg)!r})")
     out = copy.deepcopy(cfg)
     out["algo"] = copy.deepcopy(run["algo"])
     out["eval"]["paper"] = (run.get("eval") or {}).get("paper", "teacher_pa")
@@ -101,10 +137,10 @@ def load_teacher(checkpoint: Path, actor_cfg: dict[str, Any], obs) -> torch.nn.M
 def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True) -> dict[str, Any]:
     """Everything from one config; returns (and writes) ``results.json``'s content."""
     from pafl.training import seed_everything
-    from pafl.vision.autoencoder import build_encoder, reconstruction_png, train_autoencoder
+    from pafl.vision.autoencoder import build_encoder, frozen_encoder, reconstruction_png, train_autoencoder
     from pafl.vision.data import FrameStore, build_camera, collect, record_fields, vision_env
     from pafl.vision.distill import DistillContext
-    from pafl.vision.student import PAPER_INPUTS, new_student, save_student
+    from pafl.vision.student import build_student, save_student
 
     t0 = time.time()
     check_vision_config(cfg)
@@ -138,7 +174,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     # 1. frames flown by the teacher
     t = time.time()
     store = FrameStore.create(run_dir / "data", record_fields(h, w, env.num_obs))
-    flown = collect(env, teacher, store, int(col.get("steps", 200)), meta={"round": 0, "beta": 1.0}, progress=progress)
+    flown = collect(env, teacher, store, int(col.get("steps", 200)), meta={"round": 0, "beta": 1.0}, progress=progress,
+                    action_noise=float(col.get("action_noise") or 0.0))
     timings["collect_s"] = time.time() - t
     print(f"collect: {len(store)} records in {timings['collect_s']:.0f} s, teacher success "
           f"{flown['success_rate']:.2f} over {flown['episodes']} episodes", flush=True)
@@ -161,11 +198,11 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
 
     # 3. student
     t = time.time()
-    student = new_student(ae, max_range, st.get("hidden_dims", [256, 256]), st.get("activation", "elu"),
-                          tuple(st.get("inputs", PAPER_INPUTS)))
+    student = build_student(st["name"], frozen_encoder(ae), ae.latent_dim, max_range, **student_params(st))
     ctx = DistillContext(teacher=teacher, teacher_checkpoint=ckpt, teacher_actor=tcfg["algo"]["actor"],
                          student=student, store=store, make_env=make_env, num_envs=n, run_dir=run_dir,
-                         encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress)
+                         encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress,
+                         action_noise=float(col.get("action_noise") or 0.0))
     student.fit_normaliser(ctx.embeddings(), torch.from_numpy(store.load("student")))
     name, params = split_name(cfg["distill"], "distill")
     history = DISTILLERS.build(name, **params).run(ctx)

@@ -155,6 +155,25 @@ class StudentPolicy(nn.Module):
         and the carried state (None here: a feed-forward student acts on each step alone)."""
         return self.head(z, state), None
 
+    def preprocess(self, depth_m: torch.Tensor, vel: torch.Tensor, quat: torch.Tensor,
+                   omega: torch.Tensor | None = None, last_action: torch.Tensor | None = None
+                   ) -> tuple[torch.Tensor, torch.Tensor]:
+        """One camera frame and vehicle state -> network inputs (the deployment pre-processing).
+
+        Args:
+            depth_m: ``(H, W)`` z-depth in metres. vel: ``(3,)`` m/s, world frame. quat: ``(4,)`` ``(w, x, y, z)``.
+            omega: ``(3,)`` rad/s body rates (None: zeros). last_action: ``(4,)`` (None: zeros).
+
+        Returns:
+            ``x (1, 1, H, W)`` in [0, 1] and ``state (1, 19)``.
+        """
+        x = depth_to_input(depth_m, self.max_range).view(1, 1, *depth_m.shape)
+        omega = torch.zeros(3) if omega is None else omega
+        last_action = torch.zeros(4) if last_action is None else last_action
+        state = torch.cat((vel.view(1, 3), quat_to_matrix(quat.view(1, 4)).view(1, 9), omega.view(1, 3),
+                           last_action.view(1, 4)), dim=-1)
+        return x, state
+
 
 class StudentActor:
     """The callable that flies a student: ``obs -> (N, 4)`` actions, holding a recurrent student's hidden
@@ -184,25 +203,6 @@ class StudentActor:
             self.h = None
         else:
             self.h = torch.where(done.bool().view(1, -1, 1), torch.zeros_like(self.h), self.h)
-
-    def preprocess(self, depth_m: torch.Tensor, vel: torch.Tensor, quat: torch.Tensor,
-                   omega: torch.Tensor | None = None, last_action: torch.Tensor | None = None
-                   ) -> tuple[torch.Tensor, torch.Tensor]:
-        """One camera frame and vehicle state -> network inputs (the deployment pre-processing).
-
-        Args:
-            depth_m: ``(H, W)`` z-depth in metres. vel: ``(3,)`` m/s, world frame. quat: ``(4,)`` ``(w, x, y, z)``.
-            omega: ``(3,)`` rad/s body rates (None: zeros). last_action: ``(4,)`` (None: zeros).
-
-        Returns:
-            ``x (1, 1, H, W)`` in [0, 1] and ``state (1, 19)``.
-        """
-        x = depth_to_input(depth_m, self.max_range).view(1, 1, *depth_m.shape)
-        omega = torch.zeros(3) if omega is None else omega
-        last_action = torch.zeros(4) if last_action is None else last_action
-        state = torch.cat((vel.view(1, 3), quat_to_matrix(quat.view(1, 4)).view(1, 9), omega.view(1, 3),
-                           last_action.view(1, 4)), dim=-1)
-        return x, state
 
 
 def preprocess_numpy(depth_m: np.ndarray, vel: np.ndarray, quat: np.ndarray, max_range: float,

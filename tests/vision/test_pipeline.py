@@ -7,7 +7,9 @@ from __future__ import annotations
 import json
 
 import pytest
+import yaml
 
+from tests.helpers import CONFIGS
 from tests.test_cli import BIN, run
 from tests.vision.conftest import vision_cfg
 
@@ -57,10 +59,7 @@ def test_pafl_latency_on_the_run(smoke_run, tmp_path):
 
 @pytest.mark.parametrize("distill", ["bc", "rsl_distillation"])
 def test_other_distillers_run_in_the_pipeline(distill, tmp_path):
-    import yaml
-
     from pafl.vision.pipeline import run_pipeline
-    from tests.helpers import CONFIGS
 
     tiny = {"bc": {"epochs": 2},
             "rsl_distillation": {"iterations": 2, "num_steps_per_env": 8, "gradient_length": 4, "bc_epochs": 1}}
@@ -83,3 +82,60 @@ def test_bad_vision_config_fails_before_running(tmp_path):
     with pytest.raises(ValueError, match="sensor=depth"):
         run_pipeline(vision_cfg("sensor=none") | {"sensor": {"name": "none"}}, tmp_path / "c")
     assert not (tmp_path / "a").exists()
+
+
+def _with(section: str, **values) -> dict:
+    cfg = vision_cfg()
+    cfg[section] = {**cfg[section], **values}
+    return cfg
+
+
+def test_teacher_of_another_world_fails_before_running(tmp_path):
+    from pafl.vision.pipeline import run_pipeline
+
+    cfg = _with("student", teacher="assets/racing_mw_teacher/model_2650.pt")  # a Racing MW teacher, a Columns student
+    with pytest.raises(ValueError, match=r"student.teacher: .*model_2650.pt was trained with other \['world'.*"
+                                         r"its world: 'racing_mw'; this experiment's: 'columns'"):
+        run_pipeline(cfg, tmp_path / "w")
+    assert not (tmp_path / "w").exists()
+
+
+@pytest.mark.parametrize("fov", [0.0, 180.0, -10.0, 200.0])
+def test_camera_field_of_view_outside_0_180_fails_before_running(fov, tmp_path):
+    from pafl.vision.pipeline import run_pipeline
+
+    cfg = vision_cfg()
+    cfg["sensor"]["camera"] = {**cfg["sensor"]["camera"], "vfov_deg": fov}
+    with pytest.raises(ValueError, match=r"sensor.camera.vfov_deg must lie in \(0, 180\)"):
+        run_pipeline(cfg, tmp_path / "f")
+    assert not (tmp_path / "f").exists()
+
+
+def test_recurrent_student_config_errors_fail_before_running(tmp_path):
+    from pafl.registry import RegistryError
+    from pafl.vision.pipeline import run_pipeline
+
+    gru = yaml.safe_load((CONFIGS / "student" / "gru.yaml").read_text())
+    gru["teacher"] = vision_cfg()["student"]["teacher"]
+    cfg = vision_cfg() | {"student": {**gru, "rnn_hiden_dim": 8}}
+    with pytest.raises(RegistryError, match="rnn_hiden_dim"):
+        run_pipeline(cfg, tmp_path / "a")
+    cfg = vision_cfg() | {"student": gru, "distill": {"name": "rsl_distillation"}}
+    with pytest.raises(RegistryError, match="recurrent"):
+        run_pipeline(cfg, tmp_path / "b")
+    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+
+
+def test_gru_student_through_the_pipeline(tmp_path):
+    """``student=gru``: DAgger distils it (truncated BPTT), the pipeline evaluates it, its checkpoint says gru."""
+    from pafl.vision.pipeline import run_pipeline
+    from pafl.vision.student import load_student
+
+    cfg = vision_cfg("student=gru", "eval.runs_per_case=1", "student.rnn_hidden_dim=8", "student.train_window=8",
+                     "student.hidden_dims=[16]")
+    res = run_pipeline(cfg, tmp_path / "run", progress=False)
+    student, meta = load_student(res["student_checkpoint"])
+    assert student.is_recurrent and meta["params"]["rnn_hidden_dim"] == 8
+    assert [r["label"] for r in res["eval"]] == ["teacher", "student"]
+    report = json.loads((tmp_path / "run" / "distill" / "validation.json").read_text())
+    assert [r["round"] for r in report["rounds"]] == [0, 1] and report["rounds"][1]["heldout_mse"] > 0
