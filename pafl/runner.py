@@ -205,3 +205,14 @@ def load_validation(run_dir: str | Path) -> list[dict[str, Any]]:
     """The validation records of a run, by iteration ([] when it validated nothing)."""
     f = Path(run_dir) / VALIDATION_FILE
     return sorted(json.loads(f.read_text()), key=lambda r: r["iteration"]) if f.is_file() else []
+
+
+def checkpoint_spread(run_dir: str | Path, last: int = 5) -> dict[str, Any] | None:
+    """Spread of deterministic validation success over the ``last`` validated checkpoints of a run: max - min in
+    percentage points, with the iterations and rates it was read from (None without validation records)."""
+    recs = load_validation(run_dir)[-last:]
+    if not recs:
+        return None
+    rates = [r["success_rate"] for r in recs]
+    return {"spread_pts": round(100 * (max(rates) - min(rates)), 1), "iterations": [r["iteration"] for r in recs],
+            "success_rates": rates, "runs": recs[-1].get("runs")}

@@ -17,6 +17,7 @@ from typing import Any
 import yaml
 
 from pafl.eval.stats import wilson_interval
+from pafl.runner import checkpoint_spread
 
 POLICIES = ("classical", "state_nonpa", "teacher_pa", "student_pa", "student_nonpa")
 ROW_KEYS = ("world", "case", "policy", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s",
@@ -93,7 +94,10 @@ def build_table(manifest: dict[str, dict[str, Path]], out: Path, runs: int = 20,
                 print(f"pafl-table1: {world}.{policy}: {run_dir} is missing; row left out")
                 continue
             summaries = fly_policy(run_dir, policy, out / f"{world}_{policy}", runs, plots, progress)
-            rows += table_rows(world, policy, summaries)
+            spread = checkpoint_spread(run_dir if run_dir.is_dir() else run_dir.parent)
+            for r in table_rows(world, policy, summaries):
+                r["validation_spread_last5_pts"] = spread["spread_pts"] if spread else None
+                rows.append(r)
     rows.sort(key=lambda r: (list(WORLD_TITLES).index(r["world"]) if r["world"] in WORLD_TITLES else 99,
                              r["case"], POLICIES.index(r["policy"])))
     (out / "table1.json").write_text(json.dumps(rows, indent=1))
@@ -119,6 +123,11 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
             r = by_policy.get(p)
             row.append(_cell(r) if r else "–")
         lines.append("| " + " | ".join(row) + " |")
+    spreads = {(r["world"], r["policy"]): r.get("validation_spread_last5_pts") for r in rows}
+    shown = [f"{WORLD_TITLES.get(w, w)} {p}: {v:.0f} points" for (w, p), v in spreads.items() if v is not None]
+    if shown:
+        lines += ["", "Spread (max − min) of deterministic validation success over each run's last 5 saved "
+                  "checkpoints (validation.json): " + "; ".join(shown) + "."]
     return "\n".join(lines) + "\n"
 
 
