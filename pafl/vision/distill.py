@@ -248,12 +248,14 @@ class RslDistillation:
                           "max_grad_norm": float(max_grad_norm), "loss_type": str(loss_type)}
         self.num_steps_per_env = int(num_steps_per_env)
 
-    def runner_config(self, init_checkpoint: Path, teacher_actor: dict[str, Any]) -> dict[str, Any]:
+    def runner_config(self, init_checkpoint: Path, teacher_actor: dict[str, Any],
+                      recurrent: bool = False) -> dict[str, Any]:
         return {"num_steps_per_env": self.num_steps_per_env, "save_interval": max(1, self.iterations),
                 "run_name": "rsl_distillation", "logger": "tensorboard",
                 "obs_groups": {"student": ["depth", "student"], "teacher": ["teacher"]},
                 "algorithm": copy.deepcopy(self.algorithm),
-                "student": {"class_name": "pafl.vision.rsl_student:RslVisionStudent",
+                "student": {"class_name": "pafl.vision.rsl_student:"
+                                          + ("RslRecurrentVisionStudent" if recurrent else "RslVisionStudent"),
                             "init_checkpoint": str(init_checkpoint),
                             "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": self.init_std,
                                                  "std_type": "scalar", "learn_std": False}},
@@ -269,11 +271,10 @@ class RslDistillation:
         log_dir = ctx.run_dir / "rsl_distillation"
         init = save_student(ctx.student, log_dir / "init_student.pt", ctx.encoder_spec, *ctx.image_hw)
         env = ctx.make_env(ctx.num_envs, ctx.seed + 1)
-        runner = PaflDistillationRunner(env, self.runner_config(init, ctx.teacher_actor), log_dir=str(log_dir),
-                                    device=str(env.device))
+        runner = PaflDistillationRunner(env, self.runner_config(init, ctx.teacher_actor, ctx.student.is_recurrent),
+                                        log_dir=str(log_dir), device=str(env.device))
         runner.load(str(ctx.teacher_checkpoint), map_location=str(env.device))
         runner.learn(self.iterations)
-        trained = runner.alg.get_policy().to_student()
-        ctx.student.mlp.load_state_dict(trained.mlp.state_dict())
+        ctx.student.load_state_dict(runner.alg.get_policy().to_student().state_dict())
         history.append({"round": 1, "beta": 0.0, "iterations": self.iterations, "runner_dir": str(log_dir)})
         return history

@@ -49,8 +49,7 @@ def student_params(st: dict[str, Any]) -> dict[str, Any]:
 def check_vision_config(cfg: dict[str, Any]) -> None:
     """Fail before any work on: unknown keys of ``student`` (the registered model's signature), ``student.collect``,
     ``encoder.train``; a camera outside its bounds (``sensor.camera``); a missing teacher checkpoint, or one
-    whose run (its ``config.yaml``) flew another world, drone or dynamics (``student.teacher``); a distiller
-    that cannot train the student."""
+    whose run (its ``config.yaml``) flew another world, drone or dynamics (``student.teacher``)."""
     import pafl.vision.recurrent  # noqa: F401  (registers "gru")
 
     check_root(cfg)
@@ -67,14 +66,12 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
     if set(enc_train) - ENCODER_TRAIN_KEYS:
         raise RegistryError(f"encoder.train: unknown key(s) {sorted(set(enc_train) - ENCODER_TRAIN_KEYS)}; "
                             f"allowed: {sorted(ENCODER_TRAIN_KEYS)}")
-    if float(st.get("collect", {}).get("action_noise") or 0.0) < 0.0:
-        raise ValueError(f"student.collect.action_noise: a standard deviation >= 0 (got {st['collect']['action_noise']})")
+    noise = (st.get("collect") or {}).get("action_noise") or 0.0
+    if float(noise) < 0.0:
+        raise ValueError(f"student.collect.action_noise: a standard deviation >= 0 (got {noise})")
     check_camera(cfg)
     d_name, params = split_name(cfg["distill"], "distill")
     DISTILLERS.check_params(d_name, params)
-    if d_name == "rsl_distillation" and STUDENTS.get(name).is_recurrent:
-        raise RegistryError(f"distill: rsl_distillation trains feed-forward students only; student '{name}' is "
-                            "recurrent (use distill=dagger or distill=bc)")
     ckpt = resolve_path(st.get("teacher", ""))
     if not st.get("teacher") or not ckpt.is_file():
         raise FileNotFoundError(f"student.teacher: no checkpoint at {st.get('teacher')!r}")

@@ -48,3 +48,31 @@ def test_rsl_student_model_matches_the_student(tiny_student, tiny_env, tmp_path)
     assert not any(p.requires_grad for p in m.core.encoder.parameters())
     with pytest.raises(ValueError, match="groups"):
         RslVisionStudent(obs, {"student": ["teacher"]}, "student", 4, init_checkpoint=str(init), distribution_cfg=dist)
+
+
+def test_rsl_recurrent_student_matches_the_student(tiny_env, tmp_path):
+    from pafl.vision.autoencoder import PaperAutoencoder
+    from pafl.vision.rsl_student import RslRecurrentVisionStudent
+    from pafl.vision.student import new_student, save_student
+
+    ae = PaperAutoencoder(12, 16, **{k: v for k, v in TINY_SPEC.items() if k != "name"})
+    gru = new_student(ae, 10.0, (8,), "elu", name="gru", rnn_hidden_dim=6)
+    init = save_student(gru, tmp_path / "init.pt", TINY_SPEC, 12, 16)
+    obs = tiny_env.get_observations()
+    groups = {"student": ["depth", "student"], "teacher": ["teacher"]}
+    dist = {"class_name": "GaussianDistribution", "init_std": 0.05, "std_type": "scalar", "learn_std": False}
+    m = RslRecurrentVisionStudent(obs, groups, "student", 4, init_checkpoint=str(init), distribution_cfg=dist)
+    actor, again = gru.actor(), m.to_student().actor()
+    done = torch.tensor([False, True, False, False])
+    with torch.no_grad():
+        for _ in range(3):  # the same hidden-state sequence as the student's actor, resets included
+            a = m(obs)
+            assert torch.allclose(a, actor(obs), atol=1e-6) and torch.allclose(a, again(obs), atol=1e-6)
+            m.reset(done)
+            actor.reset(done)
+            again.reset(done)
+    assert m.is_recurrent and not any(p.requires_grad for p in m.core.encoder.parameters())
+    with pytest.raises(ValueError, match="feed-forward"):
+        save_student(new_student(ae, 10.0, (8,), "elu"), tmp_path / "mlp.pt", TINY_SPEC, 12, 16)
+        RslRecurrentVisionStudent(obs, groups, "student", 4, init_checkpoint=str(tmp_path / "mlp.pt"),
+                                  distribution_cfg=dist)

@@ -57,13 +57,13 @@ def test_pafl_latency_on_the_run(smoke_run, tmp_path):
     assert "| Method | Components |" in p.stdout
 
 
-@pytest.mark.parametrize("distill", ["bc", "rsl_distillation"])
-def test_other_distillers_run_in_the_pipeline(distill, tmp_path):
+@pytest.mark.parametrize("distill,student", [("bc", "mlp"), ("rsl_distillation", "mlp"), ("rsl_distillation", "gru")])
+def test_other_distillers_run_in_the_pipeline(distill, student, tmp_path):
     from pafl.vision.pipeline import run_pipeline
 
     tiny = {"bc": {"epochs": 2},
             "rsl_distillation": {"iterations": 2, "num_steps_per_env": 8, "gradient_length": 4, "bc_epochs": 1}}
-    cfg = vision_cfg("eval.runs_per_case=1")
+    cfg = vision_cfg("eval.runs_per_case=1", f"student={student}")
     cfg["distill"] = {**yaml.safe_load((CONFIGS / "distill" / f"{distill}.yaml").read_text()), **tiny[distill]}
     res = run_pipeline(cfg, tmp_path / "run", progress=False)
     assert res["distill"]["name"] == distill and [r["label"] for r in res["eval"]] == ["teacher", "student"]
@@ -120,10 +120,7 @@ def test_recurrent_student_config_errors_fail_before_running(tmp_path):
     cfg = vision_cfg() | {"student": {**gru, "rnn_hiden_dim": 8}}
     with pytest.raises(RegistryError, match="rnn_hiden_dim"):
         run_pipeline(cfg, tmp_path / "a")
-    cfg = vision_cfg() | {"student": gru, "distill": {"name": "rsl_distillation"}}
-    with pytest.raises(RegistryError, match="recurrent"):
-        run_pipeline(cfg, tmp_path / "b")
-    assert not (tmp_path / "a").exists() and not (tmp_path / "b").exists()
+    assert not (tmp_path / "a").exists()
 
 
 def test_gru_student_through_the_pipeline(tmp_path):
