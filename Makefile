@@ -4,6 +4,8 @@ VENV      := .venv
 BIN       := $(VENV)/bin
 STAMP     := $(VENV)/.installed
 PROFILE   ?= full
+# Hydra launcher of the sweeps (ablation, train-table1): basic (one job after another), joblib, submitit_local, slurm
+LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
 
 .PHONY: install test test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation lint clean
@@ -36,9 +38,9 @@ train: $(STAMP)
 table1: $(STAMP)
 	$(BIN)/pafl-table1 --out runs/table1
 
-# Retrain every Table I teacher (PA and k_pa = 0 per world, one after the other: hours), then the table.
+# Retrain every Table I teacher (PA and k_pa = 0 per world, one Hydra sweep on LAUNCHER: hours), then the table.
 train-table1: $(STAMP)
-	$(BIN)/pafl-table1 --train --out runs/table1_retrained
+	$(BIN)/pafl-table1 --train --launcher $(LAUNCHER) --out runs/table1_retrained
 
 train-racing-mw: $(STAMP)
 	$(BIN)/pafl-train experiment=racing_mw_teacher
@@ -57,9 +59,9 @@ bench: $(STAMP)
 	$(BIN)/pafl-bench
 
 # PA teacher vs k_pa = 0 teacher on Racing MW, one Hydra multirun, then a comparison table.
-# PROFILE=smoke shrinks the budget to minutes.
+# PROFILE=smoke shrinks the budget to minutes; LAUNCHER=joblib trains the two teachers side by side.
 ablation: $(STAMP)
-	$(BIN)/pafl-ablation --profile $(PROFILE)
+	$(BIN)/pafl-ablation --profile $(PROFILE) --launcher $(LAUNCHER)
 
 lint: $(STAMP)
 	$(BIN)/ruff check pafl tests plugins

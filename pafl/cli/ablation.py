@@ -7,7 +7,9 @@
 3. Writes ``comparison.md`` / ``comparison.json`` in the sweep dir: success and flight time of the two
    teachers and their students beside the paper's Table III.
 
-``--profile smoke`` shrinks every budget so that the whole loop runs in about a minute;
+``--launcher joblib`` (or ``submitit_local``, ``slurm``) trains the two teachers side by side on Hydra's launcher
+plugin, each with its share of the cores (:func:`pafl.cli.launch.sweep_overrides`); the students follow one after
+the other. ``--profile smoke`` shrinks every budget so that the whole loop runs in about a minute;
 ``--reuse <sweep dir>`` skips the teachers' training and takes theirs from that dir (one
 ``<job>/`` run dir per teacher, evaluated by ``train.evaluate=true``); ``--teachers-only`` stops
 after step 1.
@@ -98,9 +100,19 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--reuse", type=Path, default=None, metavar="SWEEP_DIR",
                     help="take the trained and evaluated teachers from this dir instead of training them")
     ap.add_argument("--teachers-only", action="store_true", help="stop after the teachers (no students)")
+    ap.add_argument("--launcher", default=None, metavar="NAME",
+                    help="Hydra launcher of the teachers' sweep: basic (one after the other), joblib (side by side "
+                         "on this machine), submitit_local, slurm / submitit_slurm (docs/scaling.md)")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for the teachers' training")
     args = ap.parse_args(argv)
     profile = PROFILES[args.profile]
+    from pafl.cli.common import config_dir
+    from pafl.cli.launch import check_launcher, sweep_overrides
+
+    try:
+        check_launcher(args.launcher, config_dir())  # a missing plugin stops here, before any training
+    except ValueError as e:
+        raise SystemExit(f"pafl-ablation: error: --launcher {args.launcher}: {e}") from None
     if args.reuse is not None:
         sweep_dir = args.reuse
         missing = [j for j in JOBS if not (sweep_dir / j / "eval" / "results.json").is_file()]
@@ -109,7 +121,7 @@ def main(argv: list[str] | None = None) -> None:
                              f"(expected {sweep_dir}/<job>/eval/results.json)")
     else:
         sweep_dir = Path("runs/ablation") / f"{args.profile}_{time.strftime('%Y-%m-%d_%H-%M-%S')}"
-        train_teachers(sweep_dir, [*profile["train"], *args.overrides])
+        train_teachers(sweep_dir, [*sweep_overrides(args.launcher, len(JOBS)), *profile["train"], *args.overrides])
     if not args.teachers_only:
         distill_students(sweep_dir, profile["vision"])
     rows = comparison(sweep_dir)

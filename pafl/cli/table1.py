@@ -1,8 +1,9 @@
 """``pafl-table1``: Table I from the shipped checkpoints (``assets/table1.yaml``): every case of every world,
 20 runs per case from uniform starts, written to ``<out>/table1.json`` and ``<out>/table1.md``.
 
-``--train`` first retrains every listed teacher from its experiment (``pafl-train experiment=<world>_teacher``
-and ``<world>_nopa``, one after the other: hours on a laptop), then builds the table from those runs.
+``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
+<world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
+side or on a cluster), then builds the table from those runs.
 """
 
 from __future__ import annotations
@@ -19,20 +20,27 @@ MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
 EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
 
 
-def retrain(manifest: dict, out: Path) -> dict:
-    """Train each teacher of the manifest again; returns the manifest pointing at the new runs."""
+def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
+    """Train each teacher of the manifest again, as one ``pafl-train -m`` sweep on ``launcher`` (None: one after
+    the other; :func:`pafl.cli.launch.sweep_overrides`); returns the manifest pointing at the new runs
+    (``<out>/train/<experiment>``: each experiment's ``run_name`` is its name)."""
+    from pafl.cli.launch import sweep_overrides
+
     fresh: dict = {}
+    exps = []
     for world, policies in manifest.items():
         for policy, run in policies.items():
             if policy not in EXPERIMENTS:
                 fresh.setdefault(world, {})[policy] = run  # students: pafl-vision, not retrained here
                 continue
-            exp = EXPERIMENTS[policy].format(world=world)
-            run_dir = out / "train" / exp
-            cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={exp}", f"hydra.run.dir={run_dir}"]
-            print("pafl-table1:", " ".join(cmd), flush=True)
-            subprocess.run(cmd, check=True)
-            fresh.setdefault(world, {})[policy] = run_dir
+            exps.append(EXPERIMENTS[policy].format(world=world))
+            fresh.setdefault(world, {})[policy] = out / "train" / exps[-1]
+    if exps:
+        cmd = [str(Path(sys.executable).with_name("pafl-train")), "-m", "experiment=" + ",".join(exps),
+               f"hydra.sweep.dir={out / 'train'}", "hydra.sweep.subdir=${run_name}",
+               *sweep_overrides(launcher, len(exps))]
+        print("pafl-table1:", " ".join(cmd), flush=True)
+        subprocess.run(cmd, check=True)
     return fresh
 
 
@@ -45,9 +53,16 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--policies", nargs="*", default=None, help="only these policies (e.g. teacher_pa)")
     ap.add_argument("--plots", action="store_true", help="also write the trajectory plots of every case")
     ap.add_argument("--train", action="store_true", help="retrain every teacher first (hours)")
+    ap.add_argument("--launcher", default=None, metavar="NAME",
+                    help="with --train: Hydra launcher of the teachers' sweep (joblib, submitit_local, slurm; "
+                         "docs/scaling.md); default one after the other")
     args = ap.parse_args(argv)
     try:
+        from pafl.cli.common import config_dir
+        from pafl.cli.launch import check_launcher
         from pafl.eval.table1 import build_table, load_manifest
+
+        check_launcher(args.launcher, config_dir())
 
         if args.runs < 1:
             raise ValueError(f"--runs={args.runs}: need at least 1 run per case")
@@ -61,7 +76,7 @@ def main(argv: list[str] | None = None) -> None:
             manifest = {w: {p: r for p, r in ps.items() if p in args.policies} for w, ps in manifest.items()}
         out = Path(args.out)
         if args.train:
-            manifest = retrain(manifest, out)
+            manifest = retrain(manifest, out, args.launcher)
         rows = build_table(manifest, out, runs=args.runs, plots=args.plots)
     except USER_ERRORS as e:
         raise report_error("pafl-table1", e) from None

@@ -79,3 +79,12 @@ def test_slurm_launcher_config_composes_with_its_documented_keys():
     assert sl._target_ == SLURM
     assert (sl.partition, sl.array_parallelism, sl.gpus_per_node, sl.cpus_per_task) == ("gpu", 4, 1, 8)
     assert sl.timeout_min == 240 and launch.job_threads(sl, 64, {}) == 8
+
+
+def test_sweep_overrides_share_the_cores_out():
+    assert launch.sweep_overrides(None, 2) == [] and launch.sweep_overrides("basic", 2) == []
+    assert launch.sweep_overrides("joblib", 2, cpus=2) == ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
+    assert launch.sweep_overrides("joblib", 5, cpus=2) == ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]
+    assert launch.sweep_overrides("submitit_local", 2, cpus=16) == ["hydra/launcher=submitit_local",
+                                                                    "hydra.launcher.cpus_per_task=8"]
+    assert launch.sweep_overrides("slurm", 13) == ["hydra/launcher=slurm"]
