@@ -131,6 +131,7 @@ class FlightEnv(VecEnv):
         self.from_case_start = torch.ones(n, dtype=torch.bool, device=dev)
         self.nonfinite_resets = 0
         self.terminal_pos = torch.zeros(n, 3, device=dev)  # where each env's last episode ended
+        self.keep_final_obs = False  # True: extras["final_obs"] holds the last teacher obs of the envs that ended
         self._sdf_pos = torch.zeros(n, device=dev)  # clearance of the current positions
         dynamics.load_obstacles(world.geometry)  # a backend with a collision engine (pybullet) builds them
         self.reset_envs(torch.arange(n, device=dev))
@@ -211,6 +212,8 @@ class FlightEnv(VecEnv):
             self.nonfinite_resets += int(bad.sum())
             extras["episode"] = self._episode_stats(ids, success, crashed, out, missed, time_out)
             self.terminal_pos[ids] = p[ids]
+            if self.keep_final_obs:  # the Gymnasium view's final_obs (pafl.env.gym_env): (M, 35), before the reset
+                extras["final_obs"] = self._teacher_obs()[ids]
             self.reset_envs(ids)
         return self.get_observations(), reward, dones.float(), extras
 

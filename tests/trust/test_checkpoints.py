@@ -1,0 +1,114 @@
+"""Checkpoint files: weights-only loads that refuse a hostile pickle, one error naming a damaged file, atomic
+writes, the newest usable checkpoint of a run, and the curriculum's state carried through a checkpoint."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+import torch
+
+from pafl.checkpoints import CheckpointError, load_checkpoint, newest_usable, run_checkpoints, save_atomic
+from tests.trust.util import REPO, Payload
+
+SHIPPED = sorted(REPO.glob("assets/*/model_*.pt"))
+
+
+def _state() -> dict:
+    return {"actor_state_dict": {"w": torch.ones(3)}, "iter": 4, "infos": None}
+
+
+def test_a_payload_runs_nothing_and_the_error_names_the_file(tmp_path):
+    marker, evil = tmp_path / "ran", tmp_path / "model_4.pt"
+    torch.save({**_state(), "infos": {"x": Payload(marker)}}, evil)
+    with pytest.raises(CheckpointError) as e:
+        load_checkpoint(evil)
+    assert str(evil) in str(e.value) and "refused" in str(e.value) and "posix.system" in str(e.value)
+    assert not marker.exists()
+    torch.load(evil, weights_only=False)  # the file is what it claims: an unsafe load does run it
+    assert marker.exists()
+
+
+@pytest.mark.parametrize("damage, words", [
+    (lambda b: b[: len(b) // 2], "damaged or truncated"),
+    (lambda b: os.urandom(4096), "not a torch checkpoint or is damaged"),
+    (lambda b: b"", "empty (0 bytes)"),
+])
+def test_a_damaged_file_is_one_error_naming_it(tmp_path, damage, words):
+    good = save_atomic(_state(), tmp_path / "good.pt")
+    bad = tmp_path / "model_7.pt"
+    bad.write_bytes(damage(good.read_bytes()))
+    with pytest.raises(CheckpointError) as e:
+        load_checkpoint(bad)
+    msg = str(e.value)
+    assert msg.startswith(f"checkpoint {bad} ") and words in msg and "\n" not in msg
+
+
+@pytest.mark.parametrize("ckpt", SHIPPED, ids=[p.parent.name for p in SHIPPED])
+def test_shipped_checkpoints_load_as_weights_only(ckpt):
+    state = load_checkpoint(ckpt)
+    assert {"actor_state_dict", "iter"} <= set(state)
+
+
+def test_save_atomic_keeps_the_old_file_when_the_write_fails(tmp_path):
+    f = save_atomic(_state(), tmp_path / "model_1.pt")
+    before = f.read_bytes()
+
+    class Unsaveable:
+        def __reduce__(self):
+            raise RuntimeError("disk full")
+
+    with pytest.raises(RuntimeError, match="disk full"):
+        save_atomic({"x": Unsaveable()}, f)
+    assert f.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["model_1.pt"]
+
+
+def test_newest_usable_skips_damaged_files_with_a_warning_and_refuses_a_payload(tmp_path):
+    for it in (0, 5, 10):
+        save_atomic({**_state(), "iter": it}, tmp_path / f"model_{it}.pt")
+    (tmp_path / "model_10.pt").write_bytes(b"")
+    (tmp_path / ".model_15.pt.123.tmp").write_bytes(b"half")  # a write that was killed: not a checkpoint
+    (tmp_path / "model_best.pt").write_bytes(b"")  # another name: not a checkpoint
+    assert [p.name for p in run_checkpoints(tmp_path)] == ["model_0.pt", "model_5.pt", "model_10.pt"]
+    warnings: list[str] = []
+    assert newest_usable(tmp_path, warnings.append) == tmp_path / "model_5.pt"
+    assert len(warnings) == 1 and str(tmp_path / "model_10.pt") in warnings[0]
+    torch.save({**_state(), "infos": {"x": Payload(tmp_path / "ran")}}, tmp_path / "model_20.pt")
+    with pytest.raises(CheckpointError, match="refused"):
+        newest_usable(tmp_path, warnings.append)
+    assert not (tmp_path / "ran").exists()
+
+
+def test_curricula_state_round_trips_and_rejects_another_shape():
+    from pafl.curricula.cases import BalancedCases
+    from pafl.curricula.strategies import NoCurriculum, PathStarts
+
+    a = PathStarts(fraction=0.5, decay=0.5, window=4)
+    a.setup(2)
+    a.update(torch.tensor([True] * 4), torch.tensor([1, 1, 1, 1]))  # case 1 advances once
+    b = PathStarts(fraction=0.5, decay=0.5, window=4)
+    b.setup(2)
+    b.load_state_dict(load_state(a.state_dict()))
+    assert b.fractions == [0.5, 0.25] and b.advances == 1 and b.state() == a.state()
+    c = PathStarts()
+    c.setup(3)
+    with pytest.raises(ValueError, match="3 case"):
+        c.load_state_dict(a.state_dict())
+    s = BalancedCases()
+    s.setup(2, torch.device("cpu"))
+    s.update(torch.tensor([0, 1]), torch.tensor([True, False]))
+    t = BalancedCases()
+    t.setup(2, torch.device("cpu"))
+    t.load_state_dict(load_state(s.state_dict()))
+    assert torch.equal(t.success, s.success)
+    with pytest.raises(ValueError):
+        NoCurriculum().load_state_dict({"fractions": [0.5]})
+
+
+def load_state(state: dict) -> dict:
+    """Through a real checkpoint file and the weights-only loader."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        return load_checkpoint(save_atomic({"s": state}, Path(d) / "c.pt"))["s"]
