@@ -3,7 +3,8 @@
 Times pre-processing and network inference separately at batch 1 on one thread (``--threads``), over
 ``--calls`` calls after ``--warmup``, for eager PyTorch, TorchScript and ONNX Runtime (where installed).
 Prints JSON lines and a Markdown table; writes ``latency.jsonl``, ``latency.md`` and the exported
-policies to ``--out`` (default ``<student dir>/latency``). The input frame is a stored camera frame
+policies to ``--out`` (default ``<student dir>/latency``). A recurrent student (``student: gru``) is exported
+and timed with its hidden state as an explicit input and output (inputs ``depth, state, h``). The input frame is a stored camera frame
 when the run's ``data/`` is beside the student, else a synthetic one.
 """
 
@@ -70,7 +71,7 @@ def main(argv: list[str] | None = None) -> None:
     except USER_ERRORS as e:
         raise report_error("pafl-latency", e) from None
     for r in rows:
-        print(json.dumps({**r, "checkpoint": str(ckpt), "input": source}))
+        print(json.dumps({**r, "checkpoint": str(ckpt), "student": meta.get("student", "mlp"), "input": source}))
     write(rows, out)
     print(markdown_table(rows))
     print(f"pafl-latency: {out}/latency.md, {out}/latency.jsonl")

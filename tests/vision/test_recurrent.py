@@ -124,3 +124,16 @@ def test_export_with_hidden_state_and_without(tiny_gru, tmp_path):
     with pytest.raises(ValueError, match="hidden state"):
         onnx_session(tiny_gru, tmp_path, x, s)
     assert export_inputs(tiny_gru, x, s, h) == (x, s, h)
+
+
+def test_pafl_latency_exports_the_recurrent_student(tiny_gru, tmp_path, capsys):
+    import json
+
+    from pafl.cli.latency import main
+
+    save_student(tiny_gru, tmp_path / "student" / "model_2.pt", TINY_SPEC, 12, 16)
+    main([str(tmp_path / "student"), "--calls", "10", "--warmup", "2"])
+    lines = [json.loads(x) for x in capsys.readouterr().out.splitlines() if x.startswith("{")]
+    assert {r["student"] for r in lines} == {"gru"} and {"eager", "torchscript"} <= {r["backend"] for r in lines}
+    assert all(r["max_abs_diff_vs_eager"] < 1e-4 for r in lines if r["component"] != "skipped")
+    assert (tmp_path / "student" / "latency" / "student.torchscript.pt").is_file()
