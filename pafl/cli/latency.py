@@ -4,8 +4,8 @@ Times pre-processing and network inference separately at batch 1 on one thread (
 ``--calls`` calls after ``--warmup``, for eager PyTorch, TorchScript and ONNX Runtime (where installed).
 Prints JSON lines and a Markdown table; writes ``latency.jsonl``, ``latency.md`` and the exported
 policies to ``--out`` (default ``<student dir>/latency``). A recurrent student (``student: gru``) is exported
-and timed with its hidden state as an explicit input and output (inputs ``depth, state, h``). The input frame is a stored camera frame
-when the run's ``data/`` is beside the student, else a synthetic one.
+and timed with its hidden state as an explicit input and output (inputs ``depth, state, h``). The input
+frame is a stored camera frame when the run's ``data/`` is beside the student, else a synthetic one.
 """
 
 from __future__ import annotations
