@@ -4,12 +4,18 @@
 #   iteration while each gradient sees twice the samples (pafl-bench --only train);
 # - train.anneal: the adaptive schedule's KL target shrinks 0.01 -> 0.002 and the entropy bonus 0.005 -> 0
 #   over training, so late updates are small and neighbouring checkpoints fly alike;
+# - the action std is capped at 1.0 (algo.actor.distribution_cfg.std_range): actions are clipped to [-1, 1],
+#   so noise beyond that costs the return nothing while the entropy bonus pays for it; the Racing MW teachers
+#   trained without a cap ended with std 3.9-13.1 (assets/racing_mw_teacher/model_2650.pt), i.e. the stochastic
+#   policy that training measured flew saturated bang-bang noise, unlike the deterministic mean evaluated;
 # - value bootstrapping on time-outs (the env's time_outs, rsl-rl's PPO) and observation normalisation stay on;
 # - deterministic validation (20 flights per case) at every checkpoint, every 25 iterations: Eval/* curves and
 #   validation.json, from which the spread of the last 5 checkpoints is read.
 num_envs: 2048
 algo:
   save_interval: 25
+  actor:
+    distribution_cfg: {std_range: [1.0e-3, 1.0]}
   algorithm: {num_learning_epochs: 3, num_mini_batches: 4}
 train:
   validate_runs: 20
