@@ -15,6 +15,7 @@ defaults:
   - encoder: none          # image encoder of the vision student
   - distill: none          # teacher -> student distillation
   - student: none          # vision student and its teacher (student: mlp for pafl-vision)
+  - policy: null           # a non-learned policy flown instead of a checkpoint (policy=classical; docs/classical.md)
   - _self_
   - experiment: null
 

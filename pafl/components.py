@@ -1,6 +1,7 @@
 """Import every built-in component module so that its ``register`` decorators run."""
 
 from pafl import (  # noqa: F401
+    classical,  # policy classical, controller geometric (casadi is imported only when planning)
     curricula,
     dynamics,
     guards,

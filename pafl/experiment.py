@@ -24,7 +24,7 @@ from pafl.worlds import World
 
 _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
               "device", "num_envs", "env", "train", "eval", "transfer", "guard", "sensor", "encoder", "distill",
-              "student"}
+              "student", "policy"}
 
 
 def split_name(section: Mapping[str, Any], where: str) -> tuple[str, dict[str, Any]]:

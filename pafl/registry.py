@@ -128,8 +128,10 @@ SENSORS = Registry("sensor")
 BENCHMARKS = Registry("benchmark")
 CASE_SAMPLERS = Registry("case sampler")
 STUDENTS = Registry("student")
+POLICIES = Registry("policy")  # non-learned policies flown like a checkpoint (policy=classical)
+CONTROLLERS = Registry("controller")  # tracking controllers of those policies
 
 ALL: dict[str, Registry] = {
     r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS,
-                        CASE_SAMPLERS, STUDENTS)
+                        CASE_SAMPLERS, STUDENTS, POLICIES, CONTROLLERS)
 }

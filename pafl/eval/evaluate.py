@@ -54,7 +54,8 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     """Fly ``cfg["eval"]["runs_per_case"]`` episodes per case; returns one summary per case.
 
     ``policy_loader(cfg, checkpoint, env) -> policy`` is called with each case's env (it may attach a
-    camera to it); None picks one by checkpoint type (:func:`student_or_teacher`).
+    camera to it); None picks one by checkpoint type (:func:`student_or_teacher`). A policy with a
+    ``summary()`` method adds its dict to each case's row (the classical policy: its plan's time).
     """
     from pafl.eval.plots import plot_trajectories
     from pafl.eval.pmm import pmm_bound_for_case
@@ -80,6 +81,7 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
                          guard=(cfg.get("guard") or {}).get("name", "none"))
         s = res.summary()
         s["label"] = label
+        s.update(getattr(policy, "summary", dict)())  # a non-learned policy's own fields (plan_time_s, ...)
         s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
         s["path_length_m"] = env.path.length
         ref = paper.get((world.name, c))
