@@ -146,6 +146,14 @@ def _bad_files(tmp_path: Path) -> dict[str, Path]:
     ("train.resume={missing}", "does not exist"),
     ("world.file={walled}", "no collision-free path"),
     ("+train.max_iteration=3", "train: unknown key(s) ['max_iteration']"),
+    ("num_envs=0", "num_envs=0: an integer >= 1"),
+    ("num_envs=-5", "num_envs=-5: an integer >= 1"),
+    ("num_envs=abc", "num_envs='abc': an integer >= 1"),
+    ("reward.terms.progress.weight=abc", "reward.terms.progress.weight='abc': a finite number"),
+    ("train.max_iterations=-3", "train.max_iterations=-3: an integer >= 1"),
+    ("eval.runs_per_case=0", "eval.runs_per_case=0: an integer >= 1"),
+    ("algo.save_interval=0", "algo.save_interval=0: an integer >= 1"),
+    ("algo.algorithm.num_mini_batches=1000", "more mini-batches than the 128 samples"),
 ])
 def test_bad_input_stops_before_training(tmp_path, override, message):
     """In-process: the same train() the CLI calls raises one clear message and writes no checkpoint."""

@@ -52,12 +52,14 @@ def main(argv: list[str] | None = None) -> None:
         from pafl.cli.common import load_run_config
         from pafl.eval.evaluate import evaluate, log_to_wandb
         from pafl.training import run_checkpoint, select_checkpoint
+        from pafl.validation import check_values
 
         ckpt = run_checkpoint(args.checkpoint)
         run_dir = ckpt.parent
         base = apply_presets(load_run_config(run_dir), args.preset)
         cfg = OmegaConf.merge(OmegaConf.create(base), OmegaConf.from_dotlist(args.overrides))
         cfg = OmegaConf.to_container(cfg, resolve=True)
+        check_values(cfg)  # every value checked before anything is flown
         if args.select_from is not None:
             if not Path(args.checkpoint).is_dir():
                 raise ValueError("--select-from needs a run dir, not a checkpoint file")

@@ -52,6 +52,11 @@ def malicious_copy(checkpoint: Path, out: Path, marker: Path) -> Path:
     return out
 
 
+def visible_lines(text: str) -> list[str]:
+    """The non-empty lines a terminal would show: a progress bar erased with ``\r`` leaves nothing."""
+    return [s for ln in text.split("\n") if (s := ln.split("\r")[-1]).strip()]
+
+
 def error_lines(stderr: str) -> list[str]:
-    """The lines a CLI printed to stderr, less warnings."""
-    return [ln for ln in stderr.splitlines() if ln.strip() and "warning" not in ln.lower()]
+    """The lines a CLI left on stderr, less warnings."""
+    return [ln for ln in visible_lines(stderr) if "warning" not in ln.lower()]
