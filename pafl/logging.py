@@ -36,7 +36,19 @@ class PaflWandbWriter(WandbLogWriter):
         super().__init__(log_dir, project_name)
         import wandb
 
-        Path(log_dir, "wandb_run.json").write_text(json.dumps({"id": wandb.run.id, "project": project_name}))
+        Path(log_dir, "wandb_run.json").write_text(json.dumps({"id": wandb.run.id, "project": project_name,
+                                                               "name": wandb.run.name}))
+
+    def store_config(self, env_cfg, train_cfg: dict) -> None:
+        """rsl-rl's ``train_cfg`` and ``env_cfg``, and pafl's whole resolved config (``<run dir>/config.yaml``:
+        world, quad, reward weights, curriculum, seed, ...) under ``pafl``."""
+        import wandb
+        import yaml
+
+        super().store_config(env_cfg, train_cfg)
+        f = Path(self.log_dir) / "config.yaml"
+        if f.is_file():
+            wandb.config.update({"pafl": yaml.safe_load(f.read_text())}, allow_val_change=True)
 
 
 def runner_logger_cfg(logger: dict) -> dict | str:

@@ -215,5 +215,5 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
 
             if wandb.run is not None:
                 wandb.run.finish()
-            log_to_wandb(run_dir, rows)
+            log_to_wandb(run_dir, rows, cfg, ckpt)
     return ckpt

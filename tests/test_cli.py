@@ -93,11 +93,17 @@ def test_wandb_logger_runs_offline(tmp_path):
     run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY[1:], "logger=wandb", "train.max_iterations=1",
          "train.evaluate=true", "eval.runs_per_case=2", "eval.cases=[0]", f"hydra.run.dir={d}"], cwd=tmp_path)
     run_id = json.loads((d / "wandb_run.json").read_text())["id"]
-    runs = list((d / "wandb").glob(f"offline-run-*-{run_id}"))
-    assert len(runs) == 2  # training, then the evaluation resumed into the same run id
-    media = [p.relative_to(d).as_posix() for p in (d / "wandb").rglob("media/*/eval/*")]
+    (train_run,) = (d / "wandb").glob(f"offline-run-*-{run_id}")  # the training run, once
+    (eval_run,) = [r for r in (d / "wandb").glob("offline-run-*") if r != train_run]  # its own id: no collision
+    train_log = next(train_run.glob("run-*.wandb")).read_bytes()  # protobuf records: look for the values
+    assert all(k in train_log for k in (b'"reward"', b'"curriculum"', b'"quad"', b'"seed"', b'"world"'))
+    eval_log = next(eval_run.glob("run-*.wandb")).read_bytes()
+    assert run_id.encode() in eval_log and b"train_run_id" in eval_log  # grouped with the training run
+    assert b"eval/success_rate/columns_case0" in eval_log and b"eval/pmm_bound_s/columns_case0" in eval_log
+    media = [p.relative_to(eval_run).as_posix() for p in eval_run.rglob("media/*/eval/*")]
     assert any("/table/" in m and m.endswith(".table.json") for m in media), media
     assert sum("/images/" in m and m.endswith(".png") for m in media) == 2, media
+    assert sum("/videos/" in m and m.endswith(".gif") for m in media) == 1, media  # one flight per case
 
 
 def test_plugin_experiment_trains(tmp_path):

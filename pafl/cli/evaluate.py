@@ -71,8 +71,11 @@ def main(argv: list[str] | None = None) -> None:
         raise report_error("pafl-eval", e) from None
     print((out / "table.md").read_text())
     print(f"pafl-eval: results in {out}/results.json, table in {out}/table.md")
-    if not args.no_wandb and cfg.get("logger", {}).get("type") == "wandb" and log_to_wandb(run_dir, rows):
-        print(f"pafl-eval: table and plots added to the wandb run in {run_dir}/wandb")
+    if not args.no_wandb and cfg.get("logger", {}).get("type") == "wandb":
+        eval_id = log_to_wandb(run_dir, rows, cfg, ckpt)
+        if eval_id:
+            print(f"pafl-eval: metrics, table, plots and flight GIFs in wandb run {eval_id} (job_type eval, grouped "
+                  f"with its training run) under {run_dir}/wandb")
 
 
 if __name__ == "__main__":

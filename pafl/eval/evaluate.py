@@ -96,6 +96,8 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
                 world, trajs, path=path.vertices.cpu().numpy(),
                 title=f"{world.name} {world.case(c).name} ({label}): {100 * res.success_rate:.0f} % success",
                 out_png_prefix=str(out / f"{world.name}_case{c}_{label}"))]
+            s["videos"] = [str(_flight_video(world, c, res, path, out / f"{world.name}_case{c}_{label}_flight.gif",
+                                             f"{world.name} {world.case(c).name} ({label})"))]
         summaries.append(s)
         bar.update(1)
     bar.close()
@@ -121,11 +123,15 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def log_to_wandb(run_dir: Path, rows: list[dict[str, Any]]) -> bool:
-    """Add the table and plots to the training run's wandb run, when it had one."""
-    info = run_dir / "wandb_run.json"
+def log_to_wandb(run_dir: Path, rows: list[dict[str, Any]], cfg: dict[str, Any] | None = None,
+                 checkpoint: str | Path | None = None) -> str | None:
+    """Log an evaluation to wandb as its own run, ``job_type="eval"``, in the group of the training run (its id,
+    from ``<run dir>/wandb_run.json``), so that it never shares the training run's id or step counter: scalar
+    ``eval/*`` metrics (overall and per case), the Table I-shaped ``eval/table_I``, the plots and a GIF of one
+    flight per case. Returns the evaluation run's id (None when the training run had no wandb run)."""
+    info = Path(run_dir) / "wandb_run.json"
     if not info.is_file():
-        return False
+        return None
     import os
 
     import wandb
@@ -133,14 +139,42 @@ def log_to_wandb(run_dir: Path, rows: list[dict[str, Any]]) -> bool:
     meta = json.loads(info.read_text())
     os.environ.setdefault("WANDB_MODE", "offline")
     os.environ.setdefault("WANDB_SILENT", "true")
-    run = wandb.init(project=meta["project"], id=meta["id"], resume="allow", dir=str(run_dir))
+    run = wandb.init(project=meta["project"], group=meta["id"], job_type="eval", dir=str(run_dir),
+                     name=f"{meta.get('name') or meta['id']}-eval",
+                     config={"train_run_id": meta["id"], "checkpoint": str(checkpoint or ""), "pafl": cfg or {}})
+    run.log(eval_metrics(rows))
     cols = ["world", "case", "label", "runs", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s"]
     run.log({"eval/table_I": wandb.Table(columns=cols, data=[[r.get(c) for c in cols] for r in rows])})
     for r in rows:
         for p in r.get("plots", []):
             run.log({f"eval/{Path(p).stem}": wandb.Image(p)})
+        for v in r.get("videos", []):
+            run.log({f"eval/{Path(v).stem}": wandb.Video(v, format="gif")})
+    run_id = run.id
     run.finish()
-    return True
+    return run_id
+
+
+def eval_metrics(rows: list[dict[str, Any]]) -> dict[str, float]:
+    """Scalar ``eval/*`` metrics: success over every run, and per case success, mean time and PMM bound."""
+    runs = sum(r["runs"] for r in rows)
+    out = {"eval/success_rate": sum(r["success_rate"] * r["runs"] for r in rows) / max(runs, 1)}
+    for r in rows:
+        c = f"{r['world']}_case{r['case']}"
+        out[f"eval/success_rate/{c}"] = float(r["success_rate"])
+        if r.get("time_mean_s") is not None:
+            out[f"eval/time_mean_s/{c}"] = float(r["time_mean_s"])
+        out[f"eval/pmm_bound_s/{c}"] = float(r["pmm_bound_s"])
+    return out
+
+
+def _flight_video(world, case: int, res: CaseResult, path, out: Path, title: str) -> Path:
+    """A GIF of one flight of the case: the first success, else the first flight."""
+    from pafl.eval.video import flight_gif
+
+    f = next((f for f in res.flights if f.success), res.flights[0])
+    return flight_gif(world, world.case(case), f.pos.numpy(), out, path=path.vertices.cpu().numpy(),
+                      title=f"{title}: {f.outcome}, {f.time_s:.2f} s")
 
 
 def _progress(total: int, enabled: bool, desc: str):
