@@ -21,6 +21,7 @@ class BenchArgs:
     world: str = "columns"
     experiment: str | None = None  # train: the experiment whose settings are timed
     overrides: tuple[str, ...] = ()  # train: Hydra overrides on top of the experiment
+    device: str = "cpu"  # device: where the env, PPO and the torch camera run (cpu, cuda)
 
 
 def median_rate(fn: Callable[[], object], items_per_call: int, calls: int, repeats: int) -> tuple[float, list[float]]:

@@ -12,6 +12,7 @@ import argparse
 import pafl.bench  # noqa: F401  (registers the built-in benchmarks)
 from pafl.bench import BenchArgs
 from pafl.registry import BENCHMARKS
+from pafl.scaling_bench import OPT_IN  # also registers `launcher` and `device`
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -23,10 +24,14 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--experiment", default=None, help="experiment whose settings `train` times (columns_teacher)")
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
                     help="Hydra overrides for `train` on top of --experiment (e.g. algo.num_learning_epochs=3)")
-    ap.add_argument("--only", nargs="*", default=None, help=f"benchmarks to run (of: {', '.join(BENCHMARKS.names())})")
+    ap.add_argument("--device", default="cpu", help="`device`: cpu or cuda (docs/scaling.md)")
+    ap.add_argument("--only", nargs="*", default=None,
+                    help=f"benchmarks to run (of: {', '.join(BENCHMARKS.names())}; "
+                         f"{', '.join(OPT_IN)} only when named)")
     args = ap.parse_args(argv)
-    bargs = BenchArgs(args.num_envs, args.steps, args.repeats, args.world, args.experiment, tuple(args.set))
-    for name in args.only or BENCHMARKS.names():
+    bargs = BenchArgs(args.num_envs, args.steps, args.repeats, args.world, args.experiment, tuple(args.set),
+                      args.device)
+    for name in args.only or [n for n in BENCHMARKS.names() if n not in OPT_IN]:
         BENCHMARKS.get(name)(bargs)
 
 

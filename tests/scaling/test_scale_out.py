@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -22,7 +23,14 @@ TINY = ["experiment=columns_teacher", "logger=none", f"num_envs={NUM_ENVS}", f"a
 def run(cmd: list[str], cwd: Path, check: bool = True, **env) -> subprocess.CompletedProcess:
     env = {**os.environ, "WANDB_MODE": "offline", "PAFL_CONFIG_DIR": str(REPO / "configs"), "OMP_NUM_THREADS": "1",
            **env}
-    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=120)
+    with subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                          start_new_session=True) as proc:  # its own process group: a timeout ends torchrun's workers
+        try:
+            out, err = proc.communicate(timeout=120)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            raise
+    p = subprocess.CompletedProcess(cmd, proc.returncode, out, err)
     if check and p.returncode != 0:
         raise AssertionError(f"{cmd} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
     return p
