@@ -8,7 +8,7 @@ PROFILE   ?= full
 LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
 
-.PHONY: install test test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation lint clean
+.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -22,6 +22,11 @@ install: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# Trust: hostile and damaged checkpoints, kill during a save, SIGINT/SIGTERM, bad input, the Gymnasium view
+# (also part of `make test`; docs/trust.md).
+test-trust: $(STAMP)
+	$(BIN)/python -m pytest -q tests/trust tests/env/test_gym_env.py
 
 test-all: $(STAMP)
 	$(BIN)/python -m pytest -q -m ""

@@ -112,3 +112,27 @@ def load_state(state: dict) -> dict:
 
     with tempfile.TemporaryDirectory() as d:
         return load_checkpoint(save_atomic({"s": state}, Path(d) / "c.pt"))["s"]
+
+
+def test_a_resume_takes_back_the_curriculum_state(tmp_path, capfd):
+    """PaflRunner saves the env's curriculum with the weights; a runner on a fresh env loads it back, and one
+    whose curriculum is another strategy starts that one fresh with a warning."""
+    from pafl.experiment import build_env
+    from pafl.runner import PaflRunner
+    from pafl.training import runner_config
+    from tests.helpers import composed
+
+    cfg = composed("logger=none", "curriculum=path_starts", "algo.num_steps_per_env=4")
+    env = build_env(cfg, num_envs=4)
+    runner = PaflRunner(env, runner_config(cfg, "t"), log_dir=str(tmp_path))
+    cur = env.curriculum
+    cur.fractions, cur._seen, cur._won, cur._advances = [0.125], [17], [11], [2]
+    runner.save(str(tmp_path / "model_3.pt"))
+    assert load_checkpoint(tmp_path / "model_3.pt")["infos"]["curriculum"]["state"]["fractions"] == [0.125]
+    fresh = build_env(cfg, num_envs=4)
+    PaflRunner(fresh, runner_config(cfg, "t"), log_dir=None).load(str(tmp_path / "model_3.pt"))
+    assert fresh.curriculum.state_dict() == {"fractions": [0.125], "seen": [17], "won": [11], "advances": [2]}
+    other = build_env(composed("logger=none", "algo.num_steps_per_env=4"), num_envs=4)  # curriculum none
+    PaflRunner(other, runner_config(cfg, "t"), log_dir=None).load(str(tmp_path / "model_3.pt"))
+    err = capfd.readouterr().err
+    assert "the checkpoint's curriculum is PathStarts, this run's NoCurriculum: it starts fresh" in err
