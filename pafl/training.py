@@ -104,7 +104,7 @@ def score_policy(envs: dict[int, Any], policy) -> dict[str, Any]:
     times = [f.time_s for f in flights if f.success]
     return {"success_rate": len(times) / len(flights), "runs": len(flights),
             "time_mean_s": sum(times) / len(times) if times else None,
-            "cases": {c: sum(f.success for f in fl) / len(fl) for c, fl in per_case.items()}}
+            "cases": {str(c): sum(f.success for f in fl) / len(fl) for c, fl in per_case.items()}}
 
 
 def make_validator(cfg: dict[str, Any]):

@@ -1,0 +1,59 @@
+"""PaflRunner: deterministic validation at every checkpoint (validation.json, Eval/* scalars) and the annealed
+trust region."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+
+import pytest
+
+from pafl.runner import Anneal, PaflRunner, checkpoint_spread, load_validation
+from pafl.training import make_anneal, make_validator, runner_config
+from tests.helpers import composed
+
+
+class _Alg:
+    desired_kl, entropy_coef = 0.01, 0.005
+
+
+def test_anneal_is_geometric_in_kl_and_linear_in_entropy():
+    a, alg = Anneal(iterations=100, desired_kl=0.002, entropy_coef=0.0), _Alg()
+    a.start_from(alg)
+    a.apply(alg, 50)
+    assert alg.desired_kl == pytest.approx(0.01 * math.sqrt(0.2))  # halfway in log space: 0.00447
+    assert alg.entropy_coef == pytest.approx(0.0025)
+    a.apply(alg, 250)  # held after the schedule
+    assert alg.desired_kl == pytest.approx(0.002) and alg.entropy_coef == 0.0
+    with pytest.raises(ValueError, match="train.anneal.desired_kl"):
+        Anneal(10, desired_kl=0.0)
+
+
+def test_validation_runs_at_every_save_and_logs_eval_scalars(tmp_path):
+    from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
+
+    from pafl.experiment import build_env
+
+    cfg = copy.deepcopy(composed("experiment=columns_teacher", "logger=tensorboard", "num_envs=16",
+                                 "algo.num_steps_per_env=8", "algo.save_interval=1", "train.validate_runs=3"))
+    env = build_env(cfg)
+    runner = PaflRunner(env, runner_config(cfg, "t"), log_dir=str(tmp_path), validator=make_validator(cfg),
+                        anneal=make_anneal(cfg))
+    runner.learn(3)
+    recs = load_validation(tmp_path)
+    assert [r["iteration"] for r in recs] == [0, 1, 2]  # each save once (the final save repeats iteration 2)
+    assert all(r["runs"] == 12 and set(r["cases"]) == {"0", "1", "2", "3"} for r in recs)  # 3 flights x 4 cases
+    assert json.loads((tmp_path / "validation.json").read_text()) == recs
+    acc = EventAccumulator(str(tmp_path))
+    acc.Reload()
+    tags = acc.Tags()["scalars"]
+    assert {"Eval/success_rate", "Eval/success_case0", "Eval/success_case3", "Train/desired_kl"} <= set(tags)
+    assert [e.step for e in acc.Scalars("Eval/success_rate")] == [0, 1, 2]
+    spread = checkpoint_spread(tmp_path, last=5)
+    assert spread["iterations"] == [0, 1, 2] and spread["spread_pts"] >= 0.0
+
+
+def test_no_validation_when_switched_off():
+    cfg = copy.deepcopy(composed("experiment=columns_teacher", "train.validate_runs=0"))
+    assert make_validator(cfg) is None
