@@ -1,5 +1,5 @@
 # @package _global_
-# Stabilised PPO for the Table I teachers (docs/results.md, "Training that holds still", has the measurement):
+# Stabilised PPO and multi-case settings for the Table I teachers (docs/results.md, "Training that holds still", has the measurement):
 # - twice the batch (2048 envs x 32 steps) at 3 epochs instead of 5: the update costs what it did per
 #   iteration while each gradient sees twice the samples (pafl-bench --only train);
 # - train.anneal: the adaptive schedule's KL target shrinks 0.01 -> 0.002 and the entropy bonus 0.005 -> 0
@@ -12,6 +12,12 @@
 # - deterministic validation (20 flights per case) at every checkpoint, every 25 iterations: Eval/* curves and
 #   validation.json, from which the spread of the last 5 checkpoints is read.
 num_envs: 2048
+# multi-case teachers see their velocity and relative vectors in the body frame (every case starts as "the goal
+# is ahead"; in the world frame the first Columns runs flew only case 3 after 225 iterations) and draw the
+# cases that fail more often more often
+env:
+  obs_frame: body
+  case_sampler: {name: balanced}
 algo:
   save_interval: 25
   actor:

@@ -64,6 +64,9 @@ class EnvConfig:
         miss_margin: a waypoint counts as missed, and the episode ends, once progress s(p) lies this many
             metres of guiding path beyond it while it is unreached; None never ends an episode so (the
             vehicle may turn back for it). The goal is never missed: s(p) ends there.
+        obs_frame: the frame of the teacher's relative vectors (velocity, next target, γ, path point, tangent):
+            ``world``, or ``body`` (rotated by R(q)ᵀ). In the body frame every case starts out as "the goal
+            is ahead", so one policy generalises across cases instead of learning each world direction.
     """
 
     num_envs: int = 1024
@@ -77,8 +80,11 @@ class EnvConfig:
     gamma: GammaConfig = field(default_factory=GammaConfig)
     action_repeat_prob: float = 0.0
     miss_margin: float | None = 1.0
+    obs_frame: str = "world"
 
     def __post_init__(self) -> None:
+        if self.obs_frame not in ("world", "body"):
+            raise ValueError(f"env.obs_frame={self.obs_frame!r} must be 'world' or 'body'")
         if not 0.0 <= self.action_repeat_prob <= 1.0:
             raise ValueError(f"env.action_repeat_prob={self.action_repeat_prob} must lie in [0, 1]")
         if self.miss_margin is not None and self.miss_margin <= 0.0:
@@ -324,7 +330,8 @@ class FlightEnv(VecEnv):
 
     def _teacher_obs(self) -> torch.Tensor:
         """``(N, 35)``: p, v, R(q) (9), omega, last action (4), next target - p, γ - p, path point - p,
-        path tangent at s, progress fraction. Vectors in the world frame except omega (body frame); SI units."""
+        path tangent at s, progress fraction. p and R(q) in the world frame, omega in the body frame; v and the
+        four relative vectors in ``env.obs_frame`` (world, or body: Rᵀ x); SI units."""
         st = self.dyn.state
         p = st.pos
         case = self.case_arg
@@ -332,10 +339,13 @@ class FlightEnv(VecEnv):
         gamma = self.path.point_at(self.gamma_s, case)
         on_path = self.path.point_at(self.s, case)
         tangent = self.path.tangent_at(self.s, case)
-        rot = quat_to_matrix(st.quat).reshape(-1, 9)
+        rot = quat_to_matrix(st.quat)
         frac = (self.s / self._path_length())[:, None]
-        return torch.cat((p, st.vel, rot, st.omega, self.last_action, tgt - p, gamma - p, on_path - p,
-                          tangent, frac), dim=-1)
+        rel = torch.stack((st.vel, tgt - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 5, 3)
+        if self.cfg.obs_frame == "body":
+            rel = rel @ rot  # row vectors: x_b = Rᵀ x_w
+        return torch.cat((p, rel[:, 0], rot.reshape(-1, 9), st.omega, self.last_action, rel[:, 1:].reshape(-1, 12),
+                          frac), dim=-1)
 
     def _sensor_obs(self) -> dict[str, torch.Tensor]:
         """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 19)``: what a vehicle
