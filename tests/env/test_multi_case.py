@@ -134,3 +134,16 @@ def test_a_case_no_path_reaches_names_the_key_and_case(tmp_path):
     with pytest.raises(PathError) as e:
         _env("env.cases=all", f"world.file={f}", n=2)
     assert "env.cases" in str(e.value) and "case 2" in str(e.value)
+
+
+def test_body_frame_observation_sees_the_goal_ahead():
+    """Columns case 0 starts yawed 90° (facing +y) with its goal 13.5 m along +y: in the body frame the goal is
+    straight ahead, (13.5, 0, 0) up to the start spread; the world-frame view says (0, 13.5, 0)."""
+    world = _env("env.obs_frame=world", "env.start_spread=0.0", n=2)
+    body = _env("env.obs_frame=body", "env.start_spread=0.0", n=2)
+    tw, tb = world.get_observations()["teacher"], body.get_observations()["teacher"]
+    torch.testing.assert_close(tw[:, 22:25], torch.tensor([[0.0, 13.5, 0.0]] * 2), atol=1e-4, rtol=0)
+    torch.testing.assert_close(tb[:, 22:25], torch.tensor([[13.5, 0.0, 0.0]] * 2), atol=1e-4, rtol=0)
+    torch.testing.assert_close(tb[:, :3], tw[:, :3])  # position stays in the world frame
+    with pytest.raises(ValueError, match="env.obs_frame"):
+        _env("env.obs_frame=camera", n=2)
