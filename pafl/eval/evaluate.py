@@ -9,6 +9,8 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import torch
+
 from pafl.dynamics import QuadParams
 from pafl.eval.flights import CaseResult, evaluation_env, fly_case
 from pafl.experiment import build_world
@@ -96,7 +98,7 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
                 world, trajs, path=path.vertices.cpu().numpy(),
                 title=f"{world.name} {world.case(c).name} ({label}): {100 * res.success_rate:.0f} % success",
                 out_png_prefix=str(out / f"{world.name}_case{c}_{label}"))]
-            s["videos"] = [str(_flight_video(world, c, res, path, out / f"{world.name}_case{c}_{label}_flight.gif",
+            s["videos"] = [str(_flight_video(env, c, res, path, out / f"{world.name}_case{c}_{label}_flight.gif",
                                              f"{world.name} {world.case(c).name} ({label})"))]
         summaries.append(s)
         bar.update(1)
@@ -168,13 +170,20 @@ def eval_metrics(rows: list[dict[str, Any]]) -> dict[str, float]:
     return out
 
 
-def _flight_video(world, case: int, res: CaseResult, path, out: Path, title: str) -> Path:
-    """A GIF of one flight of the case: the first success, else the first flight."""
+def _flight_video(env, case: int, res: CaseResult, path, out: Path, title: str) -> Path:
+    """A GIF of one flight of the case (the first success, else the first flight); beside the top view, what the
+    env's depth camera saw along it when the env has one (a vision student's evaluation)."""
     from pafl.eval.video import flight_gif
 
     f = next((f for f in res.flights if f.success), res.flights[0])
-    return flight_gif(world, world.case(case), f.pos.numpy(), out, path=path.vertices.cpu().numpy(),
-                      title=f"{title}: {f.outcome}, {f.time_s:.2f} s")
+    depth, max_range = None, None
+    if env.sensor is not None and f.quat is not None:
+        with torch.no_grad():
+            depth = torch.as_tensor(env.sensor.render(f.pos.to(env.device), f.quat.to(env.device), noise=False))
+        depth = depth.reshape(len(f.pos), *depth.shape[-2:]).cpu().numpy()
+        max_range = float(getattr(getattr(env.sensor, "cam", None), "max_range", depth.max()))
+    return flight_gif(env.world, env.world.case(case), f.pos.numpy(), out, path=path.vertices.cpu().numpy(),
+                      depth=depth, max_range=max_range, title=f"{title}: {f.outcome}, {f.time_s:.2f} s")
 
 
 def _progress(total: int, enabled: bool, desc: str):

@@ -32,6 +32,7 @@ class Flight:
     guard_reasons: tuple[str, ...] = ()  # why the guard took over (empty: it did not)
     guard_margin_m: float | None = None  # at take-over: braking room to spare, m (Guard.assess; > 0: preventable)
     yaw_error_deg: float | None = None  # median over the flight's steps of |yaw − θ_dir| (r_pa's angle), degrees
+    quat: torch.Tensor | None = None  # (T, 4) attitude beside pos (the last one held at the episode's end)
 
     @property
     def crashed(self) -> bool:
@@ -105,6 +106,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
     alive = torch.ones(n, dtype=torch.bool, device=env.device)
     pos = [env.dyn.state.pos.clone()]
     vel = [env.dyn.state.vel.clone()]
+    quat = [env.dyn.state.quat.clone()]
     length = torch.zeros(n, dtype=torch.long, device=env.device)
     yaw_err = []  # per step (N,) |yaw - θ_dir| in degrees, NaN once an env's episode has ended
     ended_nan = torch.full((n,), float("nan"), device=env.device)
@@ -133,6 +135,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
         p = torch.where(done[:, None], env.terminal_pos, env.dyn.state.pos)
         pos.append(torch.where(alive[:, None], p, pos[-1]))
         vel.append(torch.where(alive[:, None], env.dyn.state.vel, vel[-1]))
+        quat.append(torch.where((alive & ~done)[:, None], env.dyn.state.quat, quat[-1]))  # done: already reset
         length += alive.long()
         ended = done & alive
         if ended.any():
@@ -147,7 +150,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
         alive &= ~done
         if not alive.any():
             break
-    P, V = torch.stack(pos, 1).cpu(), torch.stack(vel, 1).cpu()
+    P, V, Q = torch.stack(pos, 1).cpu(), torch.stack(vel, 1).cpu(), torch.stack(quat, 1).cpu()
     Y = torch.stack(yaw_err, 1).nanmedian(dim=1).values.cpu()
     flights = []
     for i in range(n):
@@ -156,7 +159,7 @@ def fly_case(env: FlightEnv, policy: Policy, transfer: Perturbations | None = No
                               pos=P[i, : steps + 1], vel=V[i, : steps + 1],
                               guard_reasons=tuple(Guard.reasons(int(reasons[i]))),
                               guard_margin_m=None if margins[i].isnan() else float(margins[i]),
-                              yaw_error_deg=None if Y[i].isnan() else float(Y[i])))
+                              yaw_error_deg=None if Y[i].isnan() else float(Y[i]), quat=Q[i, : steps + 1]))
     return flights
 
 
