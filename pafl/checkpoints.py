@@ -107,7 +107,7 @@ def newest_usable(run_dir: str | Path, warn: Callable[[str], None]) -> Path:
         except CheckpointError as e:
             if " refused:" in str(e):
                 raise
-            warn(f"skipping {e}")
+            warn(f"{e}; skipped, an older checkpoint is used")
     raise CheckpointError(f"checkpoint: every model_<it>.pt in {run_dir} is damaged")
 
 
