@@ -40,7 +40,7 @@ def test_submitit_local_sweep_runs_both_jobs(tmp_path):
     sweep = tmp_path / "sweep"
     run([str(BIN / "pafl-train"), "-m", "hydra/launcher=submitit_local", "hydra.launcher.cpus_per_task=1",
          "hydra.launcher.timeout_min=5", *TINY, "seed=0,1", f"hydra.sweep.dir={sweep}",
-         "hydra.sweep.subdir=seed${seed}"], cwd=tmp_path)
+         "hydra.sweep.subdir=seed${seed}"], cwd=tmp_path, OMP_NUM_THREADS="")  # threads from cpus_per_task
     for seed in (0, 1):
         job = sweep / f"seed{seed}"
         assert sorted(p.name for p in job.glob("model_*.pt")) == [f"model_{i}.pt" for i in range(ITERS)]
@@ -49,6 +49,7 @@ def test_submitit_local_sweep_runs_both_jobs(tmp_path):
     assert any(not torch.equal(a[k], b[k]) for k in a)  # two trainings, not one twice
     logs = list((sweep / ".submitit").rglob("*_log.out"))
     assert len(logs) == 2 and all("pafl-train: done" in f.read_text() for f in logs)
+    assert all("pafl: this job runs torch on 1 thread(s) (LocalLauncher" in f.read_text() for f in logs)
 
 
 def test_torchrun_two_gloo_processes_train_one_policy(tmp_path):
