@@ -87,8 +87,12 @@ def test_bad_scale_out_input_is_one_message_before_work(tmp_path, cmd, message):
 
 
 @pytest.mark.skipif(torch.cuda.is_available(), reason="checks the message of a machine without CUDA")
-def test_cuda_without_a_gpu_is_one_message(tmp_path):
-    p = run([str(BIN / "pafl-train"), *TINY, "device=cuda", f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path,
-            check=False)
-    assert p.returncode == 2 and p.stderr.count("pafl-train: error:") == 1 and "cuda" in p.stderr
-    assert "Learning iteration" not in p.stdout
+def test_cuda_without_a_gpu_stops_before_training(tmp_path):
+    """In-process (the CLI prints the same message as one line, exit 2: tests/test_cli.py)."""
+    from pafl.cli.common import compose
+    from pafl.training import train
+
+    cfg = compose([*TINY, "device=cuda"])
+    with pytest.raises(RuntimeError, match=r"device 'cuda' asked for, but no CUDA device is available"):
+        train(cfg, tmp_path / "run")
+    assert not list(tmp_path.rglob("model_*.pt"))
