@@ -103,8 +103,9 @@ def apply_job_threads(launcher: Mapping[str, Any]) -> int | None:
     if n is not None:
         os.environ["OMP_NUM_THREADS"] = str(n)
         torch.set_num_threads(n)
-        kind = str(launcher.get("_target_", "")).rsplit(".", 1)[-1] or "launcher"
-        print(f"pafl: this job runs torch on {n} thread(s) ({kind}, {os.cpu_count()} cores)", flush=True)
+        kind = str(launcher.get("_target_", "")).rsplit(".", 1)[-1]
+        if kind and kind != "BasicLauncher":  # a parallel sweep: say what each job got
+            print(f"pafl: this job runs torch on {n} thread(s) ({kind}, {os.cpu_count()} cores)", flush=True)
     return n
 
 
