@@ -64,7 +64,7 @@ def flight_gif(world: World, case: Case, pos: np.ndarray, out: str | Path, path:
             both.paste(panel[i], (im.width, 0))
             im = both
         images.append(im)
-    palette = images[-1].quantize(colors=128)  # one palette, from the last frame (the whole track, depth included)
+    palette = images[-1].quantize(colors=255)  # one palette, from the last frame (the whole track, depth included)
     images = [im.quantize(palette=palette, dither=Image.Dither.NONE) for im in images]
     images[0].save(out, save_all=True, append_images=images[1:], duration=int(1000 / FPS), loop=0)
     return out
