@@ -28,8 +28,8 @@ env:
   case: 0                # index of the world's start/goal case trained on (the single-case form)
   cases: null            # "all" or a list of case indices: each reset draws one (one policy flies all);
                          # null: fly env.case only
-  obs_frame: world        # frame of the teacher's velocity and relative vectors: world, or body (R^T x; one policy
-                          # for several cases learns them alike)
+  obs_frame: world        # frame of the teacher's observation: world; body (velocity and relative vectors by R^T);
+                          # case (the case start's frame: origin at its start, x along its yaw; cases look alike)
   case_sampler: {name: uniform}  # how a multi-case env draws cases: uniform, or balanced (more of the failing)
   start_spread: 0.25     # m, starts drawn uniformly in a cube of this half-width around the case start
   clearance: 0.15        # m, contact distance from an obstacle surface (ends the episode)

@@ -12,11 +12,12 @@
 # - deterministic validation (20 flights per case) at every checkpoint, every 25 iterations: Eval/* curves and
 #   validation.json, from which the spread of the last 5 checkpoints is read.
 num_envs: 2048
-# multi-case teachers see their velocity and relative vectors in the body frame (every case starts as "the goal
-# is ahead"; in the world frame the first Columns runs flew only case 3 after 225 iterations) and draw the
-# cases that fail more often more often
+# multi-case teachers observe in their case's start frame (origin at the case start, x along its start yaw): every
+# straight case begins as the same task. In the world frame the first Columns runs flew only case 3 after 225
+# iterations, in the body frame only case 1 after 260 (the others passing 0.6-0.9 m beside the goal); they also
+# draw the cases that fail more often more often
 env:
-  obs_frame: body
+  obs_frame: case
   case_sampler: {name: balanced}
 algo:
   save_interval: 25

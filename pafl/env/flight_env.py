@@ -64,9 +64,11 @@ class EnvConfig:
         miss_margin: a waypoint counts as missed, and the episode ends, once progress s(p) lies this many
             metres of guiding path beyond it while it is unreached; None never ends an episode so (the
             vehicle may turn back for it). The goal is never missed: s(p) ends there.
-        obs_frame: the frame of the teacher's relative vectors (velocity, next target, γ, path point, tangent):
-            ``world``, or ``body`` (rotated by R(q)ᵀ). In the body frame every case starts out as "the goal
-            is ahead", so one policy generalises across cases instead of learning each world direction.
+        obs_frame: the frame of the teacher's observation: ``world``; ``body`` (velocity and the relative
+            vectors rotated by R(q)ᵀ; p and R(q) stay in the world frame); or ``case``: the frame of the env's
+            case start (origin at the case start, x along its start yaw, z up), for p, R(q), velocity and the
+            relative vectors alike. In the case frame every straight case begins as the same task ("the goal
+            lies ahead along x"), so one policy flies all cases of a world alike instead of learning each.
     """
 
     num_envs: int = 1024
@@ -83,8 +85,8 @@ class EnvConfig:
     obs_frame: str = "world"
 
     def __post_init__(self) -> None:
-        if self.obs_frame not in ("world", "body"):
-            raise ValueError(f"env.obs_frame={self.obs_frame!r} must be 'world' or 'body'")
+        if self.obs_frame not in ("world", "body", "case"):
+            raise ValueError(f"env.obs_frame={self.obs_frame!r} must be 'world', 'body' or 'case'")
         if not 0.0 <= self.action_repeat_prob <= 1.0:
             raise ValueError(f"env.action_repeat_prob={self.action_repeat_prob} must lie in [0, 1]")
         if self.miss_margin is not None and self.miss_margin <= 0.0:
@@ -257,6 +259,7 @@ class FlightEnv(VecEnv):
         self.target_s = ts[0]
         self._starts = torch.tensor([c.start for c in cases], device=dev)
         self._start_yaws = torch.tensor([c.start_yaw for c in cases], device=dev)
+        self._case_frames = quat_to_matrix(quat_from_yaw(self._start_yaws))  # (C, 3, 3) case start frame -> world
 
     def _target_flat_idx(self) -> torch.Tensor:
         """``(N,)`` row of each env's next target in the flat target table (the goal once all are passed)."""
@@ -344,6 +347,10 @@ class FlightEnv(VecEnv):
         rel = torch.stack((st.vel, tgt - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 5, 3)
         if self.cfg.obs_frame == "body":
             rel = rel @ rot  # row vectors: x_b = Rᵀ x_w
+        elif self.cfg.obs_frame == "case":
+            frame = self._case_frames[self.slot]  # (N, 3, 3): case frame -> world
+            p = ((p - self._starts[self.slot])[:, None, :] @ frame).squeeze(1)
+            rel, rot = rel @ frame, frame.transpose(1, 2) @ rot
         return torch.cat((p, rel[:, 0], rot.reshape(-1, 9), st.omega, self.last_action, rel[:, 1:].reshape(-1, 12),
                           frac), dim=-1)
 

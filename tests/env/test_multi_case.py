@@ -147,3 +147,15 @@ def test_body_frame_observation_sees_the_goal_ahead():
     torch.testing.assert_close(tb[:, :3], tw[:, :3])  # position stays in the world frame
     with pytest.raises(ValueError, match="env.obs_frame"):
         _env("env.obs_frame=camera", n=2)
+
+
+def test_case_frame_makes_straight_cases_alike():
+    """In the case frame, Columns case 0 (yaw 90°, +y) and case 1 (yaw 0°, +x), both 13.5 m straight, start as the
+    with the same state and goal: at the origin, level, goal 13.5 m ahead along x."""
+    obs = {c: _env("env.obs_frame=case", "env.start_spread=0.0", f"env.case={c}", n=1).get_observations()["teacher"]
+           for c in (0, 1)}
+    torch.testing.assert_close(obs[0][:, 22:25], torch.tensor([[13.5, 0.0, 0.0]]), atol=1e-4, rtol=0)
+    torch.testing.assert_close(obs[0][:, :3], torch.zeros(1, 3), atol=1e-5, rtol=0)  # p relative to the case start
+    torch.testing.assert_close(obs[0][:, 6:15], torch.eye(3).reshape(1, 9), atol=1e-5, rtol=0)  # R: level, along x
+    # p, v, R, omega, last action and the goal alike; γ and the path differ with each case's columns
+    torch.testing.assert_close(obs[0][:, :25], obs[1][:, :25], atol=1e-4, rtol=0)
