@@ -1,10 +1,10 @@
 """Scale-out benchmarks behind ``pafl-bench --only launcher`` and ``pafl-bench --only device``.
 
 ``launcher``: the same two small trainings (seeds 0 and 1) as one ``pafl-train -m`` sweep run one after the
-other (Hydra's basic launcher, each job with every core) and side by side (``hydra/launcher=joblib``, two
-workers, each job with its share of the cores), alternating, ``--repeats`` times; the median wall-clock of
-each and their ratio. The machine's load average is printed beside them: the figure means little on a busy
-machine.
+other (Hydra's basic launcher: each job with every core, torch's default; and each job on one thread) and side
+by side (``hydra/launcher=joblib``, two workers, each job with its share of the cores), in turn, ``--repeats``
+times; the median wall-clock of each and the ratios side-by-side / one-after-the-other. The machine's load
+average is printed beside them: the figure means little on a busy machine.
 
 ``device``: on ``--device`` (cpu or cuda) at ``--num-envs``: full teacher env steps/s, host syncs per env step
 (:func:`count_host_syncs`), one PPO iteration of the Table I teacher's settings split into collection and
@@ -32,10 +32,12 @@ LAUNCHER_TRAINING = ["experiment=columns_teacher", "logger=none", "num_envs=256"
                      "train.max_iterations=12", "train.validate_runs=0", "algo.save_interval=1000", "seed=0,1"]
 
 
-def _sweep_seconds(sweep_dir: Path, launcher: list[str]) -> float:
+def _sweep_seconds(sweep_dir: Path, launcher: list[str], threads: int | None = None) -> float:
     cmd = [str(Path(sys.executable).with_name("pafl-train")), "-m", *LAUNCHER_TRAINING, *launcher,
            f"hydra.sweep.dir={sweep_dir}"]
     env = {k: v for k, v in os.environ.items() if k != "OMP_NUM_THREADS"}  # each launcher sets its own threads
+    if threads is not None:
+        env["OMP_NUM_THREADS"] = str(threads)
     t0 = time.perf_counter()
     subprocess.run(cmd, check=True, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     dt = time.perf_counter() - t0
@@ -51,17 +53,21 @@ def bench_launcher(args: BenchArgs) -> None:
     import tempfile
 
     load0 = os.getloadavg()
-    seq, par = [], []
+    seq, seq1, par = [], [], []
     with tempfile.TemporaryDirectory(prefix="pafl-bench-launcher-") as tmp:
         for i in range(args.repeats):
             seq.append(_sweep_seconds(Path(tmp, f"seq{i}"), []))
+            seq1.append(_sweep_seconds(Path(tmp, f"seq1t{i}"), [], threads=1))
             par.append(_sweep_seconds(Path(tmp, f"par{i}"), ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2"]))
     same = {"jobs": 2, "training": LAUNCHER_TRAINING, "cpus": os.cpu_count(),
             "loadavg_1min_before_after": [round(load0[0], 2), round(os.getloadavg()[0], 2)]}
-    emit("launcher_sequential_s", statistics.median(seq), "s", runs=[round(t, 1) for t in seq], **same)
-    emit("launcher_joblib_s", statistics.median(par), "s", runs=[round(t, 1) for t in par], **same)
-    emit("launcher_joblib_over_sequential", statistics.median(par) / statistics.median(seq), "x",
-         **{**same, "training": None})
+    med = {name: statistics.median(t) for name, t in (("seq", seq), ("seq1", seq1), ("par", par))}
+    emit("launcher_sequential_s", med["seq"], "s", runs=[round(t, 1) for t in seq], threads="torch default", **same)
+    emit("launcher_sequential_1thread_s", med["seq1"], "s", runs=[round(t, 1) for t in seq1], threads=1, **same)
+    emit("launcher_joblib_s", med["par"], "s", runs=[round(t, 1) for t in par], threads="cores // n_jobs", **same)
+    short = {**same, "training": None}
+    emit("launcher_joblib_over_sequential", med["par"] / med["seq"], "x", **short)
+    emit("launcher_joblib_over_sequential_1thread", med["par"] / med["seq1"], "x", **short)
 
 
 HOST_SYNC_METHODS = ("item", "tolist", "cpu", "numpy", "__bool__", "__int__", "__float__", "nonzero")
