@@ -9,4 +9,6 @@ collect:                     # the teacher-flown frames (autoencoder data, disti
   steps: 300                 # control steps (50 Hz); records = num_envs x steps
   start_spread: null         # m, null: env.start_spread; wider starts show the student more states
   action_noise: 0.0          # std of Gaussian noise added to the teacher's flown action (labels stay clean; DART)
+from_run: null               # a pafl-vision run dir: distil from its frames (all rounds) and autoencoder, copied
+                             # (same world, drone, camera, encoder, teacher); null: collect and train them here
 threads: 1                   # torch threads while training (1: no oversubscription on a shared CPU, ~3-20x faster here)

@@ -24,7 +24,7 @@ import yaml
 from pafl.experiment import build_world, check_root, split_name
 from pafl.registry import DISTILLERS, STUDENTS, RegistryError
 
-PIPELINE_KEYS = {"name", "teacher", "collect", "threads"}  # student.*: the rest are the registered model's
+PIPELINE_KEYS = {"name", "teacher", "collect", "threads", "from_run"}  # student.*: the rest are the registered model's
 COLLECT_KEYS = {"num_envs", "steps", "start_spread", "action_noise"}
 ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
@@ -76,6 +76,24 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
     if not st.get("teacher") or not ckpt.is_file():
         raise FileNotFoundError(f"student.teacher: no checkpoint at {st.get('teacher')!r}")
     teacher_config(cfg, ckpt)
+    if st.get("from_run"):
+        check_from_run(cfg, Path(st["from_run"]), ckpt)
+
+
+def check_from_run(cfg: dict[str, Any], src: Path, teacher: Path) -> None:
+    """``student.from_run``: a vision run dir with frames and an autoencoder, flown in this experiment's world,
+    drone, dynamics and camera and labelled by the same teacher."""
+    need = [src / "data" / "index.json", src / "autoencoder" / "encoder.pt", src / "config.yaml"]
+    missing = [str(p) for p in need if not p.is_file()]
+    if missing:
+        raise FileNotFoundError(f"student.from_run: {src} is not a vision run (missing {missing})")
+    run = yaml.safe_load((src / "config.yaml").read_text())
+    differ = [k for k in (*TEACHER_MUST_MATCH, "sensor", "encoder") if run.get(k) != cfg.get(k)]
+    if differ:
+        raise ValueError(f"student.from_run: {src} was flown with other {differ} than this experiment's")
+    if resolve_path(run["student"]["teacher"]).resolve() != teacher.resolve():
+        raise ValueError(f"student.from_run: {src} was labelled by {run['student']['teacher']}, not by "
+                         f"student.teacher {teacher}")
 
 
 def check_camera(cfg: dict[str, Any]) -> None:
@@ -168,30 +186,35 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     teacher = load_teacher(ckpt, tcfg["algo"]["actor"], env.get_observations())
     timings: dict[str, float] = {}
 
-    # 1. frames flown by the teacher
-    t = time.time()
-    store = FrameStore.create(run_dir / "data", record_fields(h, w, env.num_obs))
-    flown = collect(env, teacher, store, int(col.get("steps", 200)), meta={"round": 0, "beta": 1.0}, progress=progress,
-                    action_noise=float(col.get("action_noise") or 0.0))
-    timings["collect_s"] = time.time() - t
-    print(f"collect: {len(store)} records in {timings['collect_s']:.0f} s, teacher success "
-          f"{flown['success_rate']:.2f} over {flown['episodes']} episodes", flush=True)
-
-    # 2. autoencoder
-    t = time.time()
     enc_spec = {k: v for k, v in cfg["encoder"].items() if k != "train"}
-    ae = build_encoder(enc_spec, h, w)
-    ae_metrics = train_autoencoder(ae, store.load("depth"), max_range, seed=seed, progress=progress,
-                                   **cfg["encoder"].get("train", {}))
-    (run_dir / "autoencoder").mkdir(exist_ok=True)
-    torch.save({"encoder": enc_spec, "height": h, "width": w, "state_dict": ae.state_dict()},
-               run_dir / "autoencoder" / "encoder.pt")
-    (run_dir / "autoencoder" / "metrics.json").write_text(json.dumps(ae_metrics, indent=2))
-    png = reconstruction_png(ae, store.load("depth")[-ae_metrics["val_frames"]:], max_range,
-                             run_dir / "autoencoder" / "reconstructions.png")
-    timings["autoencoder_s"] = time.time() - t
-    print(f"autoencoder: held-out mse {ae_metrics['val_mse']:.5f} (mean image {ae_metrics['val_mse_mean_image']:.5f})"
-          f", train mse {ae_metrics['train_mse']:.5f}, {timings['autoencoder_s']:.0f} s; {png}", flush=True)
+    if st.get("from_run"):  # 1-2. another run's frames (every round of it) and autoencoder, copied
+        store, ae, ae_metrics, flown = reuse_run(Path(st["from_run"]), run_dir, enc_spec, h, w)
+        print(f"from_run: {len(store)} records and the autoencoder of {st['from_run']}", flush=True)
+    else:
+        # 1. frames flown by the teacher
+        t = time.time()
+        store = FrameStore.create(run_dir / "data", record_fields(h, w, env.num_obs))
+        flown = collect(env, teacher, store, int(col.get("steps", 200)), meta={"round": 0, "beta": 1.0},
+                        progress=progress, action_noise=float(col.get("action_noise") or 0.0))
+        timings["collect_s"] = time.time() - t
+        print(f"collect: {len(store)} records in {timings['collect_s']:.0f} s, teacher success "
+              f"{flown['success_rate']:.2f} over {flown['episodes']} episodes", flush=True)
+
+        # 2. autoencoder
+        t = time.time()
+        ae = build_encoder(enc_spec, h, w)
+        ae_metrics = train_autoencoder(ae, store.load("depth"), max_range, seed=seed, progress=progress,
+                                       **cfg["encoder"].get("train", {}))
+        (run_dir / "autoencoder").mkdir(exist_ok=True)
+        torch.save({"encoder": enc_spec, "height": h, "width": w, "state_dict": ae.state_dict()},
+                   run_dir / "autoencoder" / "encoder.pt")
+        (run_dir / "autoencoder" / "metrics.json").write_text(json.dumps(ae_metrics, indent=2))
+        png = reconstruction_png(ae, store.load("depth")[-ae_metrics["val_frames"]:], max_range,
+                                 run_dir / "autoencoder" / "reconstructions.png")
+        timings["autoencoder_s"] = time.time() - t
+        print(f"autoencoder: held-out mse {ae_metrics['val_mse']:.5f} (mean image "
+              f"{ae_metrics['val_mse_mean_image']:.5f}), train mse {ae_metrics['train_mse']:.5f}, "
+              f"{timings['autoencoder_s']:.0f} s; {png}", flush=True)
 
     # 3. student
     t = time.time()
@@ -200,7 +223,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
                          student=student, store=store, make_env=make_env, num_envs=n, run_dir=run_dir,
                          encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress,
                          action_noise=float(col.get("action_noise") or 0.0))
-    student.fit_normaliser(ctx.embeddings(), torch.from_numpy(store.load("student")))
+    first = store.collections()[0].size  # the normaliser's statistics: the teacher-flown round 0
+    student.fit_normaliser(ctx.embeddings()[:first], torch.from_numpy(store.load("student")[:first]))
     name, params = split_name(cfg["distill"], "distill")
     history = DISTILLERS.build(name, **params).run(ctx)
     rounds = max(r["round"] for r in history)
@@ -224,6 +248,29 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
                "bar": bar_check(rows), "timings_s": timings}
     (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
     return results
+
+
+def reuse_run(src: Path, run_dir: Path, enc_spec: dict[str, Any], h: int, w: int):
+    """Copy ``src``'s frame store and autoencoder into ``run_dir``: ``(store, autoencoder, its metrics, the teacher
+    collection's statistics)``."""
+    import shutil
+
+    from pafl.checkpoints import load_checkpoint
+    from pafl.vision.autoencoder import build_encoder
+    from pafl.vision.data import FrameStore
+
+    shutil.copytree(src / "data", run_dir / "data")
+    shutil.copytree(src / "autoencoder", run_dir / "autoencoder")
+    ck = load_checkpoint(run_dir / "autoencoder" / "encoder.pt", map_location="cpu")
+    if (ck["height"], ck["width"]) != (h, w) or ck["encoder"] != enc_spec:
+        raise ValueError(f"student.from_run: {src}'s autoencoder is {ck['encoder']} on {ck['height']}x{ck['width']}; "
+                         f"this experiment's: {enc_spec} on {h}x{w}")
+    ae = build_encoder(ck["encoder"], h, w)
+    ae.load_state_dict(ck["state_dict"])
+    metrics_file, results = run_dir / "autoencoder" / "metrics.json", src / "results.json"
+    metrics = json.loads(metrics_file.read_text()) if metrics_file.is_file() else {}
+    flown = json.loads(results.read_text()).get("teacher_collection", {}) if results.is_file() else {}
+    return FrameStore(run_dir / "data"), ae, metrics, flown
 
 
 def evaluate_both(cfg, tcfg, teacher_ckpt: Path, student_ckpt: Path, run_dir: Path, progress: bool) -> list[dict]:

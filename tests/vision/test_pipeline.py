@@ -4,6 +4,7 @@ the student; the other distillers through the same pipeline in-process."""
 
 from __future__ import annotations
 
+import copy
 import json
 
 import pytest
@@ -136,3 +137,21 @@ def test_gru_student_through_the_pipeline(tmp_path):
     assert [r["label"] for r in res["eval"]] == ["teacher", "student"]
     report = json.loads((tmp_path / "run" / "distill" / "validation.json").read_text())
     assert [r["round"] for r in report["rounds"]] == [0, 1] and report["rounds"][1]["heldout_mse"] > 0
+
+
+def test_from_run_trains_another_student_on_the_same_frames(smoke_run, tmp_path):
+    """``student.from_run``: the GRU student by BC on every record of the smoke run (its DAgger rounds included)."""
+    from pafl.vision.pipeline import run_pipeline
+
+    d, _ = smoke_run
+    cfg = vision_cfg("student=gru", "eval.runs_per_case=1", "student.rnn_hidden_dim=8", f"+student.from_run={d}")
+    cfg["distill"] = {**yaml.safe_load((CONFIGS / "distill" / "bc.yaml").read_text()), "epochs": 1}
+    cfg["sensor"] = yaml.safe_load((d / "config.yaml").read_text())["sensor"]  # the smoke run's camera
+    res = run_pipeline(cfg, tmp_path / "run", progress=False)
+    assert res["records"] == 8 * 30 + 8 * 10 and res["distill"]["name"] == "bc"  # the smoke run's records, no new ones
+    assert (tmp_path / "run" / "autoencoder" / "encoder.pt").is_file()
+    bad = copy.deepcopy(cfg)
+    bad["sensor"]["camera"] = {**bad["sensor"]["camera"], "mount_pitch_deg": 10.0}
+    with pytest.raises(ValueError, match=r"student.from_run: .* other \['sensor'\]"):
+        run_pipeline(bad, tmp_path / "bad")
+    assert not (tmp_path / "bad").exists()
