@@ -96,7 +96,7 @@ def _optional(r: Rule) -> Rule:
     return Rule(r.kind, r.lo, r.hi, r.lo_open, True, r.choices, r.pattern)
 
 
-PAPER_POLICIES = ("teacher_pa", "state_nonpa", "student_pa", "student_nonpa")
+PAPER_POLICIES = ("teacher_pa", "state_nonpa", "student_pa", "student_nonpa", "classical")  # classical: SB-MPC
 
 RULES: dict[str, Rule] = {
     "seed": INT, "num_envs": COUNT, "device": Rule("str", pattern=r"cpu|cuda(:\d+)?|mps"), "run_name": Rule("str"),

@@ -10,6 +10,7 @@ planner:                   # pafl.classical.planner.PlannerConfig
   max_rounds: 30           # rounds of adding via balls where the trajectory collides
   samples_per_segment: 8   # collision-check samples per interval
   max_iter: 3000           # IPOPT iterations per solve
+  modes: [push, path]      # via balls pushed sideways out of obstacles, or on the guiding path: both tried, faster kept
 controller:                # a registered tracking controller and its gains
   name: geometric
   kp: 16.0                 # 1/s^2, position error -> acceleration

@@ -15,19 +15,19 @@ with ``||u_kj||^2 <= a_max^2``; the position and velocity where each leg ends ar
 (positions fixed by bounds for fixed points, kept in the ball otherwise); each leg must meet them
 exactly (constant acceleration integrates in closed form); the objective is ``sum_k T_k``. So the
 waypoint velocities (and via positions) are optimised jointly with the thrust, not sampled. Through a
-gate the velocity must point forwards at ``gate_speed`` m/s or more. A first solve starts from
-:func:`pafl.eval.pmm.pmm_solve` (the bound's leg times and waypoint velocities); a re-solve of a route
-of the same length (another start, the next time scale) starts from the previous solution.
+gate the velocity must point forwards at ``gate_speed`` m/s or more. A first solve starts from a cheap
+guess (:meth:`PMMPlanner._initial_guess`); a re-solve of a route of the same length (another start)
+starts from the previous solution.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from pafl.dynamics.base import GRAVITY
-from pafl.eval.pmm import pmm_solve
 
 _GW = np.array([0.0, 0.0, -GRAVITY])
 _BIG = 1e20
@@ -49,6 +49,8 @@ class PlannerConfig:
         max_rounds: rounds of adding via balls where the trajectory collides (:mod:`pafl.classical.route`).
         samples_per_segment: collision-check samples per interval.
         max_iter: IPOPT iterations per solve.
+        modes: how via balls are placed (:data:`pafl.classical.route.MODES`), each tried from the case start;
+            the faster plan is kept.
     """
 
     segments: int = 8
@@ -57,8 +59,12 @@ class PlannerConfig:
     max_rounds: int = 30
     samples_per_segment: int = 8
     max_iter: int = 3000
+    modes: tuple[str, ...] = ("push", "path")
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "modes", tuple(self.modes))  # YAML gives a list; the config is hashed
+        if not self.modes or set(self.modes) - {"push", "path"}:
+            raise ValueError(f"policy.planner.modes={list(self.modes)}: give one or both of push, path")
         for k in ("segments", "max_rounds", "samples_per_segment", "max_iter"):
             if int(getattr(self, k)) < 1:
                 raise ValueError(f"policy.planner.{k}={getattr(self, k)} must be a positive integer")
@@ -180,8 +186,8 @@ class PMMPlanner:
     def solve(self, start, v0, route: Route, guess: Trajectory | None = None, what: str = "route") -> Trajectory:
         """The minimum-time trajectory from ``start`` ``(3,)`` m at ``v0`` ``(3,)`` m/s through ``route``.
 
-        ``guess``: a trajectory through a route of the same length to start from; None starts from the
-        PMM bound's solution through the route's centres.
+        ``guess``: a trajectory through a route of the same length to start from; None starts from
+        :meth:`_initial_guess`.
         """
         K, M = len(route), self.cfg.segments
         if K < 1:
@@ -189,7 +195,8 @@ class PMMPlanner:
         start, v0 = np.asarray(start, dtype=float), np.asarray(v0, dtype=float)
         prog = self._programmes.get(K) or self._programmes.setdefault(K, _Programme(K, self.cfg, self.a_max))
         if guess is not None and len(guess.route) == K:
-            x0 = np.r_[guess.leg_times, guess.thrust.reshape(-1), guess.points[1:].reshape(-1), guess.end_vel.reshape(-1)]
+            x0 = np.r_[guess.leg_times, guess.thrust.reshape(-1), guess.points[1:].reshape(-1),
+                       guess.end_vel.reshape(-1)]
         else:
             x0 = self._initial_guess(start, v0, route)
         x, ok = prog.solve(start, v0, route, x0, self.cfg.gate_speed)
@@ -202,16 +209,23 @@ class PMMPlanner:
         return _trajectory(start, v0, T, U, X, V, route, M)
 
     def _initial_guess(self, start: np.ndarray, v0: np.ndarray, route: Route) -> np.ndarray:
-        """The PMM bound's leg times (stretched by 1.2, so the guess has spare thrust) and point velocities
-        (slowed alike, pushed forwards through gates), with each leg's constant thrust meeting them."""
+        """A cheap start for IPOPT: at each point a speed of ``sqrt(a_h d)`` (``a_h`` the horizontal thrust
+        acceleration, ``d`` the shorter adjacent leg) along the bisector of its legs (forwards through a gate),
+        leg times from the mean of the end speeds, and each leg's constant thrust meeting its velocities."""
         pts = np.vstack((start[None], route.center))
-        r = pmm_solve(pts, self.a_max, v0)
-        T = np.maximum(1.2 * r.leg_times, 1e-2)
-        V = np.nan_to_num(r.velocities[1:]) / 1.2
+        d = pts[1:] - pts[:-1]
+        length = np.maximum(np.linalg.norm(d, axis=1), 1e-6)
+        unit = d / length[:, None]
+        a_h = math.sqrt(self.a_max**2 - GRAVITY**2)
+        nxt = np.vstack((unit[1:], unit[-1:]))
+        bis = unit + nxt
+        bis /= np.maximum(np.linalg.norm(bis, axis=1, keepdims=True), 1e-9)
+        shorter = np.minimum(length, np.r_[length[1:], length[-1]])
+        V = bis * np.sqrt(a_h * shorter)[:, None]
         vmin = np.where(np.abs(route.normal).sum(1) > 0, self.cfg.gate_speed, 0.0)
         V = V + np.maximum(vmin - (V * route.normal).sum(1), 0.0)[:, None] * route.normal
-        V[-1] = V[-2] if len(V) > 1 else v0  # the free end: roughly the last inner velocity
         vs = np.vstack((v0[None], V[:-1]))
+        T = np.maximum(2.0 * length / np.maximum(np.linalg.norm(vs, axis=1) + np.linalg.norm(V, axis=1), 1e-3), 0.05)
         U = (V - vs) / T[:, None] - _GW
         return np.r_[T, np.repeat(U, self.cfg.segments, axis=0).reshape(-1), route.center.reshape(-1), V.reshape(-1)]
 

@@ -5,8 +5,9 @@
 :data:`pafl.eval.evaluate.PolicyLoader` signature), it reads the env it flies in (world, guiding path,
 case, vehicle state): a classical planner has the map by design. Each vehicle gets its own trajectory
 from where its episode starts (the evaluation's random start), planned when the env reports a fresh
-episode, warm-started from the case's nominal plan; ``time_scale`` λ >= 1 flies it slower,
-``p(t / λ)`` (velocities / λ, accelerations / λ²).
+episode, warm-started from the case's nominal plan (where that route is not made clear in
+``_START_ROUNDS`` rounds, the vehicle flies the nominal plan, counted in ``plan_fallbacks``);
+``time_scale`` λ >= 1 flies it slower, ``p(t / λ)`` (velocities / λ, accelerations / λ²).
 """
 
 from __future__ import annotations
@@ -26,7 +27,8 @@ from pafl.experiment import split_name
 from pafl.math3d import yaw_of
 from pafl.registry import CONTROLLERS, POLICIES, RegistryError
 
-_PLANS: dict[tuple, Trajectory] = {}  # (world, case, start, planner settings) -> plan, shared by every time scale
+_PLANS: dict[tuple, Trajectory | None] = {}  # (world, case, start, settings) -> plan, shared by every time scale
+_START_ROUNDS = 3  # via-ball rounds for a drawn start's plan (warm from the nominal route) before falling back
 
 
 @POLICIES.register("classical")
@@ -48,6 +50,10 @@ class ClassicalPolicy:
             raise ValueError(f"policy.lookahead_s={lookahead_s} must be >= 0")
         self.env, self.quad, self.time_scale, self.lookahead_s = env, quad, float(time_scale), float(lookahead_s)
         self.controller_name, self.controller = _controller(controller or {"name": "geometric"}, quad, env.device)
+        unknown = set(planner or {}) - set(PlannerConfig.__dataclass_fields__)
+        if unknown:
+            raise ValueError(f"policy.planner: unknown key(s) {sorted(unknown)}; allowed: "
+                             f"{sorted(PlannerConfig.__dataclass_fields__)}")
         self.planner_cfg = PlannerConfig(**(planner or {}))
         self.planner = PMMPlanner(self.planner_cfg, quad.a_max)
         self.check = CollisionCheck(env.world, env.cfg.clearance + self.planner_cfg.margin,
@@ -59,9 +65,12 @@ class ClassicalPolicy:
         self._plans: list[Trajectory | None] = [None] * n
         self._yaw = torch.zeros(n, device=env.device)
         self._ref = _Batch(n, env.device)
+        self.fallbacks = 0  # starts flown on the nominal plan (their own was not clear within _START_ROUNDS)
 
     # ------------------------------------------------------------------ planning
-    def _plan(self, start: np.ndarray, guess: Trajectory | None) -> Trajectory:
+    def _plan(self, start: np.ndarray, guess: Trajectory | None) -> Trajectory | None:
+        """The plan from ``start``: the case's (both modes) without ``guess``; else ``guess``'s route from
+        ``start`` repaired in ``_START_ROUNDS`` rounds, or None where that fails. Cached, failures too."""
         key = (self.env.world.name, self.env.case, tuple(np.round(start, 6)), self.planner_cfg, self.quad.a_max,
                self.check.clearance)
         if key not in _PLANS:
@@ -69,8 +78,11 @@ class ClassicalPolicy:
             if guess is None:
                 _PLANS[key] = plan_case(self.planner, self.check, path, self.env.case, start, np.zeros(3), self.what)
             else:
-                _PLANS[key] = plan_collision_free(self.planner, self.check, path, start, np.zeros(3),
-                                                  copy.deepcopy(guess.route), guess, self.what)
+                try:
+                    _PLANS[key] = plan_collision_free(self.planner, self.check, path, start, np.zeros(3),
+                                                      copy.deepcopy(guess.route), guess, self.what, _START_ROUNDS)
+                except PlanError:
+                    _PLANS[key] = None
         return _PLANS[key]
 
     def _replan(self) -> None:
@@ -80,18 +92,15 @@ class ClassicalPolicy:
         ids = fresh.nonzero().squeeze(-1).tolist()
         for i in ids:
             start = st.pos[i].double().cpu().numpy()
-            try:
-                plan = self._plan(start, self.nominal)
-            except PlanError:  # rare: the nominal route from here is not repairable; plan this start afresh
-                plan = self._plan_fresh(start)
+            plan = self._plan(start, self.nominal)
+            if plan is None:  # the nominal route is not repaired from here in a few rounds: fly the nominal plan
+                plan = self.nominal
+                self.fallbacks += 1
             self._plans[i] = plan
             self._ref.set(i, plan)
         if ids:
             self._start[ids] = st.pos[ids]
             self._yaw[ids] = yaw_of(st.quat[ids])
-
-    def _plan_fresh(self, start: np.ndarray) -> Trajectory:
-        return plan_case(self.planner, self.check, self.env.path, self.env.case, start, np.zeros(3), self.what)
 
     # ------------------------------------------------------------------ control
     def __call__(self, obs: Any) -> torch.Tensor:
@@ -113,7 +122,7 @@ class ClassicalPolicy:
                 "plan_time_scaled_s": self.time_scale * self.nominal.duration,
                 "plan_time_flown_mean_s": float(np.mean(flown)) if flown else None,
                 "plan_route_points": len(self.nominal.route), "plan_mode": self.nominal.route.mode,
-                "controller": self.controller_name}
+                "controller": self.controller_name, "plan_fallbacks": self.fallbacks}
 
 
 class _Batch:
@@ -139,7 +148,8 @@ class _Batch:
                                           for x in (self.p0, self.v0, self.acc))
         f = lambda a: torch.as_tensor(a, dtype=torch.float32, device=self.device)  # noqa: E731
         self.t0[i] = float("inf")
-        self.t0[i, :J], self.p0[i, :J], self.v0[i, :J], self.acc[i, :J] = f(traj.t0), f(traj.p0), f(traj.v0), f(traj.acc)
+        self.t0[i, :J], self.p0[i, :J] = f(traj.t0), f(traj.p0)
+        self.v0[i, :J], self.acc[i, :J] = f(traj.v0), f(traj.acc)
         self.end[i] = f(traj.points[-1])
         self.duration[i] = traj.duration
 

@@ -65,12 +65,14 @@ class CollisionCheck:
 
 
 def plan_collision_free(planner: PMMPlanner, check: CollisionCheck, path: GuidingPath, start, v0,
-                        route: Route, guess: Trajectory | None = None, what: str = "case") -> Trajectory:
+                        route: Route, guess: Trajectory | None = None, what: str = "case",
+                        rounds: int | None = None) -> Trajectory:
     """A trajectory from ``start`` ``(3,)`` at ``v0`` ``(3,)`` through ``route`` that passes
-    :class:`CollisionCheck`, growing the route with via balls in ``route.mode``; ``guess`` warm-starts
-    the first solve. Raises :class:`PlanError` naming ``what``."""
+    :class:`CollisionCheck`, growing the route with via balls in ``route.mode`` for at most ``rounds``
+    rounds (default ``max_rounds``); ``guess`` warm-starts the first solve. Raises :class:`PlanError`
+    naming ``what``."""
     traj = planner.solve(start, v0, route, guess, what)
-    for _ in range(planner.cfg.max_rounds):
+    for _ in range(planner.cfg.max_rounds if rounds is None else rounds):
         t, p, bad = check.failing(traj)
         if not bad.any():
             return traj
@@ -97,10 +99,10 @@ def plan_collision_free(planner: PMMPlanner, check: CollisionCheck, path: Guidin
 
 def plan_case(planner: PMMPlanner, check: CollisionCheck, path: GuidingPath, case: Case, start, v0,
               what: str = "case") -> Trajectory:
-    """The faster of the two ways of growing the case's route (:data:`MODES`) that reaches a collision-free
-    trajectory; :class:`PlanError` when neither does."""
+    """The faster of the ways of growing the case's route (``planner.cfg.modes``, see :data:`MODES`) that
+    reach a collision-free trajectory; :class:`PlanError` when none does."""
     best, errors = None, []
-    for mode in MODES:
+    for mode in planner.cfg.modes:
         route = case_route(case, path)
         route.mode = mode
         try:
@@ -186,10 +188,11 @@ def _free(check: CollisionCheck, c: np.ndarray) -> float:
 
 
 def _pushed(check: CollisionCheck, p: np.ndarray, v: np.ndarray, side: float) -> tuple[np.ndarray | None, float]:
-    """``p`` moved sideways (perpendicular to the velocity ``v``) out of the obstacle, and its ball radius:
-    the nearest point of the first free stretch with ``2 * PUSH_RADIUS_M`` beyond the clearance, or the
-    roomiest within ``_PUSH_WINDOW_M`` of its start; ``(None, 0)`` where none lies within ``_PUSH_MAX_M``. The side is the SDF gradient's part across ``v`` (central differences); where
-    that vanishes (a chord through an obstacle's centre), the horizontal left of ``v``."""
+    """``p`` moved sideways (perpendicular to the velocity ``v``, towards ``side`` = +1 or -1) out of the
+    obstacle, and its ball radius: the nearest point of the first free stretch with ``2 * PUSH_RADIUS_M``
+    beyond the clearance, or the roomiest within ``_PUSH_WINDOW_M`` of its start; ``(None, 0)`` where none
+    lies within ``_PUSH_MAX_M``. The direction is the SDF gradient's part across ``v`` (central
+    differences); where that vanishes (a chord through an obstacle's centre), the horizontal left of ``v``."""
     h = 1e-3
     q = torch.as_tensor(np.vstack((p + np.eye(3) * h, p - np.eye(3) * h)), dtype=torch.float32)
     d = check.geometry.sdf(q).numpy().astype(float)

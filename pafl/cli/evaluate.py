@@ -4,6 +4,9 @@ The run's resolved ``config.yaml`` (beside the checkpoint) is the base; ``key=va
 apply on top (OmegaConf dotlist), e.g. ``eval.runs_per_case=50 eval.cases=[0] world.file=racing``.
 ``--preset group=option`` first replaces a whole section with ``configs/<group>/<option>.yaml``, e.g.
 ``--preset dynamics=pybullet --preset transfer=hitl --preset guard=recovery`` (docs/transfer.md).
+``pafl-eval --policy classical [group=option key=value ...]`` flies a non-learned policy instead (no checkpoint):
+``configs/config.yaml`` composed with ``policy=classical`` and the Hydra overrides, e.g. ``world=office``;
+``--find-scale`` then searches its safe time scale per case (docs/classical.md).
 """
 
 from __future__ import annotations
@@ -37,7 +40,8 @@ def apply_presets(cfg: dict, presets: list[str]) -> dict:
 
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-eval", description=__doc__.splitlines()[0])
-    ap.add_argument("checkpoint", help="model_<it>.pt, or a run dir (its selected checkpoint, else its newest)")
+    ap.add_argument("checkpoint", nargs="?",
+                    help="model_<it>.pt, or a run dir (its selected checkpoint, else its newest)")
     ap.add_argument("overrides", nargs="*", help="key=value overrides of the run's config")
     ap.add_argument("--out", default=None, help="output folder (default: <run dir>/eval)")
     ap.add_argument("--label", default="teacher", help="policy label in the table")
@@ -47,7 +51,15 @@ def main(argv: list[str] | None = None) -> None:
                          "(writes <run dir>/selection.json; pafl.training.select_checkpoint)")
     ap.add_argument("--preset", action="append", default=[], metavar="GROUP=OPTION",
                     help="replace a config section by configs/GROUP/OPTION.yaml before the overrides (repeatable)")
+    ap.add_argument("--policy", default=None, metavar="NAME",
+                    help="fly the non-learned policy configs/policy/NAME.yaml (e.g. classical) instead of a checkpoint")
+    ap.add_argument("--find-scale", action="store_true",
+                    help="with --policy classical: per case, the smallest time scale reaching 95 %% success")
     args = ap.parse_intermixed_args(argv)
+    if args.policy is not None:
+        return _fly_non_learned(args)
+    if args.checkpoint is None:
+        ap.error("give a checkpoint or run dir, or --policy NAME")
     try:
         from pafl.cli.common import load_run_config
         from pafl.eval.evaluate import evaluate, log_to_wandb
@@ -76,6 +88,27 @@ def main(argv: list[str] | None = None) -> None:
         if eval_id:
             print(f"pafl-eval: metrics, table, plots and flight GIFs in wandb run {eval_id} (job_type eval, grouped "
                   f"with its training run) under {run_dir}/wandb")
+
+
+def _fly_non_learned(args: argparse.Namespace) -> None:
+    """``--policy NAME``: compose the config with ``policy=NAME`` and the overrides (Hydra syntax), fly it."""
+    try:
+        from pafl.classical.evaluation import evaluate_classical, safe_time_scale
+        from pafl.cli.common import compose
+        from pafl.eval.evaluate import markdown_table
+
+        overrides = [*([args.checkpoint] if args.checkpoint else []), *args.overrides]
+        cfg = compose([f"policy={args.policy}", "logger=none", *overrides])
+        out = Path(args.out or cfg.get("eval", {}).get("out_dir") or Path("runs") / args.policy / "eval")
+        if args.find_scale:
+            rows = safe_time_scale(cfg, out)
+            (out / "table.md").write_text(markdown_table(rows))
+        else:
+            evaluate_classical(cfg, out, label=None if args.label == "teacher" else args.label)
+    except USER_ERRORS as e:
+        raise report_error("pafl-eval", e) from None
+    print((out / "table.md").read_text())
+    print(f"pafl-eval: results in {out}, table in {out}/table.md")
 
 
 if __name__ == "__main__":
