@@ -130,9 +130,13 @@ def bench_device(args: BenchArgs) -> None:
 
     rate, runs = median_rate(step, n, args.steps, args.repeats)
     emit("device_env_steps_per_s", rate, "env-steps/s", **same, runs=[round(r) for r in runs])
-    syncs = count_host_syncs(lambda: env.step(actions), args.steps)
-    emit("device_host_syncs_per_step", sum(syncs.values()), "syncs/step", **same,
-         sites={k: round(v, 2) for k, v in syncs.items()})
+    geo = env.world.geometry
+    for fast in ((True, False) if dev == "cpu" else (geo.fast,)):  # on the CPU also the torch kernels CUDA runs
+        geo.fast = fast
+        syncs = count_host_syncs(lambda: env.step(actions), args.steps)
+        emit("device_host_syncs_per_step", sum(syncs.values()), "syncs/step", **same,
+             kernels="numba" if fast and dev == "cpu" else "torch", sites={k: round(v, 2) for k, v in syncs.items()})
+    geo.fast = True
 
     runner = PaflRunner(env, runner_config(cfg, "bench"), log_dir=None, device=dev)
     steps = int(cfg["algo"]["num_steps_per_env"])

@@ -50,7 +50,9 @@ def test_env_steps_on_the_device_with_no_bulk_host_copies(experiment):
     syncs = count_host_syncs(lambda: env.step(act()), 40)
     bulk = {k: v for k, v in syncs.items() if k.split()[0] in BULK_COPIES and "curricula/" not in k}
     assert not bulk, f"per-step copies of env data to the host: {bulk}"
-    assert sum(v for k, v in syncs.items() if "curricula/" not in k) <= 8, syncs  # scalar syncs in flight_env
+    # scalar syncs outside the curricula: 11 per step in flight_env once episodes end every step, + ~1.25 for ring
+    # gates (docs/scaling.md); a new one in the step shows up here
+    assert sum(v for k, v in syncs.items() if "curricula/" not in k) <= 14, syncs
 
 
 def test_torch_depth_camera_on_the_device_matches_the_cpu_kernel():
