@@ -10,4 +10,4 @@ defaults:
   - _self_
 run_name: racing_teacher
 env: {cases: all}
-train: {max_iterations: 801}
+train: {max_iterations: 901}
