@@ -14,8 +14,8 @@ import torch
 
 from pafl.dynamics import QuadParams
 from pafl.env import EnvConfig, FlightEnv
-from pafl.path.guide import GammaConfig
 from pafl.path import GuidingPath, PathError
+from pafl.path.guide import GammaConfig
 from pafl.path.prm import PRMConfig, cached_path
 from pafl.registry import CASE_SAMPLERS, CURRICULA, DYNAMICS, WORLDS, RegistryError
 from pafl.rewards import RewardComposer
@@ -66,7 +66,8 @@ def case_indices(spec: Any, world: World, key: str) -> list[int]:
     if spec == "all":
         return list(range(n))
     if isinstance(spec, (int, str)) or not isinstance(spec, (list, tuple)):
-        raise RegistryError(f"{key}={spec!r}: give 'all' or a list of case indices of world '{world.name}' (0..{n - 1})")
+        raise RegistryError(f"{key}={spec!r}: give 'all' or a list of case indices of world '{world.name}' "
+                            f"(0..{n - 1})")
     if not spec:
         raise RegistryError(f"{key}=[]: the list of cases is empty; give 'all' or indices 0..{n - 1} of '{world.name}'")
     out = []

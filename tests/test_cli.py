@@ -214,7 +214,8 @@ def test_table1_from_a_manifest(tiny_run, tmp_path):
     manifest.parent.mkdir()
     manifest.write_text(f"columns:\n  teacher_pa: {tiny_run}\n")
     out = tmp_path / "t1"
-    run([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--out", str(out), "--runs", "2"], cwd=tmp_path)
+    run([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--out", str(out), "--runs", "2",
+         "--no-classical"], cwd=tmp_path)
     rows = json.loads((out / "table1.json").read_text())
     assert [(r["world"], r["case"], r["policy"]) for r in rows] == [("columns", c, "teacher_pa") for c in range(4)]
     for key in ("world", "case", "policy", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s",

@@ -44,6 +44,30 @@ def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
     return fresh
 
 
+TABLE_WORLDS = ("columns", "office", "racing", "racing_mw")
+
+
+def classical_rows(runs: int, plots: bool, safe: bool):
+    """``extra`` for :func:`pafl.eval.table1.build_table`: the classical policy on every case of a world (and, with
+    ``safe``, at its smallest time scale reaching 95 % per case)."""
+    from pafl.classical.evaluation import evaluate_classical, safe_time_scale
+    from pafl.cli.common import compose
+    from pafl.eval.table1 import table_rows
+
+    def extra(world: str, out: Path) -> list[dict]:
+        cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
+                       f"eval.plots={str(plots).lower()}", "eval.cases=all"])
+        rows = table_rows(world, "classical", evaluate_classical(cfg, out))
+        if safe:
+            found = safe_time_scale(cfg, out / "safe")
+            for r, f in zip(table_rows(world, "classical_safe", found), found):
+                r["time_scale"] = f.get("safe_time_scale")
+                rows.append(r)
+        return rows
+
+    return extra
+
+
 def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-table1", description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="runs/table1", help="output folder (table1.json, table1.md, per-policy eval)")
@@ -53,6 +77,10 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--policies", nargs="*", default=None, help="only these policies (e.g. teacher_pa)")
     ap.add_argument("--plots", action="store_true", help="also write the trajectory plots of every case")
     ap.add_argument("--train", action="store_true", help="retrain every teacher first (hours)")
+    ap.add_argument("--no-classical", action="store_true",
+                    help="leave out the classical row (planner + tracking controller, policy=classical)")
+    ap.add_argument("--classical-safe", action="store_true",
+                    help="also the classical row at the smallest time scale reaching 95 %% success per case (slow)")
     ap.add_argument("--launcher", default=None, metavar="NAME",
                     help="with --train: Hydra launcher of the teachers' sweep (joblib, submitit_local, slurm; "
                          "docs/scaling.md); default one after the other")
@@ -77,7 +105,12 @@ def main(argv: list[str] | None = None) -> None:
         out = Path(args.out)
         if args.train:
             manifest = retrain(manifest, out, args.launcher)
-        rows = build_table(manifest, out, runs=args.runs, plots=args.plots)
+        extra = None
+        if not args.no_classical and (not args.policies or "classical" in args.policies):
+            for w in args.worlds or TABLE_WORLDS:  # the classical row needs no checkpoint: every world
+                manifest.setdefault(w, {})
+            extra = classical_rows(args.runs, args.plots, args.classical_safe)
+        rows = build_table(manifest, out, runs=args.runs, plots=args.plots, extra=extra)
     except USER_ERRORS as e:
         raise report_error("pafl-table1", e) from None
     print((out / "table1.md").read_text())

@@ -19,7 +19,7 @@ import yaml
 from pafl.eval.stats import wilson_interval
 from pafl.runner import checkpoint_spread
 
-POLICIES = ("classical", "state_nonpa", "teacher_pa", "student_pa", "student_nonpa")
+POLICIES = ("classical", "classical_safe", "state_nonpa", "teacher_pa", "student_pa", "student_nonpa")
 ROW_KEYS = ("world", "case", "policy", "success_rate", "time_mean_s", "time_std_s", "pmm_bound_s",
             "paper_success_pct", "paper_time_s")
 WORLD_TITLES = {"columns": "Columns", "office": "Office", "racing": "Racing", "racing_mw": "Racing MW"}
@@ -49,13 +49,14 @@ def table_rows(world: str, policy: str, summaries: list[dict[str, Any]]) -> list
         n = int(s["runs"])
         k = int(round(s["success_rate"] * n))
         lo, hi = wilson_interval(k, n)
-        rows.append({"world": world, "case": int(s["case"]), "policy": policy,
+        rows.append({"world": world, "case": int(s["case"]), "policy": policy, "label": s.get("label", policy),
                      "success_rate": s["success_rate"], "runs": n, "success_ci95": [round(lo, 3), round(hi, 3)],
                      "time_mean_s": s["time_mean_s"], "time_std_s": s["time_std_s"],
                      "pmm_bound_s": s["pmm_bound_s"],
                      "time_over_pmm": (s["time_mean_s"] / s["pmm_bound_s"]) if s["time_mean_s"] else None,
                      "paper_success_pct": _num(s.get("paper_success_pct")),
-                     "paper_time_s": _num(s.get("paper_time_s"))})
+                     "paper_time_s": _num(s.get("paper_time_s")),
+                     **{k: s[k] for k in ("plan_time_s", "time_scale") if k in s}})
     return rows
 
 
