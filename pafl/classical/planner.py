@@ -183,18 +183,22 @@ class PMMPlanner:
         self.cfg, self.a_max = cfg, float(a_max)
         self._programmes: dict[int, _Programme] = {}
 
-    def solve(self, start, v0, route: Route, guess: Trajectory | None = None, what: str = "route") -> Trajectory:
+    def solve(self, start, v0, route: Route, guess: Trajectory | None = None, what: str = "route",
+              guess_times: np.ndarray | None = None) -> Trajectory:
         """The minimum-time trajectory from ``start`` ``(3,)`` m at ``v0`` ``(3,)`` m/s through ``route``.
 
-        ``guess``: a trajectory through a route of the same length to start from; None starts from
-        :meth:`_initial_guess`.
+        ``guess``: a trajectory to start from: through a route of the same length, or resampled at
+        ``guess_times`` ``(K,)`` s (when each route point is passed, for a route grown from ``guess``'s);
+        None starts from :meth:`_initial_guess`.
         """
         K, M = len(route), self.cfg.segments
         if K < 1:
             raise PlanError(f"{what}: the route is empty")
         start, v0 = np.asarray(start, dtype=float), np.asarray(v0, dtype=float)
         prog = self._programmes.get(K) or self._programmes.setdefault(K, _Programme(K, self.cfg, self.a_max))
-        if guess is not None and len(guess.route) == K:
+        if guess is not None and guess_times is not None:
+            x0 = _resampled(guess, np.asarray(guess_times, dtype=float), M)
+        elif guess is not None and len(guess.route) == K:
             x0 = np.r_[guess.leg_times, guess.thrust.reshape(-1), guess.points[1:].reshape(-1),
                        guess.end_vel.reshape(-1)]
         else:
@@ -228,6 +232,17 @@ class PMMPlanner:
         T = np.maximum(2.0 * length / np.maximum(np.linalg.norm(vs, axis=1) + np.linalg.norm(V, axis=1), 1e-3), 0.05)
         U = (V - vs) / T[:, None] - _GW
         return np.r_[T, np.repeat(U, self.cfg.segments, axis=0).reshape(-1), route.center.reshape(-1), V.reshape(-1)]
+
+
+def _resampled(traj: Trajectory, times: np.ndarray, M: int) -> np.ndarray:
+    """``traj`` as a start for a route whose points it passes at ``times`` ``(K,)`` s (increasing, the last at
+    its end): leg times, its thrust at each new interval's middle, its positions and velocities there."""
+    times = np.maximum.accumulate(np.maximum(times, 1e-3))
+    T = np.maximum(np.diff(np.r_[0.0, times]), 1e-3)
+    mids = (np.r_[0.0, times[:-1]][:, None] + (np.arange(M) + 0.5)[None] / M * T[:, None]).reshape(-1)
+    j = np.clip(np.searchsorted(traj.t0, mids, side="right") - 1, 0, len(traj.t0) - 1)
+    X, V = traj.sample(times)
+    return np.r_[T, (traj.acc[j] - _GW).reshape(-1), X.reshape(-1), V.reshape(-1)]
 
 
 def _trajectory(start, v0, T, U, X, V, route: Route, M: int) -> Trajectory:

@@ -83,13 +83,13 @@ def plan_collision_free(planner: PMMPlanner, check: CollisionCheck, path: Guidin
                     r = _pushed_route(route, traj, t, p, bad, check, side)
                     if r is not None:
                         with contextlib.suppress(PlanError):
-                            tries.append((planner.solve(start, v0, r, traj, what), r))
+                            tries.append((planner.solve(start, v0, r[0], traj, what, r[1]), r[0]))
                 if not tries:
                     raise PlanError("no sideways push clears the first failing stretch")
                 traj, route = min(tries, key=lambda x: x[0].duration)
             else:
-                route = _grown(route, traj, t, p, bad, check, path)
-                traj = planner.solve(start, v0, route, None, what)
+                route, times = _grown(route, traj, t, p, bad, check, path)
+                traj = planner.solve(start, v0, route, traj, what, times)
         except PlanError as e:
             raise PlanError(f"{what}: {e}") from None
     raise PlanError(f"{what}: no collision-free trajectory (clearance {check.clearance:.2f} m) after "
@@ -128,11 +128,13 @@ _PUSH_MIN_FREE_M, _PUSH_WINDOW_M = 0.02, 0.3  # m: the least room a pushed centr
 
 
 def _grown(route: Route, traj: Trajectory, t: np.ndarray, p: np.ndarray, bad: np.ndarray,
-           check: CollisionCheck, path: GuidingPath) -> Route:
-    """``route`` with a via ball on the guiding path (or a neighbouring ball shrunk) for each run of failing chords."""
+           check: CollisionCheck, path: GuidingPath) -> tuple[Route, np.ndarray]:
+    """``route`` with a via ball on the guiding path (or a neighbouring ball shrunk) for each run of failing
+    chords, and when ``traj`` passes each of its points (s; to warm-start the next solve)."""
     s_pts = np.r_[0.0, route.s]
     ends = np.r_[0.0, np.cumsum(traj.leg_times)]
     s, center, radius, normal = (list(x) for x in (route.s, route.center, route.radius, route.normal))
+    times = list(ends[1:])
     sdf = check.geometry.sdf(torch.as_tensor(p, dtype=torch.float32)).numpy()
     changed = False
     for run in _runs(bad):
@@ -148,20 +150,21 @@ def _grown(route: Route, traj: Trajectory, t: np.ndarray, p: np.ndarray, bad: np
         c = path.point_at(torch.tensor([s_new], dtype=path.vertices.dtype)).cpu().numpy()[0].astype(float)
         j = int(np.searchsorted(np.asarray(s), s_new))
         for lst, val in ((s, s_new), (center, c), (radius, _BALL_FILL * max(_free(check, c), 0.0)),
-                         (normal, np.zeros(3))):
+                         (normal, np.zeros(3)), (times, float(t[i]))):
             lst.insert(j, val)
         changed = True
     if not changed:
         raise PlanError("the failing stretches of the trajectory cannot be repaired by via balls on the guiding "
                         "path: waypoints or the goal too close to an obstacle?")
-    return Route(np.asarray(s), np.asarray(center), np.asarray(radius), np.asarray(normal), route.mode)
+    grown = Route(np.asarray(s), np.asarray(center), np.asarray(radius), np.asarray(normal), route.mode)
+    return grown, np.asarray(times)
 
 
 def _pushed_route(route: Route, traj: Trajectory, t: np.ndarray, p: np.ndarray, bad: np.ndarray,
-                  check: CollisionCheck, side: float) -> Route | None:
+                  check: CollisionCheck, side: float) -> tuple[Route, np.ndarray] | None:
     """``route`` with a via ball pushed to ``side`` (+1 or -1, :func:`_pushed`) of the middle of the first
-    run of failing chords; None where that side has no free point. Its order key interpolates the leg's
-    ends by time."""
+    run of failing chords, and when ``traj`` passes each point; None where that side has no free point.
+    The new point's order key interpolates the leg's ends by time."""
     run = _runs(bad)[0]
     m = int(run[len(run) // 2])
     c, r = _pushed(check, p[m], p[m + 1] - p[m], side)
@@ -173,8 +176,9 @@ def _pushed_route(route: Route, traj: Trajectory, t: np.ndarray, p: np.ndarray, 
     frac = float(np.clip((t[m] - ends[k]) / max(ends[k + 1] - ends[k], 1e-9), 0.02, 0.98))
     key = s_pts[k] + frac * (s_pts[k + 1] - s_pts[k])
     j = int(np.searchsorted(route.s, key))
-    return Route(np.insert(route.s, j, key), np.insert(route.center, j, c, axis=0), np.insert(route.radius, j, r),
-                 np.insert(route.normal, j, np.zeros(3), axis=0), route.mode)
+    grown = Route(np.insert(route.s, j, key), np.insert(route.center, j, c, axis=0), np.insert(route.radius, j, r),
+                  np.insert(route.normal, j, np.zeros(3), axis=0), route.mode)
+    return grown, np.insert(ends[1:], j, t[m])
 
 
 def _leg_of(ends: np.ndarray, t: float, legs: int) -> int:
