@@ -180,7 +180,7 @@ class FlightEnv(VecEnv):
             st.quat[bad] = torch.tensor([1.0, 0.0, 0.0, 0.0], device=dev)
         p = st.pos
         self.episode_length_buf += 1
-        self.last_action = actions
+        prev_action, self.last_action = self.last_action, actions
 
         s_prev = self.s
         case = self.case_arg
@@ -208,7 +208,9 @@ class FlightEnv(VecEnv):
                          path_length=self._path_length(), waypoint=wp_reward,
                          collided=crashed.float(),
                          success=success.float(),
-                         omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt)
+                         omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt,
+                         pos=p, vel=st.vel, quat=st.quat, action=actions, prev_action=prev_action,
+                         obstacle_dist=self._sdf_pos, step=self.episode_length_buf, case=self.case_index)
         reward = self.rewards(rs)
         reward = torch.where(bad, torch.zeros_like(reward), reward)
         missed &= ~crashed & ~success

@@ -10,10 +10,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import torch
 
+from pafl.math3d import quat_to_matrix
 from pafl.registry import REWARDS, RegistryError
 
 
@@ -34,6 +36,20 @@ class RewardState:
         yaw: ``(N,)`` rad, heading of the camera (body x axis).
         dir_yaw: ``(N,)`` rad, heading of γ(t) - p(t).
         dt: control period, s.
+        pos: ``(N, 3)`` m, position p_t (world frame).
+        vel: ``(N, 3)`` m/s, velocity (world frame); :attr:`vel_body` is the body-frame view.
+        quat: ``(N, 4)`` attitude quaternion ``(w, x, y, z)``, body -> world (:mod:`pafl.math3d`); :attr:`rot` is
+            its rotation matrix.
+        action: ``(N, 4)`` the action applied this step, in [-1, 1] (collective thrust, body rates).
+        prev_action: ``(N, 4)`` the action applied the step before.
+        obstacle_dist: ``(N,)`` m, distance from p_t to the nearest obstacle surface (signed: < 0 inside).
+        step: ``(N,)`` control steps since the episode began (1 on its first step); :attr:`time_s` in seconds.
+        case: ``(N,)`` the world case index each env flies.
+
+    The vehicle fields are references to tensors the env holds anyway (computed once per step, whether a term
+    reads them or not); the derived views (:attr:`rot`, :attr:`vel_body`, :attr:`time_s`) are computed on first
+    use, so terms that do not read them cost nothing. The vehicle fields are None where a state is built by hand
+    without them.
     """
 
     progress: torch.Tensor
@@ -47,6 +63,29 @@ class RewardState:
     yaw: torch.Tensor
     dir_yaw: torch.Tensor
     dt: float
+    pos: torch.Tensor | None = None
+    vel: torch.Tensor | None = None
+    quat: torch.Tensor | None = None
+    action: torch.Tensor | None = None
+    prev_action: torch.Tensor | None = None
+    obstacle_dist: torch.Tensor | None = None
+    step: torch.Tensor | None = None
+    case: torch.Tensor | None = None
+
+    @cached_property
+    def rot(self) -> torch.Tensor:
+        """``(N, 3, 3)`` rotation matrix R(q), body -> world (columns: the body axes in the world frame)."""
+        return quat_to_matrix(self.quat)
+
+    @cached_property
+    def vel_body(self) -> torch.Tensor:
+        """``(N, 3)`` m/s, velocity in the body frame, Rᵀ v."""
+        return (self.vel[:, None, :] @ self.rot).squeeze(1)
+
+    @cached_property
+    def time_s(self) -> torch.Tensor:
+        """``(N,)`` s, time since the episode began."""
+        return self.step.float() * self.dt
 
 
 class RewardComposer:
