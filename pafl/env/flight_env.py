@@ -295,7 +295,9 @@ class FlightEnv(VecEnv):
         case = slot if self.multi_case else None
         pos = self._starts[slot] + (torch.rand(m, 3, generator=g, device=dev) * 2 - 1) * spread
         yaw = self._start_yaws[slot].clone()
-        along, frac = self.curriculum.along_path(m, g, dev, slot)
+        # one case: the interface's original three arguments (a plugin curriculum may not take the slot)
+        along, frac = self.curriculum.along_path(m, g, dev, slot) if self.multi_case else \
+            self.curriculum.along_path(m, g, dev)
         length = self.path.length_of(case, m)
         s0 = torch.zeros(m, device=dev)
         if along.any():
@@ -368,7 +370,10 @@ class FlightEnv(VecEnv):
         stats = self.rewards.pop_episode_sums(ids)
         from_start = self.from_case_start[ids]
         slot = self.slot[ids]
-        self.curriculum.update(success[ids][from_start], slot[from_start])
+        if self.multi_case:
+            self.curriculum.update(success[ids][from_start], slot[from_start])
+        else:
+            self.curriculum.update(success[ids][from_start])
         self.case_sampler.update(slot[from_start], success[ids][from_start])
         stats["Episode/success"] = success[ids].float()
         stats["Episode/crash"] = crashed[ids].float()
