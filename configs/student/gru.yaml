@@ -16,4 +16,5 @@ collect:                     # the teacher-flown frames (autoencoder data, disti
   action_noise: 0.0          # std of Gaussian noise added to the teacher's flown action (labels stay clean; DART)
 from_run: null               # a pafl-vision run dir: distil from its frames (all rounds) and autoencoder, copied
                              # (same world, drone, camera, encoder, teacher); null: collect and train them here
+init_checkpoint: null        # a saved student (model_<k>.pt) of the same kind and shape to start from; null: fresh
 threads: 1                   # torch threads while training (1: no oversubscription on a shared CPU)

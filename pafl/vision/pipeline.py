@@ -24,7 +24,8 @@ import yaml
 from pafl.experiment import build_world, check_root, split_name
 from pafl.registry import DISTILLERS, STUDENTS, RegistryError
 
-PIPELINE_KEYS = {"name", "teacher", "collect", "threads", "from_run"}  # student.*: the rest are the registered model's
+# student.*: the pipeline's keys; the rest are the registered model's parameters
+PIPELINE_KEYS = {"name", "teacher", "collect", "threads", "from_run", "init_checkpoint"}
 COLLECT_KEYS = {"num_envs", "steps", "start_spread", "action_noise"}
 ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
@@ -78,6 +79,14 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
     teacher_config(cfg, ckpt)
     if st.get("from_run"):
         check_from_run(cfg, Path(st["from_run"]), ckpt)
+    if st.get("init_checkpoint"):
+        from pafl.vision.student import load_student
+
+        if not resolve_path(st["init_checkpoint"]).is_file():
+            raise FileNotFoundError(f"student.init_checkpoint: no student checkpoint at {st['init_checkpoint']!r}")
+        kind = load_student(resolve_path(st["init_checkpoint"]))[1].get("student", "mlp")
+        if kind != name:
+            raise ValueError(f"student.init_checkpoint: {st['init_checkpoint']} is a '{kind}' student, not '{name}'")
 
 
 def check_from_run(cfg: dict[str, Any], src: Path, teacher: Path) -> None:
@@ -225,6 +234,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
                          action_noise=float(col.get("action_noise") or 0.0))
     first = store.collections()[0].size  # the normaliser's statistics: the teacher-flown round 0
     student.fit_normaliser(ctx.embeddings()[:first], torch.from_numpy(store.load("student")[:first]))
+    if st.get("init_checkpoint"):  # start from a saved student's weights and normaliser (same kind and shape)
+        init_from(student, resolve_path(st["init_checkpoint"]))
     name, params = split_name(cfg["distill"], "distill")
     history = DISTILLERS.build(name, **params).run(ctx)
     rounds = max(r["round"] for r in history)
@@ -248,6 +259,17 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
                "bar": bar_check(rows), "timings_s": timings}
     (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
     return results
+
+
+def init_from(student, path: Path) -> None:
+    """Load a saved student's weights (and normaliser) into ``student``; fails where kind or shape differ."""
+    from pafl.vision.student import load_student
+
+    saved, meta = load_student(path)
+    if meta.get("student", "mlp") != student.name or saved.spec() != student.spec():
+        raise ValueError(f"student.init_checkpoint: {path} is a '{meta.get('student', 'mlp')}' student "
+                         f"{saved.spec()}; this one is '{student.name}' {student.spec()}")
+    student.load_state_dict(saved.state_dict())
 
 
 def reuse_run(src: Path, run_dir: Path, enc_spec: dict[str, Any], h: int, w: int):

@@ -8,6 +8,7 @@ import copy
 import json
 
 import pytest
+import torch
 import yaml
 
 from tests.helpers import CONFIGS
@@ -154,4 +155,25 @@ def test_from_run_trains_another_student_on_the_same_frames(smoke_run, tmp_path)
     bad["sensor"]["camera"] = {**bad["sensor"]["camera"], "mount_pitch_deg": 10.0}
     with pytest.raises(ValueError, match=r"student.from_run: .* other \['sensor'\]"):
         run_pipeline(bad, tmp_path / "bad")
+    assert not (tmp_path / "bad").exists()
+
+
+def test_init_checkpoint_starts_from_a_saved_student(smoke_run, tmp_path):
+    from pafl.vision.pipeline import run_pipeline
+    from pafl.vision.student import load_student
+
+    d, _ = smoke_run
+    saved = d / "student" / "model_1.pt"
+    cfg = vision_cfg("eval.runs_per_case=1", f"student.from_run={d}", f"student.init_checkpoint={saved}")
+    cfg["sensor"] = yaml.safe_load((d / "config.yaml").read_text())["sensor"]
+    cfg["distill"] = {**yaml.safe_load((CONFIGS / "distill" / "bc.yaml").read_text()), "epochs": 1, "lr": 0.0}
+    res = run_pipeline(cfg, tmp_path / "run", progress=False)
+    again, before = load_student(res["student_checkpoint"])[0], load_student(saved)[0]
+    for k, v in before.state_dict().items():  # lr 0: the saved student's weights, unchanged
+        assert torch.equal(v, again.state_dict()[k]), k
+    gru = copy.deepcopy(cfg)
+    gru["student"] = yaml.safe_load((CONFIGS / "student" / "gru.yaml").read_text())
+    gru["student"] |= {"teacher": cfg["student"]["teacher"], "init_checkpoint": str(saved)}
+    with pytest.raises(ValueError, match="student.init_checkpoint: .* is a 'mlp' student, not 'gru'"):
+        run_pipeline(gru, tmp_path / "bad")
     assert not (tmp_path / "bad").exists()
