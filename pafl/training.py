@@ -180,14 +180,14 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
 
     world = distributed.world_from_env()  # torchrun's processes; one process otherwise
     distributed.check(cfg, world)
+    local = distributed.rank_config(cfg, world)  # this process's device (cuda:<LOCAL_RANK>) and seed
     run_dir = Path(run_dir)
     resume = cfg["train"].get("resume")
-    validate(cfg)
+    validate(local)
     resume_ckpt = resume_checkpoint(resume) if resume else None  # fail on a missing or damaged checkpoint now
     run_dir.mkdir(parents=True, exist_ok=True)
     if world.is_main:  # rank 0 alone writes the run dir
         (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
-    local = distributed.rank_config(cfg, world)  # this process's device (cuda:<LOCAL_RANK>) and seed
     seed_everything(int(local["seed"]))
     env = build_env(local)
     starts = env.dyn.state.pos[:2].clone()

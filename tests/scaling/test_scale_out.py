@@ -26,7 +26,7 @@ def run(cmd: list[str], cwd: Path, check: bool = True, **env) -> subprocess.Comp
     with subprocess.Popen(cmd, cwd=cwd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                           start_new_session=True) as proc:  # its own process group: a timeout ends torchrun's workers
         try:
-            out, err = proc.communicate(timeout=120)
+            out, err = proc.communicate(timeout=300)  # generous: a loaded machine starves nice 19
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             raise
