@@ -69,6 +69,8 @@ class EnvConfig:
             case start (origin at the case start, x along its start yaw, z up), for p, R(q), velocity and the
             relative vectors alike. In the case frame every straight case begins as the same task ("the goal
             lies ahead along x"), so one policy flies all cases of a world alike instead of learning each.
+            ``case_rel``: as ``case`` but p stays in the world frame, so the policy can still tell where in the
+            map it is (the teacher knows the obstacles only through p and the guiding path).
     """
 
     num_envs: int = 1024
@@ -85,8 +87,8 @@ class EnvConfig:
     obs_frame: str = "world"
 
     def __post_init__(self) -> None:
-        if self.obs_frame not in ("world", "body", "case"):
-            raise ValueError(f"env.obs_frame={self.obs_frame!r} must be 'world', 'body' or 'case'")
+        if self.obs_frame not in ("world", "body", "case", "case_rel"):
+            raise ValueError(f"env.obs_frame={self.obs_frame!r} must be 'world', 'body', 'case' or 'case_rel'")
         if not 0.0 <= self.action_repeat_prob <= 1.0:
             raise ValueError(f"env.action_repeat_prob={self.action_repeat_prob} must lie in [0, 1]")
         if self.miss_margin is not None and self.miss_margin <= 0.0:
@@ -351,9 +353,10 @@ class FlightEnv(VecEnv):
         rel = torch.stack((st.vel, tgt - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 5, 3)
         if self.cfg.obs_frame == "body":
             rel = rel @ rot  # row vectors: x_b = Rᵀ x_w
-        elif self.cfg.obs_frame == "case":
+        elif self.cfg.obs_frame in ("case", "case_rel"):
             frame = self._case_frames[self.slot]  # (N, 3, 3): case frame -> world
-            p = ((p - self._starts[self.slot])[:, None, :] @ frame).squeeze(1)
+            if self.cfg.obs_frame == "case":
+                p = ((p - self._starts[self.slot])[:, None, :] @ frame).squeeze(1)
             rel, rot = rel @ frame, frame.transpose(1, 2) @ rot
         return torch.cat((p, rel[:, 0], rot.reshape(-1, 9), st.omega, self.last_action, rel[:, 1:].reshape(-1, 12),
                           frac), dim=-1)
