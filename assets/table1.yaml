@@ -3,6 +3,8 @@
 # newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
 columns:
   teacher_pa: assets/columns_teacher
+racing:
+  teacher_pa: assets/racing_teacher
 racing_mw:
   state_nonpa: assets/racing_mw_nopa
   teacher_pa: assets/racing_mw_teacher
