@@ -101,6 +101,11 @@ def plan_case(planner: PMMPlanner, check: CollisionCheck, path: GuidingPath, cas
               what: str = "case") -> Trajectory:
     """The faster of the ways of growing the case's route (``planner.cfg.modes``, see :data:`MODES`) that
     reach a collision-free trajectory; :class:`PlanError` when none does."""
+    for i, c in enumerate(case.targets):  # a fixed point no via ball can move: fail at once, naming it
+        if _free(check, np.asarray(c, dtype=float)) < 0.0:
+            what_pt = "the goal" if i == len(case.targets) - 1 else f"waypoint {i + 1}"
+            raise PlanError(f"{what}: {what_pt} {list(c)} is closer than the planner's clearance "
+                            f"{check.clearance:.2f} m to an obstacle, so no trajectory through it is collision-free")
     best, errors = None, []
     for mode in planner.cfg.modes:
         route = case_route(case, path)
