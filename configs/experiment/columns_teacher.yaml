@@ -11,5 +11,5 @@ defaults:
   - override /curriculum: path_starts
   - _self_
 run_name: columns_teacher
-env: {cases: all}
-train: {max_iterations: 501}
+env: {cases: all, obs_frame: case_rel}  # Columns: the map matters (101 columns), position stays in the world frame
+train: {max_iterations: 701}
