@@ -9,5 +9,5 @@ defaults:
   - override /curriculum: path_starts
   - _self_
 run_name: office_teacher
-env: {cases: all}
+env: {cases: all, obs_frame: case_rel}  # walls and doors: position stays in the world frame
 train: {max_iterations: 901}
