@@ -35,6 +35,7 @@ def test_smoke_row_columns_case0(tmp_path):
     assert (tmp_path / "results.json").is_file() and "classical-x1.5" in (tmp_path / "table.md").read_text()
 
 
+@pytest.mark.slow
 def test_safe_time_scale_stops_at_the_first_scale_reaching_the_target(tmp_path):
     (r,) = safe_time_scale(_cfg(), tmp_path, grid=(1.0, 1.5, 2.0))
     assert r["scale_search"] == {1.0: 0.0, 1.5: 1.0}  # 2.0 is never flown
