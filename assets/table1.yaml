@@ -2,8 +2,9 @@
 # repository root). Each run dir holds config.yaml and its checkpoint (the one selection.json names, else the
 # newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
 columns:
-  teacher_pa: assets/columns_teacher
+  teacher_pa: assets/columns_teacher_all   # one policy for all four cases (assets/columns_teacher: case 0 only)
 racing:
+  state_nonpa: assets/racing_nopa
   teacher_pa: assets/racing_teacher
 racing_mw:
   state_nonpa: assets/racing_mw_nopa
