@@ -1,4 +1,5 @@
 # @package _global_
+run_name: _stable_ppo   # a building block: each Table I experiment that includes it sets its own
 # Stabilised PPO and multi-case settings for the Table I teachers (docs/results.md, "Training that holds still", has the measurement):
 # - twice the batch (2048 envs x 32 steps) at 3 epochs instead of 5: the update costs what it did per
 #   iteration while each gradient sees twice the samples (pafl-bench --only train);

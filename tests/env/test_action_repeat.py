@@ -106,5 +106,5 @@ def test_half_repeats_each_env_on_its_own_and_is_seeded():
 
 
 def test_bad_probability_is_rejected():
-    with pytest.raises(ValueError, match=r"action_repeat_prob=1.5 must lie in \[0, 1\]"):
+    with pytest.raises(ValueError, match=r"env.action_repeat_prob=1.5.*\[0, 1\]"):  # the validation pass names the key
         _env(1.5)
