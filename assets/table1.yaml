@@ -4,6 +4,8 @@
 columns:
   state_nonpa: assets/columns_nopa_all
   teacher_pa: assets/columns_teacher_all   # one policy for all four cases (assets/columns_teacher: case 0 only)
+office:
+  teacher_pa: assets/office_teacher         # the office stand-in; its k_pa = 0 teacher is not trained yet
 racing:
   state_nonpa: assets/racing_nopa
   teacher_pa: assets/racing_teacher
