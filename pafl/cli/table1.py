@@ -50,19 +50,31 @@ TABLE_WORLDS = ("columns", "office", "racing", "racing_mw")
 def classical_rows(runs: int, plots: bool, safe: bool):
     """``extra`` for :func:`pafl.eval.table1.build_table`: the classical policy on every case of a world (and, with
     ``safe``, at its smallest time scale reaching 95 % per case)."""
+    from pafl.classical import PlanError
     from pafl.classical.evaluation import evaluate_classical, safe_time_scale
     from pafl.cli.common import compose
     from pafl.eval.table1 import table_rows
+    from pafl.experiment import build_world
 
     def extra(world: str, out: Path) -> list[dict]:
-        cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
-                       f"eval.plots={str(plots).lower()}", "eval.cases=all"])
-        rows = table_rows(world, "classical", evaluate_classical(cfg, out))
-        if safe:
-            found = safe_time_scale(cfg, out / "safe")
-            for r, f in zip(table_rows(world, "classical_safe", found), found):
-                r["time_scale"] = f.get("safe_time_scale")
-                rows.append(r)
+        rows = []
+        modes = ["policy.planner.modes=[path]"] if world == "racing_mw" else []  # docs/classical.md: the gate track
+        for case in range(len(build_world(compose([f"world={world}"])).cases)):
+            cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
+                           f"eval.plots={str(plots).lower()}", f"eval.cases=[{case}]", *modes])
+            try:
+                rows += table_rows(world, "classical", evaluate_classical(cfg, out / f"case{case}"))
+                if safe:
+                    found = safe_time_scale(cfg, out / f"case{case}_safe")
+                    for r, f in zip(table_rows(world, "classical_safe", found), found):
+                        r["time_scale"] = f.get("safe_time_scale")
+                        rows.append(r)
+            except PlanError as e:  # no collision-free plan: the row says so instead of a number
+                print(f"pafl-table1: classical {world} case {case}: {e}", file=sys.stderr)
+                rows.append({"world": world, "case": case, "policy": "classical", "success_rate": 0.0, "runs": 0,
+                             "success_ci95": [0.0, 1.0], "time_mean_s": None, "time_std_s": None,
+                             "pmm_bound_s": None, "paper_success_pct": None, "paper_time_s": None,
+                             "plan_error": str(e)})
         return rows
 
     return extra

@@ -118,8 +118,8 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
              "[95 % Wilson interval], flight time mean ± std (s); below, the paper's (success %, time s).", "",
              head, "|" + "---|" * (3 + len(policies))]
     for (world, case), by_policy in cells.items():
-        bound = next(iter(by_policy.values()))["pmm_bound_s"]
-        row = [WORLD_TITLES.get(world, world), str(case), f"{bound:.2f}"]
+        bound = next((r["pmm_bound_s"] for r in by_policy.values() if r["pmm_bound_s"] is not None), None)
+        row = [WORLD_TITLES.get(world, world), str(case), f"{bound:.2f}" if bound is not None else "–"]
         for p in policies:
             r = by_policy.get(p)
             row.append(_cell(r) if r else "–")
@@ -133,6 +133,8 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
 
 
 def _cell(r: dict[str, Any]) -> str:
+    if r.get("plan_error"):
+        return "no collision-free plan"
     lo, hi = r["success_ci95"]
     t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
     paper = ""
