@@ -158,6 +158,12 @@ def test_next_goal_only_where_the_goal_is_the_next_target():
         targets = torch.tensor([[1.0, 0.0, 1.0], [5.0, 0.0, 1.0]])  # a waypoint, then the goal
         target_idx = torch.tensor([0, 1])
 
+        def goal(self):  # FlightEnv's per-env goal and "the goal is next" of a one-case env
+            return self.targets[-1].expand(self.num_envs, 3)
+
+        def heading_to_goal(self):
+            return self.target_idx >= len(self.targets) - 1
+
     goal = next_goal(_Env())
     assert goal[0].isnan().all() and goal[1].tolist() == [5.0, 0.0, 1.0]
 
