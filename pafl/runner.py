@@ -211,6 +211,9 @@ def checkpoint_spread(run_dir: str | Path, last: int = 5) -> dict[str, Any] | No
     """Spread of deterministic validation success over the ``last`` validated checkpoints of a run: max - min in
     percentage points, with the iterations and rates it was read from (None without validation records)."""
     recs = load_validation(run_dir)[-last:]
+    sel = Path(run_dir) / "selection.json"
+    if not recs and sel.is_file():  # a run from before validation.json: its checkpoint selection's candidates
+        recs = sorted(json.loads(sel.read_text())["candidates"], key=lambda r: r["iteration"])[-last:]
     if not recs:
         return None
     rates = [r["success_rate"] for r in recs]

@@ -59,6 +59,7 @@ def classical_rows(runs: int, plots: bool, safe: bool):
     def extra(world: str, out: Path) -> list[dict]:
         rows = []
         modes = ["policy.planner.modes=[path]"] if world == "racing_mw" else []  # docs/classical.md: the gate track
+        modes = ["policy=classical", *modes]
         for case in range(len(build_world(compose([f"world={world}"])).cases)):
             cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
                            f"eval.plots={str(plots).lower()}", f"eval.cases=[{case}]", *modes])
