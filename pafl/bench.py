@@ -93,6 +93,32 @@ def bench_backends(args: BenchArgs) -> None:
         emit(f"{metric}_ratio_analytic_over_pybullet", rate["analytic"] / rate["pybullet"], "x", **same)
 
 
+def ppo_iteration_times(runner, env, steps: int, repeats: int, sync: Callable[[], None] = lambda: None
+                        ) -> tuple[float, float]:
+    """Median seconds of one PPO iteration's collection (``steps`` policy acts, env steps and storage) and update
+    (returns + PPO epochs), over ``repeats`` iterations after one warm-up; ``sync`` waits for the device."""
+    obs = env.get_observations()
+    runner.alg.train_mode()
+
+    def iteration() -> tuple[float, float]:
+        nonlocal obs
+        t0 = time.perf_counter()
+        with torch.inference_mode():
+            for _ in range(steps):
+                obs, rew, dones, extras = env.step(runner.alg.act(obs))
+                runner.alg.process_env_step(obs, rew, dones, extras)
+            sync()
+            t1 = time.perf_counter()
+            runner.alg.compute_returns(obs)
+        runner.alg.update()
+        sync()
+        return t1 - t0, time.perf_counter() - t1
+
+    iteration()
+    times = [iteration() for _ in range(max(1, repeats))]
+    return statistics.median(t[0] for t in times), statistics.median(t[1] for t in times)
+
+
 @BENCHMARKS.register("train")
 def bench_train(args: BenchArgs) -> None:
     """One PPO iteration at an experiment's settings (``--experiment``, default columns_teacher; its
@@ -108,25 +134,7 @@ def bench_train(args: BenchArgs) -> None:
     env = build_env(cfg)
     runner = PaflRunner(env, runner_config(cfg, "bench"), log_dir=None, device=str(cfg["device"]))
     steps = int(cfg["algo"]["num_steps_per_env"])
-    obs = env.get_observations()
-    runner.alg.train_mode()
-
-    def iteration() -> tuple[float, float]:
-        nonlocal obs
-        t0 = time.perf_counter()
-        with torch.inference_mode():
-            for _ in range(steps):
-                obs, rew, dones, extras = env.step(runner.alg.act(obs))
-                runner.alg.process_env_step(obs, rew, dones, extras)
-            t1 = time.perf_counter()
-            runner.alg.compute_returns(obs)
-        runner.alg.update()
-        return t1 - t0, time.perf_counter() - t1
-
-    iteration()
-    times = [iteration() for _ in range(args.repeats)]
-    collect = statistics.median(t[0] for t in times)
-    update = statistics.median(t[1] for t in times)
+    collect, update = ppo_iteration_times(runner, env, steps, args.repeats)
     n = env.num_envs * steps
     algo = cfg["algo"]["algorithm"]
     same = {"experiment": exp, "num_envs": env.num_envs, "steps_per_env": steps, "threads": torch.get_num_threads(),

@@ -23,7 +23,7 @@ from pathlib import Path
 
 import torch
 
-from pafl.bench import BenchArgs, emit, median_rate
+from pafl.bench import BenchArgs, emit, median_rate, ppo_iteration_times
 from pafl.registry import BENCHMARKS
 
 OPT_IN = ("launcher", "device")  # minutes of trainings, or a device run: `pafl-bench` runs them only when named
@@ -140,26 +140,7 @@ def bench_device(args: BenchArgs) -> None:
 
     runner = PaflRunner(env, runner_config(cfg, "bench"), log_dir=None, device=dev)
     steps = int(cfg["algo"]["num_steps_per_env"])
-    obs = env.get_observations()
-    runner.alg.train_mode()
-
-    def iteration() -> tuple[float, float]:
-        nonlocal obs
-        t0 = time.perf_counter()
-        with torch.inference_mode():
-            for _ in range(steps):
-                obs, rew, dones, extras = env.step(runner.alg.act(obs))
-                runner.alg.process_env_step(obs, rew, dones, extras)
-            runner.alg.compute_returns(obs)
-        _sync(dev)
-        t1 = time.perf_counter()
-        runner.alg.update()
-        _sync(dev)
-        return t1 - t0, time.perf_counter() - t1
-
-    iteration()
-    times = [iteration() for _ in range(max(1, args.repeats // 2))]
-    collect, update = (statistics.median(t[i] for t in times) for i in (0, 1))
+    collect, update = ppo_iteration_times(runner, env, steps, args.repeats // 2, sync=lambda: _sync(dev))
     emit("device_ppo_iteration_s", collect + update, "s", **same, steps_per_env=steps,
          collection_s=round(collect, 3), update_s=round(update, 3),
          samples_per_s=round(n * steps / (collect + update)))
