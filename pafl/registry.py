@@ -15,7 +15,8 @@ from collections.abc import Callable, Iterator, Mapping
 from importlib.metadata import entry_points
 from typing import Any
 
-PLUGIN_GROUP = "pafl.plugins"
+PLUGIN_GROUP = "pafl.plugins"  # entry points whose import registers components
+CONFIG_GROUP = "pafl.configs"  # entry points naming a package of config group folders (pafl.cli.plugin_configs)
 
 
 class RegistryError(KeyError):

@@ -113,6 +113,14 @@ def test_plugin_experiment_trains(tmp_path):
     assert (d / "model_0.pt").is_file()
 
 
+def test_plugin_config_groups_reach_pafl_train(tmp_path):
+    """hydra.main's search path holds the example plugin's configs (reward=altitude_hold, experiment=altitude_hold)."""
+    out = run([str(BIN / "pafl-train"), "experiment=altitude_hold", "--cfg", "job"], cwd=tmp_path).stdout
+    assert "run_name: altitude_hold" in out and "func: altitude_error" in out and "tilt:" in out
+    p = run([str(BIN / "pafl-train"), "reward=no_such_option", "--cfg", "job"], cwd=tmp_path, check=False)
+    assert p.returncode != 0 and "altitude_hold" in p.stderr  # Hydra lists the plugin's option among the choices
+
+
 def test_list_prints_every_registry_with_params(tmp_path):
     out = run([str(BIN / "pafl-list")], cwd=tmp_path).stdout
     for kind in ("dynamics:", "reward term:", "curriculum:", "encoder:", "distiller:", "world:"):

@@ -34,6 +34,9 @@ def compose(overrides: list[str] | None = None) -> dict[str, Any]:
     from hydra import compose as hydra_compose
     from hydra import initialize_config_dir
 
+    from pafl.cli import plugin_configs
+
+    plugin_configs.register()  # plugins' config groups (reward=<plugin option>, experiment=<plugin experiment>)
     with initialize_config_dir(config_dir=config_dir(), version_base="1.3"):
         return to_plain(hydra_compose("config", overrides=list(overrides or [])))
 
@@ -97,7 +100,7 @@ def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callabl
     import hydra
     from hydra.core.hydra_config import HydraConfig
 
-    from pafl.cli import launch
+    from pafl.cli import launch, plugin_configs
     from pafl.signals import TrainingInterrupted
 
     started = time.time() - 1.0  # file times are coarse
@@ -127,7 +130,8 @@ def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callabl
         try:  # a missing launcher plugin, -m under torchrun: one line before Hydra starts
             launch.check_launcher(launch.launcher_choice(sys.argv[1:]), config_dir())
             sys.argv += launch.torchrun_overrides(sys.argv[1:])
-        except ValueError as e:
+            plugin_configs.register()  # plugins' config groups on the search path
+        except (ValueError, KeyError) as e:
             print(f"{prog}: error: {e}", file=sys.stderr)
             raise SystemExit(2) from None
         hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(_task)()
