@@ -362,11 +362,14 @@ class FlightEnv(VecEnv):
                           frac), dim=-1)
 
     def _sensor_obs(self) -> dict[str, torch.Tensor]:
-        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 19)``: what a vehicle
-        knows without a map: v (world frame, m/s), R(q) row-major, omega (body frame, rad/s), last action."""
+        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 22)``: what a vehicle
+        knows without a map: v (world frame, m/s), R(q) row-major, omega (body frame, rad/s), last action, and
+        what a navigation stack gives it: the next waypoint/gate (the goal once all are passed) relative to the
+        vehicle, world frame, m (never the obstacles or the guiding path)."""
         st = self.dyn.state
         depth = torch.as_tensor(self.sensor.render(st.pos, st.quat), device=self.device, dtype=torch.float32)
-        own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action), -1)
+        own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action,
+                         self.next_target() - st.pos), -1)
         return {"depth": depth.unsqueeze(1), "student": own}
 
     def _episode_stats(self, ids, success, crashed, out, missed, time_out) -> dict[str, torch.Tensor]:

@@ -7,7 +7,8 @@ so a field of every shard opens as a memory map. One record per vehicle and cont
 field              shape          dtype       meaning
 =================  =============  ==========  ==================================================
 ``depth``          ``(1, H, W)``  float16     z-depth the vehicle saw, metres (what it acted on)
-``student``        ``(19,)``      float32     v (m/s, world), R(q) row-major, omega (rad/s, body), last action
+``student``        ``(22,)``      float32     v (m/s, world), R(q) row-major, omega (rad/s, body), last action,
+                                              next waypoint/goal minus position (m, world)
 ``teacher``        ``(35,)``      float32     the teacher's observation (privileged state)
 ``pose``           ``(7,)``       float32     position (m, world) and quaternion ``(w, x, y, z)``
 ``teacher_action`` ``(4,)``       float32     the teacher's deterministic action: the label
@@ -39,13 +40,15 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from pafl.vision.student import STATE_DIM
+
 Policy = Callable[[TensorDict], torch.Tensor]
 INDEX = "index.json"
 
 
 def record_fields(height: int, width: int, teacher_dim: int = 35) -> dict[str, tuple[tuple[int, ...], str]]:
     """Field name -> (per-record shape, numpy dtype name) of one store."""
-    return {"depth": ((1, height, width), "float16"), "student": ((19,), "float32"),
+    return {"depth": ((1, height, width), "float16"), "student": ((STATE_DIM,), "float32"),
             "teacher": ((teacher_dim,), "float32"), "pose": ((7,), "float32"),
             "teacher_action": ((4,), "float32"), "action": ((4,), "float32"),
             "from_student": ((), "uint8"), "done": ((), "uint8")}

@@ -14,7 +14,7 @@ from pafl.vision.autoencoder import PaperAutoencoder
 from pafl.vision.data import FrameStore, collect, record_fields
 from pafl.vision.distill import wilson95, write_validation
 from pafl.vision.fit import FitConfig, _schedule, fit_student, split_vehicles
-from pafl.vision.student import new_student
+from pafl.vision.student import STATE_DIM, new_student
 from tests.vision.conftest import TINY_SPEC
 
 
@@ -52,7 +52,7 @@ def _memory_store(root, collections=2, steps=40, n=8, seed=0) -> tuple[FrameStor
     store = FrameStore.create(root, record_fields(12, 16))
     zs = []
     for c in range(collections):
-        state = np.zeros((steps, n, 19), np.float32)
+        state = np.zeros((steps, n, STATE_DIM), np.float32)
         state[..., :3] = g.uniform(-1, 1, size=(steps, n, 3))
         done = np.zeros((steps, n), np.uint8)
         done[19, 0] = 1
@@ -60,7 +60,7 @@ def _memory_store(root, collections=2, steps=40, n=8, seed=0) -> tuple[FrameStor
         label[1:, :, 0] = state[:-1, :, 0]
         label[20, 0, 0] = 0.0  # a new episode: nothing to remember
         arrays = {k: np.zeros((steps * n, *shape), dt) for k, (shape, dt) in store.fields.items()}
-        arrays |= {"student": state.reshape(-1, 19), "teacher_action": label.reshape(-1, 4), "done": done.reshape(-1)}
+        arrays |= {"student": state.reshape(-1, STATE_DIM), "teacher_action": label.reshape(-1, 4), "done": done.reshape(-1)}
         store.write_shard(arrays, {"round": c, "collection": c, "num_envs": n})
         zs.append(torch.zeros(steps * n, 8))
     return store, torch.cat(zs)

@@ -32,7 +32,10 @@ def test_env_groups_with_and_without_camera(tiny_env):
     obs2, *_ = tiny_env.step(a)
     assert set(obs2.keys()) == {"teacher", "depth", "student"}
     assert torch.equal(obs2["student"][:, 12:15], tiny_env.dyn.state.omega)
-    assert torch.allclose(obs2["student"][:, 15:], a)  # the last action
+    assert torch.allclose(obs2["student"][:, 15:19], a)  # the last action
+    # the next waypoint (here the goal) relative to the vehicle, world frame: a navigation stack's input
+    assert torch.allclose(obs2["student"][:, 19:22], tiny_env.next_target() - tiny_env.dyn.state.pos)
+    assert (obs2["student"][:, 19:22].norm(dim=-1) > 1.0).all()  # starts are metres before the goal
     from pafl.experiment import build_env
 
     plain = build_env(vision_cfg("sensor=none"), num_envs=2)  # a teacher run: no images
@@ -46,7 +49,7 @@ def test_features_normalise_z_v_omega_and_pass_the_rest(tiny_student):
     state[:, :3] = torch.tensor([[0.0, 2.0, 4.0], [2.0, 6.0, 8.0]])
     state[:, 3:12] = torch.eye(3).reshape(1, 9)
     state[:, 12:15] = torch.tensor([[1.0, 1.0, 1.0], [3.0, 3.0, 3.0]])
-    state[:, 15:] = torch.tensor([[0.5, -0.5, 0.25, 0.0], [0.1, 0.2, 0.3, 0.4]])
+    state[:, 15:19] = torch.tensor([[0.5, -0.5, 0.25, 0.0], [0.1, 0.2, 0.3, 0.4]])
     student.fit_normaliser(z, state)  # mean 2, std (unbiased) sqrt(2) for z; v mean (1, 4, 6); omega mean 2
     f = student.features(z, state)
     s2 = 2.0 ** 0.5
@@ -60,7 +63,7 @@ def test_features_normalise_z_v_omega_and_pass_the_rest(tiny_student):
     g = full.features(z, state)
     assert g.shape == (2, 8 + 19) and full.inputs == ["velocity", "rotation", "body_rates", "last_action"]
     assert torch.allclose(g[:, 20:23], torch.tensor([[-1 / s2] * 3, [1 / s2] * 3]))
-    assert torch.equal(g[:, 23:], state[:, 15:])
+    assert torch.equal(g[:, 23:], state[:, 15:19])
     with pytest.raises(ValueError, match="gps"):
         new_student(ae, 10.0, (16, 16), "elu", ("velocity", "gps"))
 
@@ -79,8 +82,11 @@ def test_preprocess_torch_and_numpy_agree(tiny_student):
     assert x.shape == (1, 1, 12, 16) and s.shape == (1, STATE_DIM)
     assert np.allclose(x.numpy(), xn) and np.allclose(s.numpy(), sn, atol=1e-6)
     assert xn[0, 0, 0, 0] == 1.0 and xn.min() >= 0.0 and xn.max() <= 1.0
-    assert np.array_equal(sn[0, 12:], np.concatenate((w, a)))
-    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0)[1][0, 12:], np.zeros(7))
+    assert np.array_equal(sn[0, 12:19], np.concatenate((w, a)))
+    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0)[1][0, 12:], np.zeros(10))
+    tgt = np.array([4.0, -1.0, 0.5], np.float32)  # the next waypoint relative to the vehicle
+    _, st = student.preprocess(*(torch.from_numpy(v) for v in (depth, vel, q, w, a, tgt)))
+    assert np.array_equal(st.numpy()[0, 19:], tgt) and np.array_equal(preprocess_numpy(depth, vel, q, 10.0, w, a, tgt)[1][0, 19:], tgt)
 
 
 def test_checkpoint_round_trip_and_kind(tiny_student, tiny_env, tmp_path):
