@@ -102,6 +102,18 @@ def test_teacher_of_another_world_fails_before_running(tmp_path):
     assert not (tmp_path / "w").exists()
 
 
+def test_teacher_of_another_observation_frame_fails_before_running(tmp_path):
+    from pafl.vision.pipeline import run_pipeline
+
+    # the multi-case Columns teacher observes in the case_rel frame; the smoke experiment's env in the world frame
+    cfg = _with("student", teacher="assets/columns_teacher_all/model_350.pt")
+    cfg["env"]["obs_frame"] = "world"
+    with pytest.raises(ValueError, match=r"env.obs_frame: the teacher .*model_350.pt observes in the 'case_rel' "
+                                         r"frame, this experiment's env in 'world'; set env.obs_frame=case_rel"):
+        run_pipeline(cfg, tmp_path / "f")
+    assert not (tmp_path / "f").exists()
+
+
 @pytest.mark.parametrize("fov", [0.0, 180.0, -10.0, 200.0])
 def test_camera_field_of_view_outside_0_180_fails_before_running(fov, tmp_path):
     from pafl.vision.pipeline import run_pipeline
