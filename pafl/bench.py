@@ -6,7 +6,8 @@ import json
 import statistics
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import torch
 
@@ -22,6 +23,15 @@ class BenchArgs:
     experiment: str | None = None  # train: the experiment whose settings are timed
     overrides: tuple[str, ...] = ()  # train: Hydra overrides on top of the experiment
     device: str = "cpu"  # device: where the env, PPO and the torch camera run (cpu, cuda)
+    # overrides -> composed config: pafl-bench hands in its Hydra compose, so that the library below the CLI
+    # imports neither the CLI nor Hydra
+    compose: Callable[[list[str]], dict[str, Any]] | None = field(default=None, repr=False, compare=False)
+
+    def config(self, overrides: list[str]) -> dict[str, Any]:
+        """The composed config of ``overrides`` (through :attr:`compose`)."""
+        if self.compose is None:
+            raise ValueError("BenchArgs.compose: give the function that composes a config from overrides")
+        return self.compose(overrides)
 
 
 def median_rate(fn: Callable[[], object], items_per_call: int, calls: int, repeats: int) -> tuple[float, list[float]]:
@@ -43,11 +53,10 @@ def emit(metric: str, value: float, unit: str, **extra) -> None:
 @BENCHMARKS.register("env")
 def bench_env(args: BenchArgs) -> None:
     """Full teacher env (analytic backend, teacher observations and the PA reward), then its parts."""
-    from pafl.cli.common import compose
     from pafl.experiment import build_env
 
     n = args.num_envs
-    env = build_env(compose([f"world={args.world}", "logger=none"]), num_envs=n)
+    env = build_env(args.config([f"world={args.world}", "logger=none"]), num_envs=n)
     g = torch.Generator().manual_seed(0)
     actions = env.dyn.hover_action(n) + 0.2 * torch.randn(n, 4, generator=g)
     rate, rates = median_rate(lambda: env.step(actions), n, args.steps, args.repeats)
@@ -73,11 +82,10 @@ BACKENDS_MAX_ENVS = 64  # PyBullet steps bodies one Python call at a time: 4096 
 def bench_backends(args: BenchArgs) -> None:
     """Analytic and PyBullet side by side on the same work: same world, num_envs (at most 64) and actions;
     full teacher env steps, then the dynamics alone, and the analytic / PyBullet ratio of each."""
-    from pafl.cli.common import compose
     from pafl.experiment import build_env
 
     n = min(args.num_envs, BACKENDS_MAX_ENVS)
-    cfg = compose([f"world={args.world}", "logger=none"])
+    cfg = args.config([f"world={args.world}", "logger=none"])
     g = torch.Generator().manual_seed(0)
     envs = {name: build_env(cfg, num_envs=n, dynamics_name=name) for name in ("analytic", "pybullet")}
     actions = envs["analytic"].dyn.hover_action(n) + 0.2 * torch.randn(n, 4, generator=g)
@@ -124,13 +132,11 @@ def bench_train(args: BenchArgs) -> None:
     """One PPO iteration at an experiment's settings (``--experiment``, default columns_teacher; its
     num_envs and algo), split as rsl-rl's runner splits it: collection (policy act + env step + storage)
     and update (returns + PPO epochs). Median over ``repeats`` iterations after one warm-up."""
-    from pafl.cli.common import compose
     from pafl.experiment import build_env
-    from pafl.runner import PaflRunner
-    from pafl.training import runner_config
+    from pafl.runner import PaflRunner, runner_config
 
     exp = args.experiment or "columns_teacher"
-    cfg = compose([f"experiment={exp}", "logger=none", *args.overrides])
+    cfg = args.config([f"experiment={exp}", "logger=none", *args.overrides])
     env = build_env(cfg)
     runner = PaflRunner(env, runner_config(cfg, "bench"), log_dir=None, device=str(cfg["device"]))
     steps = int(cfg["algo"]["num_steps_per_env"])

@@ -12,14 +12,18 @@ truncated ``model_<it>.pt``.
 
 from __future__ import annotations
 
+import json
 import os
 import pickle
+import sys
 import warnings
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import torch
+
+SELECTION_FILE = "selection.json"  # a run dir's chosen checkpoint (pafl.training.select_checkpoint)
 
 
 class CheckpointError(ValueError):
@@ -145,3 +149,39 @@ class SafeCheckpoints:
 
     def restore_infos(self, infos: dict[str, Any]) -> None:
         """Take back what :meth:`checkpoint_infos` saved (the base: nothing)."""
+
+
+def latest_checkpoint(path: str | Path) -> Path:
+    """A checkpoint file, or the newest ``model_<it>.pt`` of a run dir."""
+    p = Path(path)
+    if p.is_file():
+        return p
+    if p.is_dir():
+        ckpts = run_checkpoints(p)
+        if ckpts:
+            return ckpts[-1]
+        raise FileNotFoundError(f"checkpoint: no model_<it>.pt in run dir {p}")
+    raise FileNotFoundError(f"checkpoint {p} does not exist")
+
+
+def resume_checkpoint(path: str | Path) -> Path:
+    """``train.resume``: a checkpoint file (it must load), or a run dir's newest checkpoint that loads, each
+    damaged newer one skipped with a warning naming it (a run killed while writing one)."""
+    p = Path(path)
+    if p.is_dir():
+        return newest_usable(p, warn=lambda m: print(f"pafl-train: warning: {m}", file=sys.stderr))
+    load_checkpoint(p)
+    return p
+
+
+def run_checkpoint(path: str | Path) -> Path:
+    """A checkpoint file; or a run dir's selected checkpoint (``selection.json``, written by
+    :func:`pafl.training.select_checkpoint`), else its newest ``model_<it>.pt``."""
+    p = Path(path)
+    sel = p / SELECTION_FILE
+    if p.is_dir() and sel.is_file():
+        chosen = p / json.loads(sel.read_text())["checkpoint"]
+        if not chosen.is_file():
+            raise FileNotFoundError(f"{sel} selects {chosen.name}, which is not in {p}")
+        return chosen
+    return latest_checkpoint(p)

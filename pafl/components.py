@@ -5,6 +5,7 @@ from pafl import (  # noqa: F401
     curricula,
     dynamics,
     guards,
+    logging,  # loggers
     rewards,
     sensors,  # noqa: F401
     vision,  # noqa: F401  (encoders, distillers)

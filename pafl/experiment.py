@@ -6,7 +6,6 @@ Every component is looked up by registry name and its parameters are checked bef
 
 from __future__ import annotations
 
-import copy
 from collections.abc import Mapping
 from typing import Any
 
@@ -17,7 +16,17 @@ from pafl.env import EnvConfig, FlightEnv
 from pafl.path import GuidingPath, PathError
 from pafl.path.guide import GammaConfig
 from pafl.path.prm import PRMConfig, cached_path
-from pafl.registry import CASE_SAMPLERS, CURRICULA, DYNAMICS, WORLDS, RegistryError
+from pafl.registry import (
+    CASE_SAMPLERS,
+    CURRICULA,
+    DYNAMICS,
+    WORLDS,
+    RegistryError,
+    check_keys,
+    field_names,
+    from_section,
+)
+from pafl.registry import split_section as split_name  # noqa: F401  (pafl.classical's name for it)
 from pafl.rewards import RewardComposer
 from pafl.validation import check_values
 from pafl.worlds import World
@@ -27,36 +36,21 @@ _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logg
               "student", "policy"}
 
 
-def split_name(section: Mapping[str, Any], where: str) -> tuple[str, dict[str, Any]]:
-    """``{"name": n, **params}`` -> ``(n, params)`` without touching the caller's mapping."""
-    if not isinstance(section, Mapping) or "name" not in section:
-        raise RegistryError(f"config '{where}' needs a 'name' key (a registered {where})")
-    params = {k: copy.deepcopy(v) for k, v in section.items() if k != "name"}
-    return str(section["name"]), params
-
-
 _SECTION_KEYS = {
     "train": {"max_iterations", "resume", "init_at_random_ep_len", "select_from", "validate_runs", "anneal", "evaluate",
               "label"},
     "eval": {"runs_per_case", "cases", "out_dir", "plots", "paper"},
-    "logger": {"type", "project", "mode"},
 }
 
 
-def _check_keys(section: Mapping[str, Any] | None, allowed: set[str], where: str) -> None:
-    unknown = set(section or {}) - allowed
-    if unknown:
-        raise RegistryError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
-
-
 def check_root(cfg: Mapping[str, Any]) -> None:
-    """Reject unknown keys at the top level and in the sections that no registry checks, and values of the
-    wrong type or out of range anywhere (:func:`pafl.validation.check_values`)."""
-    _check_keys(cfg, _ROOT_KEYS, "config")
+    """Reject unknown keys at the top level and in the sections that no registry or dataclass checks, and values of
+    the wrong type or out of range anywhere (:func:`pafl.validation.check_values`)."""
+    check_keys(cfg, _ROOT_KEYS, "config")
     for name, allowed in _SECTION_KEYS.items():
-        _check_keys(cfg.get(name), allowed, name)
-    _check_keys(cfg.get("path"), set(PRMConfig.__dataclass_fields__), "path")
-    _check_keys((cfg.get("env") or {}).get("gamma"), set(GammaConfig.__dataclass_fields__), "env.gamma")
+        check_keys(cfg.get(name), allowed, name)
+    check_keys(cfg.get("path"), field_names(PRMConfig), "path")
+    check_keys((cfg.get("env") or {}).get("gamma"), field_names(GammaConfig), "env.gamma")
     check_values(cfg)  # every numeric and enumerated value: type, sign, range (pafl.validation)
 
 
@@ -92,9 +86,7 @@ def resolve_device(device: str) -> str:
 
 
 def build_world(cfg: Mapping[str, Any], device: str = "cpu") -> World:
-    name, params = split_name(cfg["world"], "world")
-    WORLDS.check_params(name, params, provided=("device",))
-    return WORLDS.build(name, device=device, **params)
+    return WORLDS.build_section(cfg["world"], "world", device=device)
 
 
 def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | None = None,
@@ -105,22 +97,17 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
     device = resolve_device(str(cfg.get("device", "cpu")))
     n = int(num_envs if num_envs is not None else cfg["num_envs"])
     seed = int(cfg.get("seed", 0) if seed is None else seed)
-    env_params = dict(copy.deepcopy(cfg.get("env", {})))
-    allowed = set(EnvConfig.__dataclass_fields__) - {"num_envs", "seed"}
-    if set(env_params) - allowed:
-        raise RegistryError(f"env: unknown key(s) {sorted(set(env_params) - allowed)}; allowed: {sorted(allowed)}")
-    env_params["gamma"] = GammaConfig(**env_params.get("gamma", {}))
+    env_params = dict(cfg.get("env") or {})
+    env_params["gamma"] = from_section(GammaConfig, env_params.get("gamma"), "env.gamma")
     if case is not None:  # one case asked for: it wins over env.cases
         env_params["case"], env_params["cases"] = case, None
-    env_cfg = EnvConfig(num_envs=n, seed=seed, **env_params)
+    env_cfg = from_section(EnvConfig, env_params, "env", num_envs=n, seed=seed)
     world = world or build_world(cfg, device)
     cases = train_cases(env_cfg, world)
     quad = quad or QuadParams.from_dict(dict(cfg["quad"]))
-    dyn_name, dyn_params = split_name(cfg["dynamics"], "dynamics")
-    provided = ("quad", "num_envs", "device")
-    DYNAMICS.check_params(dynamics_name or dyn_name, dyn_params, provided=provided)
-    dynamics = DYNAMICS.build(dynamics_name or dyn_name, quad=quad, num_envs=n, device=device, **dyn_params)
-    prm = PRMConfig(**cfg.get("path", {}))
+    dyn = {**cfg["dynamics"], "name": dynamics_name} if dynamics_name else cfg["dynamics"]
+    dynamics = DYNAMICS.build_section(dyn, "dynamics", quad=quad, num_envs=n, device=device)
+    prm = from_section(PRMConfig, cfg.get("path"), "path")
     paths = []
     for c in cases:
         try:
@@ -130,10 +117,8 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
                             f"path: {e}") from None
     path = GuidingPath.stack(paths)
     rewards = RewardComposer(cfg["reward"]["terms"], n, device)
-    cur_name, cur_params = split_name(cfg["curriculum"], "curriculum")
-    curriculum = CURRICULA.build(cur_name, **cur_params)
-    smp_name, smp_params = split_name(env_cfg.case_sampler, "env.case_sampler")
-    sampler = CASE_SAMPLERS.build(smp_name, **smp_params)
+    curriculum = CURRICULA.build_section(cfg["curriculum"], "curriculum")
+    sampler = CASE_SAMPLERS.build_section(env_cfg.case_sampler, "env.case_sampler")
     return FlightEnv(world, path, dynamics, rewards, curriculum, env_cfg, cases=cases, case_sampler=sampler)
 
 

@@ -1,4 +1,5 @@
-"""Log writers for rsl-rl's runner beyond its own: none, and wandb that knows pafl's config."""
+"""Log writers for rsl-rl's runner, registered by ``logger.type`` (:data:`pafl.registry.LOGGERS`): none, tensorboard,
+and wandb that knows pafl's config."""
 
 from __future__ import annotations
 
@@ -7,6 +8,8 @@ import os
 from pathlib import Path
 
 from rsl_rl.utils.wandb_log_writer import WandbLogWriter
+
+from pafl.registry import LOGGERS
 
 
 class NullWriter:
@@ -51,14 +54,25 @@ class PaflWandbWriter(WandbLogWriter):
             wandb.config.update({"pafl": yaml.safe_load(f.read_text())}, allow_val_change=True)
 
 
-def runner_logger_cfg(logger: dict) -> dict | str:
-    """pafl's ``logger`` config -> rsl-rl's ``cfg["logger"]``."""
-    kind = logger.get("type", "none")
-    if kind == "wandb":
-        return {"class_name": "pafl.logging:PaflWandbWriter", "project_name": logger.get("project", "pafl"),
-                "mode": logger.get("mode", "offline")}
-    if kind == "tensorboard":
-        return "tensorboard"
-    if kind == "none":
-        return {"class_name": "pafl.logging:NullWriter"}
-    raise ValueError(f"logger.type '{kind}' is not one of: wandb, tensorboard, none")
+@LOGGERS.register("wandb")
+def wandb_logger(project: str = "pafl", mode: str = "offline") -> dict:
+    """Weights & Biases through :class:`PaflWandbWriter` (offline by default: no account needed)."""
+    return {"class_name": "pafl.logging:PaflWandbWriter", "project_name": project, "mode": mode}
+
+
+@LOGGERS.register("tensorboard")
+def tensorboard_logger() -> str:
+    """rsl-rl's own TensorBoard writer (event files in the run dir)."""
+    return "tensorboard"
+
+
+@LOGGERS.register("none")
+def no_logger() -> dict:
+    """No logging service (:class:`NullWriter`); checkpoints and the resolved config are still written."""
+    return {"class_name": "pafl.logging:NullWriter"}
+
+
+def runner_logger_cfg(logger: dict | None) -> dict | str:
+    """pafl's ``logger`` config (``{type: <registered logger>, **params}``; None: ``none``) -> rsl-rl's
+    ``cfg["logger"]``."""
+    return LOGGERS.build_section(logger, "logger", key="type")

@@ -10,8 +10,10 @@ entry point runs their ``register`` decorators (see ``docs/plugins.md``).
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import inspect
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Callable, Iterable, Iterator, Mapping
 from importlib.metadata import entry_points
 from typing import Any
 
@@ -82,6 +84,20 @@ class Registry:
         self.check_params(name, params)
         return self.get(name)(**params)
 
+    def check_section(self, section: Mapping[str, Any] | None, where: str, provided: Iterable[str] = (),
+                      key: str = "name") -> tuple[str, dict[str, Any]]:
+        """Check a config section ``{key: name, **params}`` (None: the entry ``none``) against the entry's signature
+        less the ``provided`` names pafl passes; returns ``(name, params)``, deep copies of the section's values."""
+        name, params = split_section(section, where, key)
+        self.check_params(name, params, provided=tuple(provided))
+        return name, params
+
+    def build_section(self, section: Mapping[str, Any] | None, where: str, key: str = "name", **provided: Any) -> Any:
+        """Build the entry a config section names: :meth:`check_section`, then call it with ``provided`` and the
+        section's parameters. The one way pafl turns a config section into a component."""
+        name, params = self.check_section(section, where, provided, key)
+        return self.get(name)(**provided, **params)
+
     def parameters(self, name: str) -> dict[str, Any]:
         """Parameter name -> default (``inspect.Parameter.empty`` when required)."""
         sig = inspect.signature(self.get(name))
@@ -97,6 +113,38 @@ class Registry:
 
     def __iter__(self) -> Iterator[str]:
         return iter(self.names())
+
+
+def split_section(section: Mapping[str, Any] | None, where: str, key: str = "name") -> tuple[str, dict[str, Any]]:
+    """``{key: n, **params}`` -> ``(n, params)`` without touching the caller's mapping; None -> ``("none", {})``."""
+    if section is None:
+        return "none", {}
+    if not isinstance(section, Mapping) or key not in section:
+        raise RegistryError(f"config '{where}' needs a '{key}' key (a registered {where})")
+    params = {k: copy.deepcopy(v) for k, v in section.items() if k != key}
+    return str(section[key]), params
+
+
+def check_keys(section: Mapping[str, Any] | None, allowed: Iterable[str], where: str,
+               error: type[Exception] = RegistryError) -> None:
+    """The one unknown-key check: fail with ``error`` naming the keys of ``section`` outside ``allowed``."""
+    allowed = set(allowed)
+    unknown = set(section or {}) - allowed
+    if unknown:
+        raise error(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+
+
+def field_names(cls: type) -> set[str]:
+    """The keys a dataclass-backed section takes."""
+    return {f.name for f in dataclasses.fields(cls)}
+
+
+def from_section(cls: type, section: Mapping[str, Any] | None, where: str, error: type[Exception] = RegistryError,
+                 **provided: Any) -> Any:
+    """A dataclass-backed section, strictly: its keys must be fields of ``cls`` (less the ``provided`` ones pafl
+    sets); absent keys take the dataclass's defaults. The caller's mapping is not touched."""
+    check_keys(section, field_names(cls) - set(provided), where, error)
+    return cls(**copy.deepcopy(dict(section or {})), **provided)
 
 
 _plugins_loaded = False
@@ -129,10 +177,11 @@ SENSORS = Registry("sensor")
 BENCHMARKS = Registry("benchmark")
 CASE_SAMPLERS = Registry("case sampler")
 STUDENTS = Registry("student")
+LOGGERS = Registry("logger")  # rsl-rl log writers (logger.type; pafl.logging)
 POLICIES = Registry("policy")  # non-learned policies flown like a checkpoint (policy=classical)
 CONTROLLERS = Registry("controller")  # tracking controllers of those policies
 
 ALL: dict[str, Registry] = {
     r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS,
-                        CASE_SAMPLERS, STUDENTS, POLICIES, CONTROLLERS)
+                        CASE_SAMPLERS, STUDENTS, LOGGERS, POLICIES, CONTROLLERS)
 }

@@ -18,6 +18,7 @@ carry the curriculum's and case sampler's state, which a resume takes back. SIGI
 
 from __future__ import annotations
 
+import copy
 import json
 import os
 import sys
@@ -28,6 +29,7 @@ from typing import Any
 from rsl_rl.runners import DistillationRunner, OnPolicyRunner
 
 from pafl.checkpoints import SafeCheckpoints
+from pafl.logging import runner_logger_cfg
 from pafl.signals import StopOnSignal, StopRequested, TrainingInterrupted
 
 VALIDATION_FILE = "validation.json"
@@ -219,3 +221,11 @@ def checkpoint_spread(run_dir: str | Path, last: int = 5) -> dict[str, Any] | No
     rates = [r["success_rate"] for r in recs]
     return {"spread_pts": round(100 * (max(rates) - min(rates)), 1), "iterations": [r["iteration"] for r in recs],
             "success_rates": rates, "runs": recs[-1].get("runs")}
+
+
+def runner_config(cfg: dict[str, Any], run_name: str) -> dict[str, Any]:
+    """pafl's config -> the dict rsl-rl's runner takes (a deep copy: the runner writes into it)."""
+    algo = copy.deepcopy(cfg["algo"])
+    algo["run_name"] = run_name
+    algo["logger"] = runner_logger_cfg(cfg.get("logger"))  # None: the logger "none"
+    return algo

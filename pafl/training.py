@@ -12,10 +12,18 @@ import numpy as np
 import torch
 import yaml
 
+from pafl.checkpoints import (  # noqa: F401  (run_checkpoint, resume_checkpoint: pafl.training's names for them)
+    SELECTION_FILE,
+    iteration_of,
+    latest_checkpoint,
+    resume_checkpoint,
+    run_checkpoint,
+    run_checkpoints,
+)
 from pafl.experiment import build_env, validate
-from pafl.logging import runner_logger_cfg
+from pafl.registry import check_keys
+from pafl.runner import runner_config
 
-SELECTION_FILE = "selection.json"
 VALIDATION_SEED_OFFSET = 5000  # validation starts: seed + 5000; evaluation: seed + 1000 + case
 
 
@@ -23,62 +31,6 @@ def seed_everything(seed: int) -> None:
     random.seed(seed)
     np.random.seed(seed)
     torch.manual_seed(seed)
-
-
-def runner_config(cfg: dict[str, Any], run_name: str) -> dict[str, Any]:
-    """pafl's config -> the dict rsl-rl's runner takes (a deep copy: the runner writes into it)."""
-    algo = copy.deepcopy(cfg["algo"])
-    algo["run_name"] = run_name
-    algo["logger"] = runner_logger_cfg(cfg.get("logger", {"type": "none"}))
-    return algo
-
-
-def latest_checkpoint(path: str | Path) -> Path:
-    """A checkpoint file, or the newest ``model_<it>.pt`` of a run dir."""
-    from pafl.checkpoints import run_checkpoints
-
-    p = Path(path)
-    if p.is_file():
-        return p
-    if p.is_dir():
-        ckpts = run_checkpoints(p)
-        if ckpts:
-            return ckpts[-1]
-        raise FileNotFoundError(f"checkpoint: no model_<it>.pt in run dir {p}")
-    raise FileNotFoundError(f"checkpoint {p} does not exist")
-
-
-def resume_checkpoint(path: str | Path) -> Path:
-    """``train.resume``: a checkpoint file (it must load), or a run dir's newest checkpoint that loads, each
-    damaged newer one skipped with a warning naming it (a run killed while writing one)."""
-    import sys
-
-    from pafl.checkpoints import load_checkpoint, newest_usable
-
-    p = Path(path)
-    if p.is_dir():
-        return newest_usable(p, warn=lambda m: print(f"pafl-train: warning: {m}", file=sys.stderr))
-    load_checkpoint(p)
-    return p
-
-
-def _iteration(f: Path) -> int:
-    from pafl.checkpoints import iteration_of
-
-    return iteration_of(f)
-
-
-def run_checkpoint(path: str | Path) -> Path:
-    """A checkpoint file; or a run dir's selected checkpoint (``selection.json``, :func:`select_checkpoint`),
-    else its newest ``model_<it>.pt``."""
-    p = Path(path)
-    sel = p / SELECTION_FILE
-    if p.is_dir() and sel.is_file():
-        chosen = p / json.loads(sel.read_text())["checkpoint"]
-        if not chosen.is_file():
-            raise FileNotFoundError(f"{sel} selects {chosen.name}, which is not in {p}")
-        return chosen
-    return latest_checkpoint(p)
 
 
 def validation_envs(cfg: dict[str, Any], world=None) -> dict[int, Any]:
@@ -124,11 +76,9 @@ def make_anneal(cfg: dict[str, Any]):
     if not spec:
         return None
     spec = dict(spec)
-    unknown = set(spec) - {"iterations", "desired_kl", "entropy_coef"}
-    if unknown:
-        raise ValueError(f"train.anneal: unknown key(s) {sorted(unknown)}; allowed: desired_kl, entropy_coef, "
-                         "iterations")
-    spec.setdefault("iterations", int(cfg["train"]["max_iterations"]))
+    if spec.get("iterations") is None:
+        spec["iterations"] = int(cfg["train"]["max_iterations"])
+    check_keys(spec, ("iterations", "desired_kl", "entropy_coef"), "train.anneal", ValueError)
     return Anneal(**spec)
 
 
@@ -148,19 +98,17 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     from pafl.eval.evaluate import load_policy
 
     run_dir = Path(run_dir)
-    from pafl.checkpoints import run_checkpoints
-
     ckpts = run_checkpoints(run_dir)
     if not ckpts:
         raise FileNotFoundError(f"select: no model_<it>.pt in {run_dir}")
-    candidates = [f for f in ckpts if _iteration(f) >= from_iteration] or [ckpts[-1]]
+    candidates = [f for f in ckpts if iteration_of(f) >= from_iteration] or [ckpts[-1]]
     if candidates[-1] != ckpts[-1]:
         candidates.append(ckpts[-1])
     envs = validation_envs(cfg)
     scores = []
     for f in tqdm(candidates, desc=f"select {run_dir.name}", disable=not progress):
         r = score_policy(envs, load_policy(cfg, f, next(iter(envs.values()))))
-        scores.append({"checkpoint": f.name, "iteration": _iteration(f), "success_rate": r["success_rate"],
+        scores.append({"checkpoint": f.name, "iteration": iteration_of(f), "success_rate": r["success_rate"],
                        "time_mean_s": r["time_mean_s"]})
     best = max(scores, key=lambda r: (r["success_rate"], -(r["time_mean_s"] or float("inf")), r["iteration"]))
     (run_dir / SELECTION_FILE).write_text(json.dumps(

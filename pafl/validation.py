@@ -110,7 +110,6 @@ RULES: dict[str, Rule] = {
     "train.anneal.iterations": _optional(COUNT), "train.anneal.desired_kl": _optional(POS),
     "train.anneal.entropy_coef": _optional(NONNEG),
     "eval.runs_per_case": COUNT, "eval.plots": BOOL, "eval.paper": Rule("enum", choices=PAPER_POLICIES),
-    "logger.type": Rule("enum", choices=("wandb", "tensorboard", "none")),
     "logger.mode": Rule("enum", choices=("offline", "online", "disabled")), "logger.project": Rule("str"),
     # rsl-rl runner and PPO
     "algo.num_steps_per_env": COUNT, "algo.save_interval": COUNT,
@@ -160,7 +159,7 @@ def check_values(cfg: Mapping[str, Any]) -> None:
         v = get(cfg, key)
         if v is not _MISSING and not (isinstance(v, (list, tuple)) and len(v) == 3 and all(map(rule.accepts, v))):
             errors.append(f"{key}={v!r}: three numbers, each {rule.describe()}")
-    errors += _reward_weights(cfg) + _registry_types(cfg) + _batch(cfg)
+    errors += _reward_weights(cfg) + _logger(cfg) + _registry_types(cfg) + _batch(cfg)
     if errors:
         raise ConfigValueError("config: " + "; ".join(errors))
 
@@ -182,6 +181,16 @@ def _reward_weights(cfg: Mapping[str, Any]) -> list[str]:
             fn = term.get("func", name)
             out += _typed_params(f"reward.terms.{name}.params", "REWARDS", fn, params)
     return out
+
+
+def _logger(cfg: Mapping[str, Any]) -> list[str]:
+    """``logger.type``: a registered logger (:data:`pafl.registry.LOGGERS`, plugins' included)."""
+    from pafl.registry import LOGGERS
+
+    v = get(cfg, "logger.type")
+    if v is _MISSING or (isinstance(v, str) and v in LOGGERS):
+        return []
+    return [_problem("logger.type", v, Rule("enum", choices=tuple(LOGGERS.names())))]
 
 
 def _registry_types(cfg: Mapping[str, Any]) -> list[str]:

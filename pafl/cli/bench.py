@@ -11,6 +11,7 @@ import argparse
 
 import pafl.bench  # noqa: F401  (registers the built-in benchmarks)
 from pafl.bench import BenchArgs
+from pafl.cli.common import compose
 from pafl.registry import BENCHMARKS
 from pafl.scaling_bench import OPT_IN  # also registers `launcher` and `device`
 
@@ -30,7 +31,7 @@ def main(argv: list[str] | None = None) -> None:
                          f"{', '.join(OPT_IN)} only when named)")
     args = ap.parse_args(argv)
     bargs = BenchArgs(args.num_envs, args.steps, args.repeats, args.world, args.experiment, tuple(args.set),
-                      args.device)
+                      args.device, compose=compose)
     for name in args.only or [n for n in BENCHMARKS.names() if n not in OPT_IN]:
         BENCHMARKS.get(name)(bargs)
 

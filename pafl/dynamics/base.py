@@ -14,6 +14,8 @@ from dataclasses import dataclass, field, fields
 
 import torch
 
+from pafl.registry import from_section
+
 GRAVITY = 9.81  # m/s^2, along world -z
 
 
@@ -44,12 +46,8 @@ class QuadParams:
 
     @classmethod
     def from_dict(cls, d: dict) -> QuadParams:
-        allowed = {f.name for f in fields(cls)}
-        unknown = set(d) - allowed
-        if unknown:
-            raise ValueError(f"quad: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
         kw = {k: tuple(v) if isinstance(v, (list, tuple)) else v for k, v in d.items()}
-        return cls(**kw)
+        return from_section(cls, kw, "quad", ValueError)
 
     @property
     def max_total_thrust(self) -> float:

@@ -24,8 +24,7 @@ PolicyLoader = Callable[[dict[str, Any], "str | Path", Any], Callable[[Any], Any
 
 def load_policy(cfg: dict[str, Any], checkpoint: str | Path, env):
     """The deterministic actor of a PPO checkpoint, through rsl-rl's runner (no logging; weights-only load)."""
-    from pafl.runner import SafeOnPolicyRunner
-    from pafl.training import runner_config
+    from pafl.runner import SafeOnPolicyRunner, runner_config
 
     runner = SafeOnPolicyRunner(env, runner_config(cfg, "eval") | {"logger": "tensorboard"}, log_dir=None,
                             device=str(cfg.get("device", "cpu")))

@@ -96,10 +96,5 @@ class NoGuard(Guard):
 
 def build_guard(section: dict | None, quad: QuadParams, world: World, num_envs: int,
                 device: str | torch.device = "cpu") -> Guard:
-    """The guard of a ``guard`` config section (``{"name": ..., **params}``; missing: ``none``)."""
-    from pafl.experiment import split_name
-
-    name, params = split_name(section or {"name": "none"}, "guard")
-    provided = ("quad", "world", "num_envs", "device")
-    GUARDS.check_params(name, params, provided=provided)
-    return GUARDS.build(name, quad=quad, world=world, num_envs=num_envs, device=device, **params)
+    """The guard of a ``guard`` config section (``{"name": ..., **params}``; None: the entry ``none``)."""
+    return GUARDS.build_section(section, "guard", quad=quad, world=world, num_envs=num_envs, device=device)

@@ -16,7 +16,7 @@ from typing import Any
 import torch
 
 from pafl.math3d import quat_to_matrix
-from pafl.registry import REWARDS, RegistryError
+from pafl.registry import REWARDS, RegistryError, check_keys
 
 
 @dataclass
@@ -99,10 +99,7 @@ class RewardComposer:
     def __init__(self, terms: Mapping[str, Mapping[str, Any]], num_envs: int, device: str | torch.device):
         self.terms: list[tuple[str, Any, float, dict]] = []
         for name, spec in terms.items():
-            unknown = set(spec) - {"weight", "params", "func"}
-            if unknown:
-                raise RegistryError(f"reward.terms.{name}: unknown key(s) {sorted(unknown)}; "
-                                    f"allowed: func, params, weight")
+            check_keys(spec, ("weight", "params", "func"), f"reward.terms.{name}")
             if "weight" not in spec:
                 raise RegistryError(f"reward.terms.{name}: missing 'weight'")
             func_name = spec.get("func", name)

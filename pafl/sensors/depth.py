@@ -20,14 +20,14 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import torch
 
 from pafl.geometry import Geometry
 from pafl.math3d import quat_to_matrix
-from pafl.registry import SENSORS
+from pafl.registry import SENSORS, from_section
 
 BACKENDS = ("auto", "numba", "torch")
 
@@ -72,11 +72,7 @@ class CameraConfig:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> CameraConfig:
         """A config mapping -> :class:`CameraConfig`; unknown keys fail with the allowed ones."""
-        allowed = {f.name for f in fields(cls)}
-        unknown = set(d) - allowed
-        if unknown:
-            raise ValueError(f"camera: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
-        return cls(**{k: (tuple(v) if k == "mount_pos" else v) for k, v in d.items()})
+        return from_section(cls, {k: (tuple(v) if k == "mount_pos" else v) for k, v in d.items()}, "camera", ValueError)
 
     def as_dict(self) -> dict[str, Any]:
         return asdict(self)
@@ -156,6 +152,12 @@ def add_noise(depth: torch.Tensor, cam: CameraConfig, generator: torch.Generator
         u = torch.rand(depth.shape, generator=generator, device=depth.device, dtype=depth.dtype)
         out = torch.where(ret & (u < cam.dropout), torch.full_like(out, cam.max_range), out)
     return out.clamp_(0.0, cam.max_range)
+
+
+@SENSORS.register("none")
+def no_sensor(geometry: Geometry) -> None:
+    """No sensor (``sensor=none``: runs that need no images)."""
+    return None
 
 
 @SENSORS.register("depth")

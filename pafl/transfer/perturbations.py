@@ -23,6 +23,7 @@ import torch
 
 from pafl.dynamics import QuadParams
 from pafl.math3d import quat_to_matrix
+from pafl.registry import check_keys, field_names
 
 # Teacher observation layout (pafl.env.flight_env.FlightEnv._teacher_obs): slices of the state and
 # of the vectors measured from the vehicle position (target - p, gamma - p, path point - p).
@@ -44,13 +45,9 @@ class TransferConfig:
     @classmethod
     def from_dict(cls, d: Mapping[str, Any] | None) -> TransferConfig:
         d = dict(d or {})
-        allowed = {f.name for f in dataclasses.fields(cls)}
-        if set(d) - allowed:
-            raise ValueError(f"transfer: unknown key(s) {sorted(set(d) - allowed)}; allowed: {sorted(allowed)}")
+        check_keys(d, field_names(cls), "transfer", ValueError)
         noise = dict(d.pop("state_noise", None) or {})
-        if set(noise) - set(_NOISE_KEYS):
-            raise ValueError(f"transfer.state_noise: unknown key(s) {sorted(set(noise) - set(_NOISE_KEYS))}; "
-                             f"allowed: {list(_NOISE_KEYS)}")
+        check_keys(noise, _NOISE_KEYS, "transfer.state_noise", ValueError)
         cfg = cls(**{k: float(v) for k, v in d.items()},
                   state_noise={k: float(noise.get(k, 0.0)) for k in _NOISE_KEYS})
         cfg._check()

@@ -32,6 +32,12 @@ def _conv_out(n: int, k: int) -> int:
     return (n + 2 * (k // 2) - k) // 2 + 1
 
 
+@ENCODERS.register("none")
+def no_encoder(height: int, width: int) -> None:
+    """No image encoder (``encoder=none``: runs without a vision student)."""
+    return None
+
+
 @ENCODERS.register("paper_ae")
 class PaperAutoencoder(nn.Module):
     """The paper's autoencoder: 3 stride-2 conv layers -> flatten -> linear -> z; a 3-layer MLP decoder.
@@ -75,9 +81,7 @@ class PaperAutoencoder(nn.Module):
 
 def build_encoder(spec: dict[str, Any], height: int, width: int) -> nn.Module:
     """``{"name": ..., **params}`` (no ``train`` key) -> an untrained encoder entry for ``height x width``."""
-    params = {k: v for k, v in spec.items() if k != "name"}
-    ENCODERS.check_params(spec["name"], params, provided=("height", "width"))
-    return ENCODERS.build(spec["name"], height=height, width=width, **params)
+    return ENCODERS.build_section(spec, "encoder", height=height, width=width)
 
 
 def _batches(n: int, batch_size: int, g: torch.Generator | None):

@@ -208,15 +208,12 @@ def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy
 
 def build_camera(cfg: dict[str, Any], world) -> Any:
     """The configured sensor (``cfg["sensor"]``, a ``SENSORS`` entry) on ``world``'s obstacles."""
-    import pafl.sensors.depth  # noqa: F401  (registers "depth")
-    from pafl.experiment import split_name
     from pafl.registry import SENSORS
 
-    name, params = split_name(cfg.get("sensor") or {"name": "none"}, "sensor")
-    if name == "none":
+    camera = SENSORS.build_section(cfg.get("sensor"), "sensor", geometry=world.geometry)
+    if camera is None:
         raise ValueError("the vision pipeline needs a camera: set sensor=depth")
-    SENSORS.check_params(name, params, provided=("geometry",))
-    return SENSORS.build(name, geometry=world.geometry, **params)
+    return camera
 
 
 def attach_camera(env, cfg: dict[str, Any]) -> Any:

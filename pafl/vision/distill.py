@@ -106,6 +106,12 @@ def _fit(ctx: DistillContext, fit: FitConfig, seed: int) -> dict[str, Any]:
                                                                                          out["heldout_curve"]]}
 
 
+@DISTILLERS.register("none")
+def no_distiller() -> None:
+    """No distillation (``distill=none``: runs without a vision student)."""
+    return None
+
+
 @DISTILLERS.register("bc")
 class BehaviourCloning:
     """Behaviour cloning on teacher rollouts: the teacher-flown frames (plus ``extra_steps`` more).

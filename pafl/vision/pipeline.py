@@ -15,22 +15,43 @@ from __future__ import annotations
 import copy
 import json
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import torch
 import yaml
 
-from pafl.experiment import build_world, check_root, split_name
-from pafl.registry import DISTILLERS, STUDENTS, RegistryError
+from pafl.experiment import build_world, check_root
+from pafl.registry import DISTILLERS, STUDENTS, RegistryError, check_keys, from_section, split_section
 
 # student.*: the pipeline's keys; the rest are the registered model's parameters
 PIPELINE_KEYS = {"name", "teacher", "collect", "threads", "from_run", "init_checkpoint"}
-COLLECT_KEYS = {"num_envs", "steps", "start_spread", "action_noise"}
-ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}
+ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}  # train_autoencoder's own parameters
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
 # The paper's column for a student distilled from a teacher quoting ``eval.paper`` (Tables I and III).
 STUDENT_PAPER = {"teacher_pa": "student_pa", "state_nonpa": "student_nonpa"}
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    """``student.collect``: the teacher-flown frames (autoencoder data, distillation round 0).
+
+    Attributes:
+        num_envs: vehicles flown at once (also each DAgger round's). steps: control steps (50 Hz);
+        records = num_envs x steps. start_spread: m, None: ``env.start_spread``. action_noise: std of Gaussian
+        noise on the teacher's flown action (labels stay clean; DART).
+    """
+
+    num_envs: int = 64
+    steps: int = 300
+    start_spread: float | None = None
+    action_noise: float = 0.0
+
+
+def collect_config(st: dict[str, Any]) -> CollectConfig:
+    """``student.collect`` (None: the defaults), strictly."""
+    return from_section(CollectConfig, st.get("collect"), "student.collect")
 
 
 def resolve_path(path: str | Path) -> Path:
@@ -60,19 +81,13 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
         raise RegistryError(f"student: the vision pipeline needs a student (registered: "
                             f"{', '.join(STUDENTS.names())})")
     STUDENTS.check_params(name, student_params(st), provided=("encoder", "latent_dim", "max_range"))
-    if set(st.get("collect", {})) - COLLECT_KEYS:
-        raise RegistryError(f"student.collect: unknown key(s) {sorted(set(st['collect']) - COLLECT_KEYS)}; "
-                            f"allowed: {sorted(COLLECT_KEYS)}")
-    enc_train = (cfg.get("encoder") or {}).get("train", {})
-    if set(enc_train) - ENCODER_TRAIN_KEYS:
-        raise RegistryError(f"encoder.train: unknown key(s) {sorted(set(enc_train) - ENCODER_TRAIN_KEYS)}; "
-                            f"allowed: {sorted(ENCODER_TRAIN_KEYS)}")
-    noise = (st.get("collect") or {}).get("action_noise") or 0.0
+    col = collect_config(st)
+    check_keys((cfg.get("encoder") or {}).get("train"), ENCODER_TRAIN_KEYS, "encoder.train")
+    noise = col.action_noise or 0.0
     if float(noise) < 0.0:
         raise ValueError(f"student.collect.action_noise: a standard deviation >= 0 (got {noise})")
     check_camera(cfg)
-    d_name, params = split_name(cfg["distill"], "distill")
-    DISTILLERS.check_params(d_name, params)
+    DISTILLERS.check_section(cfg["distill"], "distill")
     ckpt = resolve_path(st.get("teacher", ""))
     if not st.get("teacher") or not ckpt.is_file():
         raise FileNotFoundError(f"student.teacher: no checkpoint at {st.get('teacher')!r}")
@@ -109,11 +124,11 @@ def check_camera(cfg: dict[str, Any]) -> None:
     """``sensor.camera`` within its bounds (field of view in (0°, 180°), ...), with the full key in the message."""
     from pafl.sensors.depth import CameraConfig
 
-    sensor = cfg.get("sensor") or {}
-    if sensor.get("name", "none") == "none":
+    name, params = split_section(cfg.get("sensor"), "sensor")
+    if name == "none":
         raise ValueError("the vision pipeline needs a camera: set sensor=depth")
     try:
-        CameraConfig.from_dict(sensor.get("camera") or {})
+        CameraConfig.from_dict(params.get("camera") or {})
     except (TypeError, ValueError) as e:
         raise ValueError(f"sensor.camera: {e}".replace("camera: vfov_deg", "sensor.camera.vfov_deg")) from None
 
@@ -184,9 +199,9 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     world = build_world(cfg, str(cfg.get("device", "cpu")))
     camera = build_camera(cfg, world)
     h, w, max_range = int(camera.cam.height), int(camera.cam.width), float(camera.cam.max_range)
-    col = st.get("collect", {})
-    n = int(col.get("num_envs", 64))
-    spread = col.get("start_spread")
+    col = collect_config(st)
+    n = int(col.num_envs)
+    spread = col.start_spread
 
     def make_env(num_envs: int, env_seed: int):
         c = copy.deepcopy(cfg)
@@ -208,8 +223,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
         # 1. frames flown by the teacher
         t = time.time()
         store = FrameStore.create(run_dir / "data", record_fields(h, w, env.num_obs))
-        flown = collect(env, teacher, store, int(col.get("steps", 200)), meta={"round": 0, "beta": 1.0},
-                        progress=progress, action_noise=float(col.get("action_noise") or 0.0))
+        flown = collect(env, teacher, store, int(col.steps), meta={"round": 0, "beta": 1.0},
+                        progress=progress, action_noise=float(col.action_noise or 0.0))
         timings["collect_s"] = time.time() - t
         print(f"collect: {len(store)} records in {timings['collect_s']:.0f} s, teacher success "
               f"{flown['success_rate']:.2f} over {flown['episodes']} episodes", flush=True)
@@ -236,13 +251,13 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     ctx = DistillContext(teacher=teacher, teacher_checkpoint=ckpt, teacher_actor=tcfg["algo"]["actor"],
                          student=student, store=store, make_env=make_env, num_envs=n, run_dir=run_dir,
                          encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress,
-                         action_noise=float(col.get("action_noise") or 0.0))
+                         action_noise=float(col.action_noise or 0.0))
     first = store.collections()[0].size  # the normaliser's statistics: the teacher-flown round 0
     student.fit_normaliser(ctx.embeddings()[:first], torch.from_numpy(store.load("student")[:first]))
     if st.get("init_checkpoint"):  # start from a saved student's weights and normaliser (same kind and shape)
         init_from(student, resolve_path(st["init_checkpoint"]))
-    name, params = split_name(cfg["distill"], "distill")
-    history = DISTILLERS.build(name, **params).run(ctx)
+    name = split_section(cfg["distill"], "distill")[0]
+    history = DISTILLERS.build_section(cfg["distill"], "distill").run(ctx)
     rounds = max(r["round"] for r in history)
     student_ckpt = save_student(student, run_dir / "student" / f"model_{rounds}.pt", enc_spec, h, w,
                                 info={"distill": name, "history": history})

@@ -55,6 +55,12 @@ def state_columns(inputs: tuple[str, ...] | list[str]) -> list[int]:
     return [c for k, (a, b, _) in STATE_LAYOUT.items() if k in inputs for c in range(a, b)]
 
 
+@STUDENTS.register("none")
+def no_student(encoder: nn.Module, latent_dim: int, max_range: float) -> None:
+    """No vision student (``student=none``: runs that train or fly a teacher only)."""
+    return None
+
+
 @STUDENTS.register("mlp")
 class StudentPolicy(nn.Module):
     """Student MLP on the frozen encoder's embedding and the chosen parts of the vehicle state.

@@ -17,7 +17,7 @@ import torch
 import yaml
 
 from pafl.geometry import Geometry
-from pafl.registry import WORLDS
+from pafl.registry import WORLDS, check_keys
 from pafl.worlds.gates import GateOpening
 
 MAPS_DIR = Path(__file__).parent / "maps"
@@ -118,9 +118,7 @@ def world_from_spec(spec: Any, where: str, device: str = "cpu") -> World:
     """Validate a parsed map (dict) and build the world; ``where`` names it in errors."""
     if not isinstance(spec, dict):
         raise WorldError(f"{where}: a map file must be a mapping with keys {sorted(_TOP_KEYS)}")
-    unknown = set(spec) - _TOP_KEYS
-    if unknown:
-        raise WorldError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(_TOP_KEYS)}")
+    check_keys(spec, _TOP_KEYS, where, WorldError)
     for key in ("name", "bounds", "obstacles", "cases"):
         if key not in spec:
             raise WorldError(f"{where}: missing key '{key}'")
@@ -266,9 +264,7 @@ def _case(c: Any, where: str, lo: tuple, hi: tuple, openings: dict[str, GateOpen
 def _mapping(v: Any, where: str, allowed: set[str]) -> dict:
     if not isinstance(v, dict):
         raise WorldError(f"{where} must be a mapping with keys {sorted(allowed)}")
-    unknown = set(v) - allowed
-    if unknown:
-        raise WorldError(f"{where}: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+    check_keys(v, allowed, where, WorldError)
     return v
 
 

@@ -16,15 +16,20 @@ N = 3
 
 
 def _state(**kw) -> RewardState:
-    """A RewardState of N envs: zeros unless given (omega ``(N, 3)``, dt 0.02)."""
+    """A RewardState of N envs: zeros unless given (omega, pos, vel ``(N, 3)``, actions ``(N, 4)``, level attitude,
+    dt 0.02), so that every registered term, the plugins' vehicle terms included, can read it."""
     vals = {}
     for f in dataclasses.fields(RewardState):
         if f.name == "dt":
             vals[f.name] = kw.pop("dt", 0.02)
         elif f.name == "path_length":
             vals[f.name] = kw.pop("path_length", 10.0)
-        elif f.name == "omega":
-            vals[f.name] = torch.as_tensor(kw.pop("omega", torch.zeros(N, 3)), dtype=torch.float32)
+        elif f.name in ("omega", "pos", "vel"):
+            vals[f.name] = torch.as_tensor(kw.pop(f.name, torch.zeros(N, 3)), dtype=torch.float32)
+        elif f.name in ("action", "prev_action"):
+            vals[f.name] = torch.as_tensor(kw.pop(f.name, torch.zeros(N, 4)), dtype=torch.float32)
+        elif f.name == "quat":  # level, yaw 0
+            vals[f.name] = torch.as_tensor(kw.pop("quat", torch.tensor([[1.0, 0.0, 0.0, 0.0]] * N)))
         else:
             vals[f.name] = torch.as_tensor(kw.pop(f.name, torch.zeros(N)), dtype=torch.float32)
     assert not kw, f"unknown RewardState fields {kw}"
