@@ -5,7 +5,8 @@ columns:
   state_nonpa: assets/columns_nopa_all
   teacher_pa: assets/columns_teacher_all   # one policy for all four cases (assets/columns_teacher: case 0 only)
 office:
-  teacher_pa: assets/office_teacher         # the office stand-in; its k_pa = 0 teacher is not trained yet
+  state_nonpa: assets/office_nopa           # iteration 825 of 900: the best validation (98.8 %), case 1 still swings
+  teacher_pa: assets/office_teacher         # the office stand-in
 racing:
   state_nonpa: assets/racing_nopa
   teacher_pa: assets/racing_teacher
