@@ -55,6 +55,9 @@ def main(argv: list[str] | None = None) -> None:
                     help="fly the non-learned policy configs/policy/NAME.yaml (e.g. classical) instead of a checkpoint")
     ap.add_argument("--find-scale", action="store_true",
                     help="with --policy classical: per case, the smallest time scale reaching 95 %% success")
+    ap.add_argument("--depth-strip", action="store_true",
+                    help="with a vision student: also write <out>/<world>_case<c>_depth_strip.png, the depth frames "
+                         "of one flight per evaluated case with the student's actions (pafl.vision.strip)")
     args = ap.parse_intermixed_args(argv)
     if args.policy is not None:
         return _fly_non_learned(args)
@@ -79,15 +82,27 @@ def main(argv: list[str] | None = None) -> None:
             print(f"pafl-eval: selected {ckpt.name} on validation starts ({run_dir}/selection.json)")
         out = Path(args.out or cfg.get("eval", {}).get("out_dir") or run_dir / "eval")
         rows = evaluate(cfg, ckpt, out, label=args.label)
+        strips = _depth_strips(cfg, ckpt, out, [int(r["case"]) for r in rows]) if args.depth_strip else []
     except USER_ERRORS as e:
         raise report_error("pafl-eval", e) from None
     print((out / "table.md").read_text())
     print(f"pafl-eval: results in {out}/results.json, table in {out}/table.md")
+    for p in strips:
+        print(f"pafl-eval: depth strip {p}")
     if not args.no_wandb and cfg.get("logger", {}).get("type") == "wandb":
         eval_id = log_to_wandb(run_dir, rows, cfg, ckpt)
         if eval_id:
             print(f"pafl-eval: metrics, table, plots and flight GIFs in wandb run {eval_id} (job_type eval, grouped "
                   f"with its training run) under {run_dir}/wandb")
+
+
+def _depth_strips(cfg: dict, ckpt: Path, out: Path, cases: list[int]) -> list[Path]:
+    from pafl.vision.strip import depth_strip
+    from pafl.vision.student import is_student_checkpoint
+
+    if not is_student_checkpoint(ckpt):
+        raise ValueError(f"--depth-strip: {ckpt} is not a vision student (a teacher sees no depth)")
+    return [depth_strip(cfg, ckpt, out, c) for c in cases]
 
 
 def _fly_non_learned(args: argparse.Namespace) -> None:

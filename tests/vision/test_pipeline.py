@@ -50,6 +50,29 @@ def test_pafl_eval_flies_the_student(smoke_run, tmp_path):
     assert [r["label"] for r in rows] == ["student"] and rows[0]["runs"] == 2
 
 
+def test_depth_strip_shows_the_frames_the_student_acted_on(smoke_run, tmp_path):
+    from pafl.cli.common import load_run_config
+    from pafl.eval.flights import evaluation_env, fly_case
+    from pafl.experiment import build_world
+    from pafl.vision.pipeline import resolve_path
+    from pafl.vision.strip import _Recording, depth_strip
+    from pafl.vision.student import student_policy_loader
+
+    d, _ = smoke_run
+    cfg, ckpt = load_run_config(d / "student"), next((d / "student").glob("model_*.pt"))
+    png = depth_strip(cfg, ckpt, tmp_path / "strip", case=0, frames=4)
+    assert png.name == "columns_case0_depth_strip.png" and png.stat().st_size > 10_000
+    env = evaluation_env(cfg, 0, 1, world=build_world(cfg, "cpu"))
+    rec = _Recording(student_policy_loader(cfg, ckpt, env))
+    flight = fly_case(env, rec)[0]
+    # one frame and one action per control step of the flight, the frames in metres within the camera's range
+    assert len(rec.frames) == len(rec.actions) == round(flight.time_s / env.dt)
+    assert all(0.0 <= float(f.min()) and float(f.max()) <= env.sensor.cam.max_range for f in rec.frames)
+    with pytest.raises(ValueError, match="--depth-strip: .* is not a vision student"):
+        from pafl.cli.evaluate import _depth_strips
+        _depth_strips(cfg, resolve_path(cfg["student"]["teacher"]), tmp_path, [0])
+
+
 def test_pafl_latency_on_the_run(smoke_run, tmp_path):
     d, _ = smoke_run
     p = run([str(BIN / "pafl-latency"), str(d), "--calls", "20", "--warmup", "5", "--out", str(tmp_path)],
