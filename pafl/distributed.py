@@ -68,7 +68,7 @@ def check(cfg: Mapping[str, Any], world: World, cuda_devices: int | None = None)
     if not 0 <= world.rank < world.world_size or not 0 <= world.local_rank < world.local_world_size:
         raise ValueError(f"torchrun: RANK={world.rank}, LOCAL_RANK={world.local_rank} do not fit WORLD_SIZE="
                          f"{world.world_size}, LOCAL_WORLD_SIZE={world.local_world_size}")
-    device = str(cfg.get("device", "cpu"))
+    device = str(cfg["device"])
     if device.startswith("cuda"):
         n = torch.cuda.device_count() if cuda_devices is None else cuda_devices
         if device not in ("cuda", f"cuda:{world.local_rank}"):
@@ -94,9 +94,9 @@ def rank_config(cfg: dict[str, Any], world: World) -> dict[str, Any]:
     if not world.is_distributed:
         return cfg
     out = copy.deepcopy(cfg)
-    if str(out.get("device", "cpu")).startswith("cuda"):
+    if str(out["device"]).startswith("cuda"):
         out["device"] = f"cuda:{world.local_rank}"
-    out["seed"] = int(cfg.get("seed", 0)) + RANK_SEED_STRIDE * world.rank
+    out["seed"] = int(cfg["seed"]) + RANK_SEED_STRIDE * world.rank
     return out
 
 

@@ -7,6 +7,7 @@ Every component is looked up by registry name and its parameters are checked bef
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import torch
@@ -20,6 +21,7 @@ from pafl.registry import (
     CASE_SAMPLERS,
     CURRICULA,
     DYNAMICS,
+    LOGGERS,
     WORLDS,
     RegistryError,
     check_keys,
@@ -36,22 +38,52 @@ _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logg
               "student", "policy"}
 
 
-_SECTION_KEYS = {
-    "train": {"max_iterations", "resume", "init_at_random_ep_len", "select_from", "validate_runs", "anneal", "evaluate",
-              "label"},
-    "eval": {"runs_per_case", "cases", "out_dir", "plots", "paper"},
-}
+@dataclass(frozen=True)
+class TrainConfig:
+    """The ``train`` section; ``configs/config.yaml`` documents each key (and shows these defaults)."""
+
+    max_iterations: int = 1500
+    resume: str | None = None
+    init_at_random_ep_len: bool = False
+    select_from: int | None = None
+    validate_runs: int | None = 20
+    anneal: dict[str, Any] | None = None
+    evaluate: bool = False
+    label: str = "teacher"
+
+
+@dataclass(frozen=True)
+class EvalConfig:
+    """The ``eval`` section; ``configs/config.yaml`` documents each key (and shows these defaults)."""
+
+    runs_per_case: int = 20
+    cases: Any = "all"
+    out_dir: str | None = None
+    plots: bool = True
+    paper: str = "teacher_pa"
+
+
+def train_settings(cfg: Mapping[str, Any]) -> TrainConfig:
+    """``cfg["train"]``, strictly (unknown keys fail); absent keys take :class:`TrainConfig`'s defaults."""
+    return from_section(TrainConfig, cfg.get("train"), "train")
+
+
+def eval_settings(cfg: Mapping[str, Any]) -> EvalConfig:
+    """``cfg["eval"]``, strictly (unknown keys fail); absent keys take :class:`EvalConfig`'s defaults."""
+    return from_section(EvalConfig, cfg.get("eval"), "eval")
 
 
 def check_root(cfg: Mapping[str, Any]) -> None:
     """Reject unknown keys at the top level and in the sections that no registry or dataclass checks, and values of
     the wrong type or out of range anywhere (:func:`pafl.validation.check_values`)."""
     check_keys(cfg, _ROOT_KEYS, "config")
-    for name, allowed in _SECTION_KEYS.items():
-        check_keys(cfg.get(name), allowed, name)
+    check_keys(cfg.get("train"), field_names(TrainConfig), "train")
+    check_keys(cfg.get("eval"), field_names(EvalConfig), "eval")
     check_keys(cfg.get("path"), field_names(PRMConfig), "path")
     check_keys((cfg.get("env") or {}).get("gamma"), field_names(GammaConfig), "env.gamma")
     check_values(cfg)  # every numeric and enumerated value: type, sign, range (pafl.validation)
+    if "logger" in cfg:  # built only when training starts: its keys are checked here, before anything runs
+        LOGGERS.check_section(cfg["logger"], "logger", key="type")
 
 
 def case_indices(spec: Any, world: World, key: str) -> list[int]:
@@ -76,7 +108,7 @@ def case_indices(spec: Any, world: World, key: str) -> list[int]:
 
 def eval_cases(cfg: Mapping[str, Any], world: World) -> list[int]:
     """The cases evaluation flies (``eval.cases``)."""
-    return case_indices((cfg.get("eval") or {}).get("cases", "all"), world, "eval.cases")
+    return case_indices(eval_settings(cfg).cases, world, "eval.cases")
 
 
 def resolve_device(device: str) -> str:

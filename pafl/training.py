@@ -20,7 +20,7 @@ from pafl.checkpoints import (  # noqa: F401  (run_checkpoint, resume_checkpoint
     run_checkpoint,
     run_checkpoints,
 )
-from pafl.experiment import build_env, validate
+from pafl.experiment import build_env, eval_settings, train_settings, validate
 from pafl.registry import check_keys
 from pafl.runner import runner_config
 
@@ -41,9 +41,9 @@ def validation_envs(cfg: dict[str, Any], world=None) -> dict[int, Any]:
     from pafl.experiment import build_world, eval_cases
 
     vcfg = copy.deepcopy(cfg)
-    vcfg["seed"] = int(cfg.get("seed", 0)) + VALIDATION_SEED_OFFSET
-    world = world or build_world(cfg, str(cfg.get("device", "cpu")))
-    runs = int(cfg["train"].get("validate_runs") or cfg.get("eval", {}).get("runs_per_case", 20))
+    vcfg["seed"] = int(cfg["seed"]) + VALIDATION_SEED_OFFSET
+    world = world or build_world(cfg, str(cfg["device"]))
+    runs = int(train_settings(cfg).validate_runs or eval_settings(cfg).runs_per_case)
     return {c: evaluation_env(vcfg, c, runs, world=world) for c in eval_cases(cfg, world)}
 
 
@@ -61,7 +61,7 @@ def score_policy(envs: dict[int, Any], policy) -> dict[str, Any]:
 
 def make_validator(cfg: dict[str, Any]):
     """The :class:`~pafl.runner.PaflRunner` validator of a training config; None with ``train.validate_runs: 0``."""
-    if cfg["train"].get("validate_runs", 0) in (0, None):
+    if train_settings(cfg).validate_runs in (0, None):
         return None
     envs = validation_envs(cfg)
     return lambda policy: score_policy(envs, policy)
@@ -72,12 +72,12 @@ def make_anneal(cfg: dict[str, Any]):
     ``train.max_iterations``."""
     from pafl.runner import Anneal
 
-    spec = cfg["train"].get("anneal")
-    if not spec:
+    train = train_settings(cfg)
+    if not train.anneal:
         return None
-    spec = dict(spec)
+    spec = dict(train.anneal)
     if spec.get("iterations") is None:
-        spec["iterations"] = int(cfg["train"]["max_iterations"])
+        spec["iterations"] = int(train.max_iterations)
     check_keys(spec, ("iterations", "desired_kl", "entropy_coef"), "train.anneal", ValueError)
     return Anneal(**spec)
 
@@ -113,7 +113,7 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     best = max(scores, key=lambda r: (r["success_rate"], -(r["time_mean_s"] or float("inf")), r["iteration"]))
     (run_dir / SELECTION_FILE).write_text(json.dumps(
         {"checkpoint": best["checkpoint"], "from_iteration": from_iteration,
-         "validation_seed": int(cfg.get("seed", 0)) + VALIDATION_SEED_OFFSET,
+         "validation_seed": int(cfg["seed"]) + VALIDATION_SEED_OFFSET,
          "runs_per_case": next(iter(envs.values())).num_envs, "cases": list(envs),
          "candidates": scores}, indent=2))
     return run_dir / best["checkpoint"]
@@ -130,7 +130,8 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     distributed.check(cfg, world)
     local = distributed.rank_config(cfg, world)  # this process's device (cuda:<LOCAL_RANK>) and seed
     run_dir = Path(run_dir)
-    resume = cfg["train"].get("resume")
+    settings = train_settings(cfg)
+    resume = settings.resume
     validate(local)
     resume_ckpt = resume_checkpoint(resume) if resume else None  # fail on a missing or damaged checkpoint now
     run_dir.mkdir(parents=True, exist_ok=True)
@@ -139,26 +140,25 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     seed_everything(int(local["seed"]))
     env = build_env(local)
     starts = env.dyn.state.pos[:2].clone()
-    runner = PaflRunner(env, runner_config(cfg, str(cfg.get("run_name", "run"))), log_dir=str(run_dir),
+    runner = PaflRunner(env, runner_config(cfg, str(cfg["run_name"])), log_dir=str(run_dir),
                         device=str(local["device"]), validator=make_validator(cfg) if world.is_main else None,
                         anneal=make_anneal(cfg))
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
-    runner.learn(int(cfg["train"]["max_iterations"]), init_at_random_ep_len=bool(cfg["train"]["init_at_random_ep_len"]))
+    runner.learn(int(settings.max_iterations), init_at_random_ep_len=bool(settings.init_at_random_ep_len))
     distributed.finish(runner, world, run_dir, int(local["seed"]), starts)  # distributed.json; no-op in one process
     if not world.is_main:
         return None
     ckpt = latest_checkpoint(run_dir)
-    if cfg["train"].get("select_from") is not None:
-        ckpt = select_checkpoint(cfg, run_dir, int(cfg["train"]["select_from"]))
+    if settings.select_from is not None:
+        ckpt = select_checkpoint(cfg, run_dir, int(settings.select_from))
         print(f"pafl-train: selected {ckpt.name} on validation starts ({run_dir / SELECTION_FILE})")
-    if cfg["train"].get("evaluate", False):
+    if settings.evaluate:
         from pafl.eval.evaluate import evaluate, log_to_wandb
 
-        label = cfg["train"].get("label") or "teacher"
-        rows = evaluate(cfg, ckpt, run_dir / "eval", label=label)
+        rows = evaluate(cfg, ckpt, run_dir / "eval", label=settings.label)
         print((run_dir / "eval" / "table.md").read_text())
-        if cfg.get("logger", {}).get("type") == "wandb":
+        if (cfg.get("logger") or {}).get("type") == "wandb":
             import wandb
 
             if wandb.run is not None:

@@ -93,3 +93,87 @@ def test_all_registries_are_populated_where_the_package_registers():
     assert {"none", "path_starts"} <= set(ALL["curriculum"].names())
     assert {"map", "forest"} <= set(ALL["world"].names())
 
+
+
+# ---------------------------------------------------------------------- the one builder of config sections
+def test_build_section_checks_the_section_less_what_pafl_provides(reg):
+    section = {"name": "plain", "colour": "blue"}
+    assert reg.build_section(section, "widget", size=4) == ("plain", 4, "blue")
+    assert section == {"name": "plain", "colour": "blue"}  # the caller's section is not touched
+    with pytest.raises(RegistryError, match=r"widget 'plain' has no parameter\(s\) \['size'\]; it takes: \['colour'\]"):
+        reg.build_section({"name": "plain", "size": 2}, "widget", size=4)  # a provided name is not the section's
+    with pytest.raises(RegistryError, match=r"no parameter\(s\) \['color'\]"):
+        reg.check_section({"name": "plain", "color": "blue"}, "widget", provided=("size",))
+    with pytest.raises(RegistryError, match="config 'widget' needs a 'name' key"):
+        reg.build_section({"colour": "blue"}, "widget", size=1)
+
+
+def test_a_missing_section_is_the_entry_none_and_key_may_be_another_name(reg):
+    reg.register("none")(lambda: "nothing")
+    assert reg.build_section(None, "widget") == "nothing"
+    assert reg.build_section({"type": "plain", "colour": "x"}, "widget", key="type", size=1) == ("plain", 1, "x")
+
+
+def test_from_section_is_strict_and_takes_the_dataclass_defaults():
+    from dataclasses import dataclass
+
+    from pafl.registry import check_keys, from_section
+
+    @dataclass
+    class Box:
+        width: float = 1.0
+        depth: float = 2.0
+        count: int = 0
+
+    assert from_section(Box, {"width": 3.0}, "box", count=5) == Box(3.0, 2.0, 5)
+    assert from_section(Box, None, "box") == Box()
+    with pytest.raises(ValueError, match=r"box: unknown key\(s\) \['count', 'hight'\]; allowed: \['depth', 'width'\]"):
+        from_section(Box, {"hight": 1.0, "count": 2}, "box", ValueError, count=5)
+    with pytest.raises(RegistryError, match=r"x: unknown key\(s\) \['b'\]; allowed: \['a'\]"):
+        check_keys({"a": 1, "b": 2}, ("a",), "x")
+
+
+def test_every_none_and_every_logger_is_a_registry_entry():
+    from pafl.logging import runner_logger_cfg
+    from pafl.registry import LOGGERS
+
+    for kind in ("curriculum", "guard", "sensor", "encoder", "distiller", "student", "logger"):
+        assert "none" in ALL[kind], kind
+    assert set(LOGGERS.names()) >= {"none", "tensorboard", "wandb"}
+    assert runner_logger_cfg({"type": "tensorboard"}) == "tensorboard"
+    assert runner_logger_cfg(None) == {"class_name": "pafl.logging:NullWriter"}
+    assert runner_logger_cfg({"type": "wandb", "project": "p"}) == {
+        "class_name": "pafl.logging:PaflWandbWriter", "project_name": "p", "mode": "offline"}
+    with pytest.raises(RegistryError, match=r"logger 'wandb' has no parameter\(s\) \['projet'\]"):
+        runner_logger_cfg({"type": "wandb", "projet": "p"})
+
+
+def test_a_misspelt_logger_key_fails_validation_before_training():
+    import copy
+
+    from pafl.experiment import check_root
+    from tests.helpers import composed
+
+    cfg = copy.deepcopy(composed("logger=wandb"))
+    cfg["logger"]["projet"] = "x"
+    with pytest.raises(RegistryError, match="projet"):
+        check_root(cfg)
+
+
+def test_section_defaults_live_in_one_place_and_match_the_yaml():
+    """The dataclass-backed sections' defaults are what configs/ shows (train.label, student.collect.steps had
+    drifted apart before)."""
+    import dataclasses
+
+    import yaml
+
+    from pafl.experiment import EvalConfig, TrainConfig, eval_settings, train_settings
+    from pafl.vision.pipeline import CollectConfig
+    from tests.helpers import CONFIGS, composed
+
+    cfg = composed()
+    assert dataclasses.asdict(train_settings(cfg)) == dataclasses.asdict(TrainConfig()) == cfg["train"]
+    assert dataclasses.asdict(eval_settings(cfg)) == dataclasses.asdict(EvalConfig()) == cfg["eval"]
+    for student in ("mlp", "gru"):
+        collect = yaml.safe_load((CONFIGS / "student" / f"{student}.yaml").read_text())["collect"]
+        assert dataclasses.asdict(CollectConfig()) == collect, student

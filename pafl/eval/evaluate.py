@@ -13,9 +13,10 @@ import torch
 
 from pafl.dynamics import QuadParams
 from pafl.eval.flights import CaseResult, evaluation_env, fly_case
-from pafl.experiment import build_world
+from pafl.experiment import build_world, eval_cases, eval_settings
 from pafl.guards import build_guard
 from pafl.path.prm import PRMConfig, cached_path
+from pafl.registry import from_section, split_section
 from pafl.transfer import perturbations_for
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
@@ -27,8 +28,8 @@ def load_policy(cfg: dict[str, Any], checkpoint: str | Path, env):
     from pafl.runner import SafeOnPolicyRunner, runner_config
 
     runner = SafeOnPolicyRunner(env, runner_config(cfg, "eval") | {"logger": "tensorboard"}, log_dir=None,
-                            device=str(cfg.get("device", "cpu")))
-    runner.load(str(checkpoint), map_location=str(cfg.get("device", "cpu")))
+                            device=str(cfg["device"]))
+    runner.load(str(checkpoint), map_location=str(cfg["device"]))
     return runner.get_inference_policy()
 
 
@@ -63,10 +64,10 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    ev = cfg.get("eval", {})
-    runs = int(ev.get("runs_per_case", 20))
-    world = build_world(cfg, str(cfg.get("device", "cpu")))
-    cases = range(len(world.cases)) if ev.get("cases", "all") == "all" else [int(c) for c in ev["cases"]]
+    ev = eval_settings(cfg)
+    runs = int(ev.runs_per_case)
+    world = build_world(cfg, str(cfg["device"]))
+    cases = eval_cases(cfg, world)
     quad = QuadParams.from_dict(dict(cfg["quad"]))
     paper = paper_rows()
     loader, label = student_or_teacher(checkpoint, policy_loader, label)
@@ -75,23 +76,23 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     for c in cases:
         env = evaluation_env(cfg, c, runs, world=world)
         policy = loader(cfg, checkpoint, env)
-        transfer = perturbations_for(cfg.get("transfer"), env, seed=int(cfg.get("seed", 0)) + 2000 + c)
+        transfer = perturbations_for(cfg.get("transfer"), env, seed=int(cfg["seed"]) + 2000 + c)
         guard = build_guard(cfg.get("guard"), quad, world, runs, env.device)  # the nominal model
         judge = build_guard(cfg.get("guard"), env.dyn.quad, world, runs, env.device)  # the flown vehicle
         res = CaseResult(world.name, c, world.case(c).name, fly_case(env, policy, transfer, guard, judge),
-                         guard=(cfg.get("guard") or {}).get("name", "none"))
+                         guard=split_section(cfg.get("guard"), "guard")[0])
         s = res.summary()
         s["label"] = label
         s.update(getattr(policy, "summary", dict)())  # a non-learned policy's own fields (plan_time_s, ...)
         s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
         s["path_length_m"] = env.path.length
         ref = paper.get((world.name, c))
-        col = str(ev.get("paper", "teacher_pa"))
+        col = str(ev.paper)
         s["paper_policy"] = col
         s["paper_time_s"] = ref.get(f"{col}_time_s") if ref else None
         s["paper_success_pct"] = ref.get(f"{col}_success_pct") if ref else None
-        if ev.get("plots", True):
-            path = cached_path(world, world.case(c), PRMConfig(**cfg.get("path", {})))
+        if ev.plots:
+            path = cached_path(world, world.case(c), from_section(PRMConfig, cfg.get("path"), "path"))
             trajs = [{"pos": f.pos.numpy(), "vel": f.vel.numpy(), "success": f.success} for f in res.flights]
             s["plots"] = [str(p) for p in plot_trajectories(
                 world, trajs, path=path.vertices.cpu().numpy(),

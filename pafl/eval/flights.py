@@ -188,4 +188,4 @@ def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) 
     cfg["curriculum"] = {"name": "none"}
     quad = overrides.pop("quad", None) or QuadParams.from_dict(dict(cfg["quad"]))
     overrides["quad"] = TransferConfig.from_dict(cfg.get("transfer")).flown_quad(quad)
-    return build_env(cfg, num_envs=runs, case=case, seed=int(cfg.get("seed", 0)) + 1000 + case, **overrides)
+    return build_env(cfg, num_envs=runs, case=case, seed=int(cfg["seed"]) + 1000 + case, **overrides)

@@ -88,8 +88,8 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
         raise ValueError(f"student.collect.action_noise: a standard deviation >= 0 (got {noise})")
     check_camera(cfg)
     DISTILLERS.check_section(cfg["distill"], "distill")
-    ckpt = resolve_path(st.get("teacher", ""))
-    if not st.get("teacher") or not ckpt.is_file():
+    ckpt = resolve_path(st["teacher"]) if st.get("teacher") else None
+    if ckpt is None or not ckpt.is_file():
         raise FileNotFoundError(f"student.teacher: no checkpoint at {st.get('teacher')!r}")
     teacher_config(cfg, ckpt)
     if st.get("from_run"):
@@ -196,7 +196,7 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     st = cfg["student"]
     ckpt = resolve_path(st["teacher"])
     tcfg = teacher_config(cfg, ckpt)
-    world = build_world(cfg, str(cfg.get("device", "cpu")))
+    world = build_world(cfg, str(cfg["device"]))
     camera = build_camera(cfg, world)
     h, w, max_range = int(camera.cam.height), int(camera.cam.width), float(camera.cam.max_range)
     col = collect_config(st)
@@ -211,7 +211,7 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
 
     env = make_env(n, seed)
     # The student trains on student.threads torch threads (1: no oversubscription on a shared CPU).
-    torch.set_num_threads(int(st.get("threads", 1)))
+    torch.set_num_threads(int(st["threads"]))
     teacher = load_teacher(ckpt, tcfg["algo"]["actor"], env.get_observations())
     timings: dict[str, float] = {}
 

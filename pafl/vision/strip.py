@@ -52,7 +52,7 @@ def depth_strip(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path
 
     if frames < 1:
         raise ValueError(f"depth strip: frames must be >= 1 (got {frames})")
-    world = build_world(cfg, str(cfg.get("device", "cpu")))
+    world = build_world(cfg, str(cfg["device"]))
     env = evaluation_env(cfg, case, 1, world=world)
     rec = _Recording(student_policy_loader(cfg, checkpoint, env))
     flight = fly_case(env, rec)[0]

@@ -238,7 +238,8 @@ def build_student(name: str, encoder: nn.Module, latent_dim: int, max_range: flo
 
     if "inputs" in params:
         params["inputs"] = tuple(params["inputs"])
-    return STUDENTS.build(name, encoder=encoder, latent_dim=int(latent_dim), max_range=float(max_range), **params)
+    return STUDENTS.build_section({"name": name, **params}, "student", encoder=encoder, latent_dim=int(latent_dim),
+                                  max_range=float(max_range))
 
 
 def new_student(autoencoder: nn.Module, max_range: float, hidden_dims=(256, 256), activation: str = "elu",
@@ -297,7 +298,7 @@ def student_policy_loader(cfg: dict[str, Any], checkpoint: str | Path, env):
     not match the one the student learnt on."""
     from pafl.vision.data import attach_camera
 
-    student, meta = load_student(checkpoint, str(cfg.get("device", "cpu")))
+    student, meta = load_student(checkpoint, str(cfg["device"]))
     cam = attach_camera(env, cfg)
     shape, rng = (int(cam.cam.height), int(cam.cam.width)), float(cam.cam.max_range)
     if shape != (meta["height"], meta["width"]) or abs(rng - meta["max_range"]) > 1e-6:
