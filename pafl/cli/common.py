@@ -53,6 +53,12 @@ def load_run_config(path: str | Path) -> dict[str, Any]:
 USER_ERRORS = (KeyError, ValueError, FileNotFoundError, RuntimeError)
 
 
+def print_table(table: Path, line: str) -> None:
+    """The Markdown table a command wrote, then one line that says where its results are."""
+    print(table.read_text())
+    print(line)
+
+
 def close_progress_bars() -> None:
     """Close every open tqdm bar, so that what is printed next starts on a line of its own."""
     from tqdm import tqdm

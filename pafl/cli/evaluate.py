@@ -16,7 +16,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from pafl.cli.common import USER_ERRORS, report_error
+from pafl.cli.common import USER_ERRORS, print_table, report_error
 
 
 def apply_presets(cfg: dict, presets: list[str]) -> dict:
@@ -66,6 +66,7 @@ def main(argv: list[str] | None = None) -> None:
     try:
         from pafl.cli.common import load_run_config
         from pafl.eval.evaluate import evaluate, log_to_wandb
+        from pafl.experiment import eval_settings
         from pafl.training import run_checkpoint, select_checkpoint
         from pafl.validation import check_values
 
@@ -80,13 +81,12 @@ def main(argv: list[str] | None = None) -> None:
                 raise ValueError("--select-from needs a run dir, not a checkpoint file")
             ckpt = select_checkpoint(cfg, run_dir, args.select_from)
             print(f"pafl-eval: selected {ckpt.name} on validation starts ({run_dir}/selection.json)")
-        out = Path(args.out or cfg.get("eval", {}).get("out_dir") or run_dir / "eval")
+        out = Path(args.out or eval_settings(cfg).out_dir or run_dir / "eval")
         rows = evaluate(cfg, ckpt, out, label=args.label)
         strips = _depth_strips(cfg, ckpt, out, [int(r["case"]) for r in rows]) if args.depth_strip else []
     except USER_ERRORS as e:
         raise report_error("pafl-eval", e) from None
-    print((out / "table.md").read_text())
-    print(f"pafl-eval: results in {out}/results.json, table in {out}/table.md")
+    print_table(out / "table.md", f"pafl-eval: results in {out}/results.json, table in {out}/table.md")
     for p in strips:
         print(f"pafl-eval: depth strip {p}")
     if not args.no_wandb and cfg.get("logger", {}).get("type") == "wandb":
@@ -114,7 +114,9 @@ def _fly_non_learned(args: argparse.Namespace) -> None:
 
         overrides = [*([args.checkpoint] if args.checkpoint else []), *args.overrides]
         cfg = compose([f"policy={args.policy}", "logger=none", *overrides])
-        out = Path(args.out or cfg.get("eval", {}).get("out_dir") or Path("runs") / args.policy / "eval")
+        from pafl.experiment import eval_settings
+
+        out = Path(args.out or eval_settings(cfg).out_dir or Path("runs") / args.policy / "eval")
         if args.find_scale:
             rows = safe_time_scale(cfg, out)
             (out / "table.md").write_text(markdown_table(rows))
@@ -122,8 +124,7 @@ def _fly_non_learned(args: argparse.Namespace) -> None:
             evaluate_classical(cfg, out, label=None if args.label == "teacher" else args.label)
     except USER_ERRORS as e:
         raise report_error("pafl-eval", e) from None
-    print((out / "table.md").read_text())
-    print(f"pafl-eval: results in {out}, table in {out}/table.md")
+    print_table(out / "table.md", f"pafl-eval: results in {out}, table in {out}/table.md")
 
 
 if __name__ == "__main__":

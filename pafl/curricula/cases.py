@@ -9,10 +9,11 @@ from __future__ import annotations
 
 import torch
 
+from pafl.curricula.strategies import NoState
 from pafl.registry import CASE_SAMPLERS
 
 
-class CaseSampler:
+class CaseSampler(NoState):
     """Interface: :meth:`setup` once with the number of cases, :meth:`sample` per reset, :meth:`update` with
     the outcomes of finished episodes."""
 
@@ -27,19 +28,6 @@ class CaseSampler:
 
     def update(self, slot: torch.Tensor, success: torch.Tensor) -> None:
         """``slot`` ``(M,)`` long and ``success`` ``(M,)`` bool of episodes that started at their case start."""
-
-    def state(self) -> dict[str, float]:
-        """Scalars to log under ``Curriculum/``."""
-        return {}
-
-    def state_dict(self) -> dict[str, list]:
-        """What a resumed run needs to go on sampling as this one did (saved in checkpoints); plain lists."""
-        return {}
-
-    def load_state_dict(self, state: dict[str, list]) -> None:
-        """Take back :meth:`state_dict` (after :meth:`setup`); a state of another shape raises ValueError."""
-        if state:
-            raise ValueError(f"{type(self).__name__} keeps no state; got {sorted(state)}")
 
 
 @CASE_SAMPLERS.register("uniform")

@@ -12,7 +12,24 @@ import torch
 from pafl.registry import CURRICULA
 
 
-class Curriculum:
+class NoState:
+    """What a component without state to log or resume answers (curricula and case samplers share it)."""
+
+    def state(self) -> dict[str, float]:
+        """Scalars to log under ``Curriculum/``."""
+        return {}
+
+    def state_dict(self) -> dict[str, list]:
+        """What a resumed run needs to go on where this one stopped (saved in checkpoints); plain lists."""
+        return {}
+
+    def load_state_dict(self, state: dict[str, list]) -> None:
+        """Take back :meth:`state_dict` (after ``setup``); a state of another shape raises ValueError."""
+        if state:
+            raise ValueError(f"{type(self).__name__} keeps no state; got {sorted(state)}")
+
+
+class Curriculum(NoState):
     """Interface: ``along_path`` picks resets that start along the path; ``update`` sees outcomes.
 
     A multi-case env calls :meth:`setup` with its number of cases and passes each reset's and outcome's case
@@ -33,19 +50,6 @@ class Curriculum:
     def update(self, success: torch.Tensor, slot: torch.Tensor | None = None) -> None:
         """Outcomes ``(M,)`` bool of episodes that started at the case start and just ended (their case slots
         ``slot`` ``(M,)``)."""
-
-    def state(self) -> dict[str, float]:
-        """Scalars to log under ``Curriculum/``."""
-        return {}
-
-    def state_dict(self) -> dict[str, list]:
-        """What a resumed run needs to go on where this one stopped (saved in checkpoints); plain lists."""
-        return {}
-
-    def load_state_dict(self, state: dict[str, list]) -> None:
-        """Take back :meth:`state_dict` (after :meth:`setup`); a state of another shape raises ValueError."""
-        if state:
-            raise ValueError(f"{type(self).__name__} keeps no state; got {sorted(state)}")
 
 
 @CURRICULA.register("none")

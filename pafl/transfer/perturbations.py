@@ -34,7 +34,8 @@ _NOISE_KEYS = ("pos", "vel", "att", "omega")
 
 @dataclass(frozen=True)
 class TransferConfig:
-    """The ``transfer`` section; :meth:`from_dict` rejects unknown keys."""
+    """The ``transfer`` section (each key described in the module docstring); :meth:`from_dict` rejects unknown
+    keys and values out of range."""
 
     action_delay_s: float = 0.0
     obs_delay_s: float = 0.0

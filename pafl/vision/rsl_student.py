@@ -102,10 +102,7 @@ class RslRecurrentVisionStudent(RNNModel):
         z = self.core.embed(depth_to_input(obs["depth"], self.core.max_range))
         return self.rnn(self.core.features(z, obs["student"]), masks, hidden_state).squeeze(0)
 
-    def train(self, mode: bool = True) -> RslRecurrentVisionStudent:
-        super().train(mode)
-        self.core.encoder.eval()
-        return self
+    train = RslVisionStudent.train  # the frozen encoder stays in eval mode
 
     def to_student(self) -> StudentPolicy:
         """The recurrent :class:`StudentPolicy` with this model's encoder, normaliser, GRU and MLP."""
