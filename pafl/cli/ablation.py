@@ -13,6 +13,12 @@ the other. ``--profile smoke`` shrinks every budget so that the whole loop runs 
 ``--reuse <sweep dir>`` skips the teachers' training and takes theirs from that dir (one
 ``<job>/`` run dir per teacher, evaluated by ``train.evaluate=true``); ``--teachers-only`` stops
 after step 1.
+
+``--seeds N [--worlds W ...] [--runs R]`` is Table III with statistics instead (:mod:`pafl.eval.table3`): from the
+shipped PA and k_pa = 0 teachers of each world (``assets/table1.yaml``), N distillation seeds each, every student
+and its teacher flown R times per case (default 50), then ``comparison.json`` / ``comparison.md`` with the mean
+success over seeds and its t interval, the pooled flights' Wilson interval, flight time and yaw error, and the same
+tables as a wandb (offline) run grouped by the study's folder. Finished seeds are kept: the same ``--out`` resumes.
 """
 
 from __future__ import annotations
@@ -103,9 +109,21 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--launcher", default=None, metavar="NAME",
                     help="Hydra launcher of the teachers' sweep: basic (one after the other), joblib (side by side "
                          "on this machine), submitit_local, slurm / submitit_slurm (docs/scaling.md)")
-    ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for the teachers' training")
+    ap.add_argument("--seeds", type=int, default=None, metavar="N",
+                    help="Table III with statistics: N distillation seeds per shipped teacher (see above)")
+    ap.add_argument("--worlds", nargs="+", default=["racing_mw"], metavar="WORLD",
+                    help="with --seeds: the worlds (columns, office, racing, racing_mw)")
+    ap.add_argument("--runs", type=int, default=50, help="with --seeds: evaluation flights per case and policy")
+    ap.add_argument("--out", type=Path, default=None, help="with --seeds: the study's folder (default "
+                                                            "runs/ablation/seeds_<worlds>)")
+    ap.add_argument("--manifest", type=Path, default=Path("assets/table1.yaml"),
+                    help="with --seeds: the shipped teachers (world -> policy -> run dir)")
+    ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for the teachers' training (with --seeds: "
+                                                 "for every student's pafl-vision run)")
     args = ap.parse_args(argv)
     profile = PROFILES[args.profile]
+    if args.seeds is not None:
+        return seeds_study(args, profile)
     from pafl.cli.common import config_dir
     from pafl.cli.launch import check_launcher, sweep_overrides
 
@@ -133,6 +151,32 @@ def main(argv: list[str] | None = None) -> None:
     (sweep_dir / "comparison.md").write_text(table)
     print(table)
     print(f"pafl-ablation: {sweep_dir}/comparison.md")
+
+
+def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None:
+    """``--seeds``: distil N students per shipped teacher and world, then the Table III with intervals."""
+    from pafl.eval import table3
+    from pafl.eval.table1 import load_manifest
+
+    if args.seeds < 1 or args.runs < 1:
+        raise SystemExit(f"pafl-ablation: error: --seeds and --runs must be >= 1 (got {args.seeds}, {args.runs})")
+    out = args.out or Path("runs/ablation") / f"seeds_{'_'.join(args.worlds)}"
+    try:
+        jobs = table3.plan_jobs(load_manifest(args.manifest), args.worlds, range(args.seeds), out)
+    except (ValueError, FileNotFoundError) as e:
+        raise SystemExit(f"pafl-ablation: error: {e}") from None
+    todo = [j for j in jobs if not j.done(args.runs)]
+    print(f"pafl-ablation: {len(jobs)} students ({len(jobs) - len(todo)} already done) in {out}", flush=True)
+    extra = [o for o in [*profile["vision"], *args.overrides] if not o.startswith("eval.runs_per_case=")]  # --runs
+    for job in todo:
+        table3.run_job(job, args.runs, extra)
+    rows, per_seed = table3.aggregate(jobs)
+    (out / "comparison.json").write_text(json.dumps({"rows": rows, "per_seed": per_seed}, indent=2))
+    table = table3.markdown(rows)
+    (out / "comparison.md").write_text(table)
+    run_id = table3.log_wandb(out, rows, per_seed)
+    print(table)
+    print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")
 
 
 if __name__ == "__main__":

@@ -20,3 +20,23 @@ def wilson_interval(successes: int, n: int, z: float = 1.959964) -> tuple[float,
     centre = (p + z * z / (2 * n)) / denom
     half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
     return max(0.0, centre - half), min(1.0, centre + half)
+
+
+# two-sided 95 % quantiles of Student's t, by degrees of freedom (1..30); beyond 30 the normal 1.96 is within 2 %
+_T975 = (12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228, 2.201, 2.179, 2.160, 2.145, 2.131,
+         2.120, 2.110, 2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052, 2.048, 2.045, 2.042)
+
+
+def t_interval(values: list[float], lo: float = 0.0, hi: float = 1.0) -> tuple[float, float, float]:
+    """Mean of ``values`` (e.g. one success rate per seed) and its 95 % t interval over them, clipped to
+    ``[lo, hi]``: ``(mean, low, high)``. One value has no spread to estimate: its interval is ``[lo, hi]``."""
+    if not values:
+        raise ValueError("t_interval: no values")
+    k = len(values)
+    mean = sum(values) / k
+    if k == 1:
+        return mean, lo, hi
+    sd = math.sqrt(sum((v - mean) ** 2 for v in values) / (k - 1))
+    t = _T975[k - 2] if k - 1 <= len(_T975) else 1.959964
+    half = t * sd / math.sqrt(k)
+    return mean, max(lo, mean - half), min(hi, mean + half)

@@ -1,0 +1,175 @@
+"""Table III with statistics: PA vs k_pa = 0 students over several distillation seeds, on any Table I world.
+
+For each world, teacher row (``state_nonpa``: k_pa = 0, ``teacher_pa``: PA; the shipped teachers of
+``assets/table1.yaml``) and distillation seed, one ``pafl-vision`` run distils a student from that teacher and
+evaluates teacher and student on the same starts (``<out>/<world>/<row>_s<seed>/eval/{teacher,student}``).
+Runs already complete (with the asked number of evaluation runs) are kept, so a stopped study resumes.
+:func:`aggregate` turns them into one row per world, case and policy: the mean success over seeds with a
+t interval over seeds, the Wilson interval of the pooled flights, each seed's rate, flight time and yaw error.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from collections.abc import Iterable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pafl.eval.stats import t_interval, wilson_interval
+
+# the student experiment per world (each distils from a student.teacher given on the command line)
+STUDENT_EXPERIMENTS = {"columns": "columns_student_all", "office": "office_student_all",
+                       "racing": "racing_student_all", "racing_mw": "racing_mw_student"}
+TEACHER_ROWS = ("state_nonpa", "teacher_pa")
+STUDENT_OF = {"state_nonpa": "student_nonpa", "teacher_pa": "student_pa"}
+PAPER_NAMES = {"state_nonpa": "non-PA state (teacher)", "student_nonpa": "non-PA vision (student)",
+               "teacher_pa": "PA state (teacher)", "student_pa": "PA vision (student)"}
+
+
+@dataclass(frozen=True)
+class Job:
+    """One distillation: ``world``'s ``row`` teacher (its checkpoint), seed, run dir."""
+
+    world: str
+    row: str
+    seed: int
+    teacher: Path
+    run_dir: Path
+
+    def done(self, runs: int) -> bool:
+        """Whether the run's student and teacher evaluations exist with ``runs`` flights per case."""
+        for who in ("teacher", "student"):
+            f = self.run_dir / "eval" / who / "results.json"
+            if not f.is_file():
+                return False
+            cases = json.loads(f.read_text())["cases"]
+            if not cases or any(int(c["runs"]) != runs for c in cases):
+                return False
+        return True
+
+
+def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds: Iterable[int],
+              out: Path) -> list[Job]:
+    """Every (world, teacher row, seed) of the study; fails naming the world whose teacher is not shipped."""
+    from pafl.training import run_checkpoint
+
+    jobs = []
+    for world in worlds:
+        if world not in STUDENT_EXPERIMENTS:
+            raise ValueError(f"table3: world {world!r} has no student experiment; choose from "
+                             f"{', '.join(STUDENT_EXPERIMENTS)}")
+        shipped = manifest.get(world, {})
+        missing = [r for r in TEACHER_ROWS if r not in shipped]
+        if missing:
+            raise ValueError(f"table3: {world}: no shipped {' and '.join(missing)} teacher in the manifest")
+        for row in TEACHER_ROWS:
+            ckpt = run_checkpoint(shipped[row]).resolve()
+            jobs += [Job(world, row, int(s), ckpt, out / world / f"{row}_s{int(s)}") for s in seeds]
+    return jobs
+
+
+def run_job(job: Job, runs: int, overrides: list[str]) -> None:
+    """Distil and evaluate one student with ``pafl-vision`` (its own process and log in the run dir)."""
+    job.run_dir.mkdir(parents=True, exist_ok=True)
+    cmd = [str(Path(sys.executable).with_name("pafl-vision")), f"experiment={STUDENT_EXPERIMENTS[job.world]}",
+           f"student.teacher={job.teacher}", f"seed={job.seed}", f"eval.runs_per_case={runs}", "eval.plots=false",
+           f"run_name={job.world}_{STUDENT_OF[job.row]}_s{job.seed}", f"hydra.run.dir={job.run_dir}", *overrides]
+    print("pafl-ablation:", " ".join(cmd), flush=True)
+    with open(job.run_dir / "pafl-vision.log", "w") as log:
+        subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT)
+
+
+def _cases(job: Job, who: str) -> list[dict[str, Any]]:
+    return json.loads((job.run_dir / "eval" / who / "results.json").read_text())["cases"]
+
+
+def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """(rows, per-seed rows). A row per world, case and policy (the teacher and the student of each teacher
+    row): ``success_mean`` over seeds with ``success_ci95_seeds`` (t interval over seeds), the pooled
+    ``successes``/``flights`` with ``success_ci95_pooled`` (Wilson), ``time_mean_s`` ± ``time_std_s`` (over
+    the successful flights of all seeds), ``yaw_error_deg`` (mean of the seeds' medians), the paper's figure."""
+    per_seed: list[dict[str, Any]] = []
+    for job in jobs:
+        for who, policy in (("teacher", job.row), ("student", STUDENT_OF[job.row])):
+            for c in _cases(job, who):
+                per_seed.append({"world": job.world, "case": int(c["case"]), "policy": policy, "seed": job.seed,
+                                 "success_rate": c["success_rate"], "runs": int(c["runs"]),
+                                 "time_mean_s": c["time_mean_s"], "time_std_s": c["time_std_s"],
+                                 "yaw_error_deg": c.get("yaw_error_deg_median"), "pmm_bound_s": c["pmm_bound_s"],
+                                 "paper_success_pct": c.get("paper_success_pct"),
+                                 "paper_time_s": c.get("paper_time_s"), "run_dir": str(job.run_dir)})
+    order = {p: i for i, p in enumerate(("state_nonpa", "student_nonpa", "teacher_pa", "student_pa"))}
+    keys = sorted({(r["world"], r["case"], r["policy"]) for r in per_seed},
+                  key=lambda k: (k[0], k[1], order[k[2]]))
+    rows = []
+    for world, case, policy in keys:
+        group = sorted((r for r in per_seed if (r["world"], r["case"], r["policy"]) == (world, case, policy)),
+                       key=lambda r: r["seed"])
+        rates = [r["success_rate"] for r in group]
+        k = sum(round(r["success_rate"] * r["runs"]) for r in group)
+        n = sum(r["runs"] for r in group)
+        mean, lo, hi = t_interval(rates)
+        wl, wh = wilson_interval(k, n)
+        ok = [(r["time_mean_s"], r["time_std_s"], round(r["success_rate"] * r["runs"])) for r in group
+              if r["time_mean_s"] is not None]
+        t_mean = t_std = None
+        if ok:  # pooled over every successful flight of every seed (each seed's mean and std, weighted by count)
+            m = sum(c for *_, c in ok)
+            t_mean = sum(t * c for t, _, c in ok) / m
+            t_std = math.sqrt(sum(c * (s * s + (t - t_mean) ** 2) for t, s, c in ok) / m)
+        yaws = [r["yaw_error_deg"] for r in group if r["yaw_error_deg"] is not None]
+        rows.append({"world": world, "case": case, "policy": policy, "name": PAPER_NAMES[policy],
+                     "seeds": [r["seed"] for r in group], "success_per_seed": rates,
+                     "success_mean": mean, "success_ci95_seeds": [lo, hi],
+                     "successes": k, "flights": n, "success_ci95_pooled": [round(wl, 4), round(wh, 4)],
+                     "time_mean_s": t_mean, "time_std_s": t_std,
+                     "yaw_error_deg": sum(yaws) / len(yaws) if yaws else None,
+                     "pmm_bound_s": group[0]["pmm_bound_s"], "paper_success_pct": group[0]["paper_success_pct"],
+                     "paper_time_s": group[0]["paper_time_s"]})
+    return rows, per_seed
+
+
+def markdown(rows: list[dict[str, Any]]) -> str:
+    """Table III-shaped markdown, one line per world, case and policy."""
+    lines = ["| World | Case | Policy | Seeds | Success per seed [%] | Mean success [%] (95 % t, seeds) | "
+             "Pooled [%] (95 % Wilson, flights) | Flight time [s] | Yaw error [°] | Paper: success [%], time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lo, hi = r["success_ci95_seeds"]
+        wl, wh = r["success_ci95_pooled"]
+        t = "–" if r["time_mean_s"] is None else f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}"
+        yaw = "–" if r["yaw_error_deg"] is None else f"{r['yaw_error_deg']:.0f}"
+        paper = "–" if r["paper_success_pct"] in (None, "") else \
+            f"{r['paper_success_pct']}, {r['paper_time_s'] if r['paper_time_s'] not in (None, '') else '–'}"
+        seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
+        ci = f"[{100 * lo:.0f}–{100 * hi:.0f}]" if len(r["seeds"]) > 1 else "(one seed)"
+        lines.append(f"| {r['world']} | {r['case']} | {r['name']} | {len(r['seeds'])} | {seeds} | "
+                     f"{100 * r['success_mean']:.0f} {ci} | {100 * r['successes'] / r['flights']:.0f} "
+                     f"[{100 * wl:.0f}–{100 * wh:.0f}] of {r['flights']} | {t} | {yaw} | {paper} |")
+    return "\n".join(lines) + "\n"
+
+
+def log_wandb(out: Path, rows: list[dict[str, Any]], per_seed: list[dict[str, Any]]) -> str:
+    """The table and the per-seed rows as wandb Tables in one offline run, ``job_type="ablation"``, grouped by
+    the study's folder name (the sweep). Returns the run id."""
+    import os
+
+    import wandb
+
+    os.environ.setdefault("WANDB_MODE", "offline")
+    os.environ.setdefault("WANDB_SILENT", "true")
+    run = wandb.init(project="pafl", group=out.name, job_type="ablation", dir=str(out), name=f"{out.name}-table3",
+                     config={"worlds": sorted({r["world"] for r in rows}),
+                             "seeds": sorted({s for r in rows for s in r["seeds"]})})
+    cols = ["world", "case", "policy", "success_mean", "successes", "flights", "time_mean_s", "yaw_error_deg"]
+    run.log({"table3/rows": wandb.Table(columns=[*cols, "ci_seeds_lo", "ci_seeds_hi"],
+                                        data=[[r[c] for c in cols] + list(r["success_ci95_seeds"]) for r in rows])})
+    scols = ["world", "case", "policy", "seed", "success_rate", "runs", "time_mean_s", "yaw_error_deg"]
+    run.log({"table3/per_seed": wandb.Table(columns=scols, data=[[r[c] for c in scols] for r in per_seed])})
+    run_id = run.id
+    run.finish()
+    return run_id

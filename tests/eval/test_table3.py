@@ -1,0 +1,84 @@
+"""Table III with statistics (pafl.eval.table3, `pafl-ablation --seeds`): the aggregation by hand."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from pafl.eval.stats import t_interval, wilson_interval
+from pafl.eval.table3 import Job, aggregate, markdown, plan_jobs
+
+
+def _write(job: Job, who: str, rate: float, runs: int, t: float | None, sd: float | None, yaw: float) -> None:
+    d = job.run_dir / "eval" / who
+    d.mkdir(parents=True, exist_ok=True)
+    case = {"case": 0, "success_rate": rate, "runs": runs, "time_mean_s": t, "time_std_s": sd,
+            "yaw_error_deg_median": yaw, "pmm_bound_s": 0.93, "paper_success_pct": "100", "paper_time_s": "1.10"}
+    (d / "results.json").write_text(json.dumps({"cases": [case]}))
+
+
+def test_t_interval_by_hand():
+    mean, lo, hi = t_interval([0.6, 0.8, 1.0])  # sd 0.2, t(0.975, 2) = 4.303: half = 4.303 * 0.2 / sqrt(3)
+    assert mean == pytest.approx(0.8) and lo == pytest.approx(0.8 - 4.303 * 0.2 / math.sqrt(3))
+    assert hi == 1.0  # clipped to a rate
+    assert t_interval([0.5, 0.5]) == (0.5, 0.5, 0.5)
+    assert t_interval([0.3]) == (0.3, 0.0, 1.0)  # one seed: no spread to estimate
+    with pytest.raises(ValueError):
+        t_interval([])
+
+
+def test_aggregate_pools_seeds_by_hand(tmp_path):
+    jobs = [Job("columns", "teacher_pa", s, Path("t.pt"), tmp_path / f"teacher_pa_s{s}") for s in (0, 1, 2)]
+    for job, rate, t, yaw in zip(jobs, (0.6, 0.8, 1.0), (1.0, 1.2, 1.1), (10.0, 20.0, 30.0)):
+        _write(job, "teacher", 1.0, 20, 1.1, 0.0, 5.0)
+        _write(job, "student", rate, 20, t, 0.1, yaw)
+    assert all(j.done(20) for j in jobs) and not jobs[0].done(50)
+    rows, per_seed = aggregate(jobs)
+    assert [(r["policy"], r["seeds"]) for r in rows] == [("teacher_pa", [0, 1, 2]), ("student_pa", [0, 1, 2])]
+    assert len(per_seed) == 6
+    s = rows[1]
+    assert s["success_per_seed"] == [0.6, 0.8, 1.0] and s["success_mean"] == pytest.approx(0.8)
+    assert s["successes"] == 48 and s["flights"] == 60  # 12 + 16 + 20 of 3 x 20
+    assert s["success_ci95_pooled"] == [round(v, 4) for v in wilson_interval(48, 60)]
+    # time over the successful flights of all seeds: (12 * 1.0 + 16 * 1.2 + 20 * 1.1) / 48
+    m = (12 * 1.0 + 16 * 1.2 + 20 * 1.1) / 48
+    assert s["time_mean_s"] == pytest.approx(m)
+    var = (12 * (0.01 + (1.0 - m) ** 2) + 16 * (0.01 + (1.2 - m) ** 2) + 20 * (0.01 + (1.1 - m) ** 2)) / 48
+    assert s["time_std_s"] == pytest.approx(math.sqrt(var))
+    assert s["yaw_error_deg"] == pytest.approx(20.0) and s["name"] == "PA vision (student)"
+    table = markdown(rows)
+    assert "| columns | 0 | PA vision (student) | 3 | 60, 80, 100 | 80 [" in table and "of 60 |" in table
+
+
+def test_plan_jobs_names_what_is_missing(tmp_path):
+    with pytest.raises(ValueError, match="world 'moon' has no student experiment"):
+        plan_jobs({}, ["moon"], [0], tmp_path)
+    with pytest.raises(ValueError, match="office: no shipped state_nonpa teacher"):
+        plan_jobs({"office": {"teacher_pa": Path("assets/office_teacher")}}, ["office"], [0], tmp_path)
+    jobs = plan_jobs({"columns": {"state_nonpa": Path("assets/columns_nopa_all"),
+                                  "teacher_pa": Path("assets/columns_teacher_all")}}, ["columns"], [0, 1], tmp_path)
+    assert [(j.row, j.seed, j.teacher.name) for j in jobs] == [
+        ("state_nonpa", 0, "model_350.pt"), ("state_nonpa", 1, "model_350.pt"),
+        ("teacher_pa", 0, "model_350.pt"), ("teacher_pa", 1, "model_350.pt")]
+    assert jobs[3].run_dir == tmp_path / "columns" / "teacher_pa_s1"
+
+
+@pytest.mark.slow
+def test_seeds_study_end_to_end_at_toy_budgets(tmp_path):
+    """`pafl-ablation --seeds 2 --worlds columns --profile smoke`: four toy students, the table, the wandb run;
+    a second call finds every seed done and distils nothing."""
+    from tests.test_cli import BIN, run
+
+    out = tmp_path / "study"
+    cmd = [str(BIN / "pafl-ablation"), "--seeds", "2", "--worlds", "columns", "--runs", "2", "--profile", "smoke",
+           "--out", str(out)]
+    run(cmd, cwd=Path(__file__).resolve().parents[2])
+    data = json.loads((out / "comparison.json").read_text())
+    assert {(r["policy"], tuple(r["seeds"])) for r in data["rows"]} == {
+        (p, (0, 1)) for p in ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa")}
+    assert len(data["per_seed"]) == 4 * 4 * 2 and any((out / "wandb").iterdir())
+    again = run(cmd, cwd=Path(__file__).resolve().parents[2])
+    assert "4 students (4 already done)" in again.stdout and "experiment=columns_student_all" not in again.stdout
