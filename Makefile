@@ -8,7 +8,7 @@ PROFILE   ?= full
 LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
 
-.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation lint clean
+.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation ablation-train lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -31,9 +31,13 @@ test-trust: $(STAMP)
 test-all: $(STAMP)
 	$(BIN)/python -m pytest -q -m ""
 
-# The main job: evaluate the shipped Columns teacher, write the table and plots.
+# The main job: evaluate the shipped Columns teacher, write the table and plots; then the shipped vision student
+# flies every Columns case from depth alone beside the multi-case teacher (Table I rows), and a strip of the depth
+# frames it acted on, with its actions, shows the camera's view (runs/demo/student/*_depth_strip.png).
 demo: $(STAMP)
 	$(BIN)/pafl-eval assets/columns_teacher --out runs/demo --no-wandb
+	$(BIN)/pafl-table1 --worlds columns --policies teacher_pa student_pa --no-classical --out runs/demo/table1
+	$(BIN)/pafl-eval assets/columns_student_all eval.runs_per_case=1 eval.plots=false --out runs/demo/student --no-wandb --depth-strip
 
 # Reproduce the shipped showcase teacher (Columns case 0 only, planner's drone).
 train: $(STAMP)
@@ -63,9 +67,18 @@ latency: $(STAMP)
 bench: $(STAMP)
 	$(BIN)/pafl-bench
 
-# PA teacher vs k_pa = 0 teacher on Racing MW, one Hydra multirun, then a comparison table.
-# PROFILE=smoke shrinks the budget to minutes; LAUNCHER=joblib trains the two teachers side by side.
+# Table III with statistics: SEEDS distillation seeds from each shipped teacher (PA and k_pa = 0) of each of WORLDS,
+# every student and teacher flown RUNS times per case; comparison.md/json (mean over seeds with its t interval,
+# pooled Wilson interval) and a wandb Table run in runs/ablation/seeds_<worlds>. Finished seeds are kept (resumes).
+SEEDS   ?= 3
+WORLDS  ?= racing_mw
+RUNS    ?= 50
 ablation: $(STAMP)
+	$(BIN)/pafl-ablation --seeds $(SEEDS) --worlds $(WORLDS) --runs $(RUNS) --profile $(PROFILE)
+
+# The teachers too: PA teacher vs k_pa = 0 teacher on Racing MW trained in one Hydra multirun, a student from each,
+# then a comparison table. PROFILE=smoke shrinks the budget to minutes; LAUNCHER=joblib trains them side by side.
+ablation-train: $(STAMP)
 	$(BIN)/pafl-ablation --profile $(PROFILE) --launcher $(LAUNCHER)
 
 lint: $(STAMP)
