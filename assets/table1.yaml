@@ -5,6 +5,7 @@ columns:
   state_nonpa: assets/columns_nopa_all
   teacher_pa: assets/columns_teacher_all   # one policy for all four cases (assets/columns_teacher: case 0 only)
   student_pa: assets/columns_student_all   # depth + v, R, omega, last action, next waypoint; from columns_teacher_all
+  student_nonpa: assets/columns_student_nopa_all  # the same student from columns_nopa_all
 office:
   state_nonpa: assets/office_nopa           # iteration 825 of 900: the best validation (98.8 %), case 1 still swings
   teacher_pa: assets/office_teacher         # the office stand-in
