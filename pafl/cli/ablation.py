@@ -114,6 +114,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--worlds", nargs="+", default=["racing_mw"], metavar="WORLD",
                     help="with --seeds: the worlds (columns, office, racing, racing_mw)")
     ap.add_argument("--runs", type=int, default=50, help="with --seeds: evaluation flights per case and policy")
+    ap.add_argument("--rows", nargs="+", default=["state_nonpa", "teacher_pa"], metavar="ROW",
+                    help="with --seeds: the teacher rows to distil from (state_nonpa, teacher_pa); two processes "
+                         "with one row each and the same --out split a study, a last call with both aggregates it")
     ap.add_argument("--out", type=Path, default=None, help="with --seeds: the study's folder (default "
                                                             "runs/ablation/seeds_<worlds>)")
     ap.add_argument("--manifest", type=Path, default=Path("assets/table1.yaml"),
@@ -162,7 +165,7 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
         raise SystemExit(f"pafl-ablation: error: --seeds and --runs must be >= 1 (got {args.seeds}, {args.runs})")
     out = args.out or Path("runs/ablation") / f"seeds_{'_'.join(args.worlds)}"
     try:
-        jobs = table3.plan_jobs(load_manifest(args.manifest), args.worlds, range(args.seeds), out)
+        jobs = table3.plan_jobs(load_manifest(args.manifest), args.worlds, range(args.seeds), out, args.rows)
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-ablation: error: {e}") from None
     todo = [j for j in jobs if not j.done(args.runs)]

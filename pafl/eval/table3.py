@@ -53,10 +53,15 @@ class Job:
 
 
 def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds: Iterable[int],
-              out: Path) -> list[Job]:
-    """Every (world, teacher row, seed) of the study; fails naming the world whose teacher is not shipped."""
+              out: Path, rows: Iterable[str] = TEACHER_ROWS) -> list[Job]:
+    """Every (world, teacher row, seed) of the study (``rows``: both teacher rows, or one, e.g. to split a
+    study over two processes); fails naming the world whose teacher is not shipped."""
     from pafl.training import run_checkpoint
 
+    rows = tuple(rows)
+    unknown = [r for r in rows if r not in TEACHER_ROWS]
+    if unknown or not rows:
+        raise ValueError(f"table3: rows {unknown or '[]'}: choose from {', '.join(TEACHER_ROWS)}")
     jobs = []
     for world in worlds:
         if world not in STUDENT_EXPERIMENTS:
@@ -66,7 +71,7 @@ def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds
         missing = [r for r in TEACHER_ROWS if r not in shipped]
         if missing:
             raise ValueError(f"table3: {world}: no shipped {' and '.join(missing)} teacher in the manifest")
-        for row in TEACHER_ROWS:
+        for row in rows:
             ckpt = run_checkpoint(shipped[row]).resolve()
             jobs += [Job(world, row, int(s), ckpt, out / world / f"{row}_s{int(s)}") for s in seeds]
     return jobs
@@ -91,9 +96,13 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
     """(rows, per-seed rows). A row per world, case and policy (the teacher and the student of each teacher
     row): ``success_mean`` over seeds with ``success_ci95_seeds`` (t interval over seeds), the pooled
     ``successes``/``flights`` with ``success_ci95_pooled`` (Wilson), ``time_mean_s`` ± ``time_std_s`` (over
-    the successful flights of all seeds), ``yaw_error_deg`` (mean of the seeds' medians), the paper's figure."""
+    the successful flights of all seeds), ``yaw_error_deg`` (mean of the seeds' medians), the paper's figure.
+    Per seed, a student also carries ``last3_spread_points``: how far its DAgger validation moved over the
+    last 3 rounds."""
     per_seed: list[dict[str, Any]] = []
     for job in jobs:
+        distill = job.run_dir / "distill" / "validation.json"  # DAgger's per-round validation (students)
+        spread = json.loads(distill.read_text()).get("last3_spread_points") if distill.is_file() else None
         for who, policy in (("teacher", job.row), ("student", STUDENT_OF[job.row])):
             for c in _cases(job, who):
                 per_seed.append({"world": job.world, "case": int(c["case"]), "policy": policy, "seed": job.seed,
@@ -101,7 +110,8 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
                                  "time_mean_s": c["time_mean_s"], "time_std_s": c["time_std_s"],
                                  "yaw_error_deg": c.get("yaw_error_deg_median"), "pmm_bound_s": c["pmm_bound_s"],
                                  "paper_success_pct": c.get("paper_success_pct"),
-                                 "paper_time_s": c.get("paper_time_s"), "run_dir": str(job.run_dir)})
+                                 "paper_time_s": c.get("paper_time_s"), "run_dir": str(job.run_dir),
+                                 "last3_spread_points": spread if who == "student" else None})
     order = {p: i for i, p in enumerate(("state_nonpa", "student_nonpa", "teacher_pa", "student_pa"))}
     keys = sorted({(r["world"], r["case"], r["policy"]) for r in per_seed},
                   key=lambda k: (k[0], k[1], order[k[2]]))
@@ -124,6 +134,7 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
         yaws = [r["yaw_error_deg"] for r in group if r["yaw_error_deg"] is not None]
         rows.append({"world": world, "case": case, "policy": policy, "name": PAPER_NAMES[policy],
                      "seeds": [r["seed"] for r in group], "success_per_seed": rates,
+                     "last3_spread_per_seed": [r["last3_spread_points"] for r in group],
                      "success_mean": mean, "success_ci95_seeds": [lo, hi],
                      "successes": k, "flights": n, "success_ci95_pooled": [round(wl, 4), round(wh, 4)],
                      "time_mean_s": t_mean, "time_std_s": t_std,
@@ -136,8 +147,9 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
 def markdown(rows: list[dict[str, Any]]) -> str:
     """Table III-shaped markdown, one line per world, case and policy."""
     lines = ["| World | Case | Policy | Seeds | Success per seed [%] | Mean success [%] (95 % t, seeds) | "
-             "Pooled [%] (95 % Wilson, flights) | Flight time [s] | Yaw error [°] | Paper: success [%], time [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
+             "Pooled [%] (95 % Wilson, flights) | Flight time [s] | Yaw error [°] | DAgger last-3 spread [pts] | "
+             "Paper: success [%], time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lo, hi = r["success_ci95_seeds"]
         wl, wh = r["success_ci95_pooled"]
@@ -147,9 +159,11 @@ def markdown(rows: list[dict[str, Any]]) -> str:
             f"{r['paper_success_pct']}, {r['paper_time_s'] if r['paper_time_s'] not in (None, '') else '–'}"
         seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
         ci = f"[{100 * lo:.0f}–{100 * hi:.0f}]" if len(r["seeds"]) > 1 else "(one seed)"
+        spread = ", ".join("–" if v is None else f"{v:.0f}" for v in r["last3_spread_per_seed"])
         lines.append(f"| {r['world']} | {r['case']} | {r['name']} | {len(r['seeds'])} | {seeds} | "
                      f"{100 * r['success_mean']:.0f} {ci} | {100 * r['successes'] / r['flights']:.0f} "
-                     f"[{100 * wl:.0f}–{100 * wh:.0f}] of {r['flights']} | {t} | {yaw} | {paper} |")
+                     f"[{100 * wl:.0f}–{100 * wh:.0f}] of {r['flights']} | {t} | {yaw} | "
+                     f"{spread if r['policy'].startswith('student') else '–'} | {paper} |")
     return "\n".join(lines) + "\n"
 
 

@@ -49,6 +49,7 @@ def test_aggregate_pools_seeds_by_hand(tmp_path):
     var = (12 * (0.01 + (1.0 - m) ** 2) + 16 * (0.01 + (1.2 - m) ** 2) + 20 * (0.01 + (1.1 - m) ** 2)) / 48
     assert s["time_std_s"] == pytest.approx(math.sqrt(var))
     assert s["yaw_error_deg"] == pytest.approx(20.0) and s["name"] == "PA vision (student)"
+    assert all(r["last3_spread_points"] is None for r in per_seed)  # no DAgger record in these runs
     table = markdown(rows)
     assert "| columns | 0 | PA vision (student) | 3 | 60, 80, 100 | 80 [" in table and "of 60 |" in table
 
@@ -64,6 +65,12 @@ def test_plan_jobs_names_what_is_missing(tmp_path):
         ("state_nonpa", 0, "model_350.pt"), ("state_nonpa", 1, "model_350.pt"),
         ("teacher_pa", 0, "model_350.pt"), ("teacher_pa", 1, "model_350.pt")]
     assert jobs[3].run_dir == tmp_path / "columns" / "teacher_pa_s1"
+    one = plan_jobs({"columns": {"state_nonpa": Path("assets/columns_nopa_all"),
+                                 "teacher_pa": Path("assets/columns_teacher_all")}}, ["columns"], [0], tmp_path,
+                    rows=["teacher_pa"])
+    assert [(j.row, j.seed) for j in one] == [("teacher_pa", 0)]
+    with pytest.raises(ValueError, match="rows \\['pa'\\]"):
+        plan_jobs({}, ["columns"], [0], tmp_path, rows=["pa"])
 
 
 @pytest.mark.slow
