@@ -12,6 +12,7 @@ office:
 racing:
   state_nonpa: assets/racing_nopa
   teacher_pa: assets/racing_teacher
+  student_pa: assets/racing_student_all    # as the Columns student, from racing_teacher
 racing_mw:
   state_nonpa: assets/racing_mw_nopa
   teacher_pa: assets/racing_mw_teacher
