@@ -57,7 +57,7 @@ train:
   anneal: null           # {desired_kl: 0.002, entropy_coef: 0.0, iterations: null}: shrink PPO's KL target
                          # geometrically and the entropy bonus linearly over `iterations` (null: max_iterations)
   evaluate: false        # evaluate the last (or selected) checkpoint after training (eval.* settings, <run dir>/eval)
-  label: teacher         # policy label in evaluation tables
+  label: teacher         # policy label in evaluation tables (null, as older runs saved it: the run_name)
 
 eval:
   runs_per_case: 20      # episodes per case from starts drawn uniformly around the case start

@@ -49,7 +49,7 @@ class TrainConfig:
     validate_runs: int | None = 20
     anneal: dict[str, Any] | None = None
     evaluate: bool = False
-    label: str = "teacher"
+    label: str | None = "teacher"  # None (runs saved before this default): the run's name
 
 
 @dataclass(frozen=True)

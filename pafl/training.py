@@ -156,7 +156,7 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     if settings.evaluate:
         from pafl.eval.evaluate import evaluate, log_to_wandb
 
-        rows = evaluate(cfg, ckpt, run_dir / "eval", label=settings.label)
+        rows = evaluate(cfg, ckpt, run_dir / "eval", label=settings.label or str(cfg["run_name"]))
         print((run_dir / "eval" / "table.md").read_text())
         if (cfg.get("logger") or {}).get("type") == "wandb":
             import wandb

@@ -106,7 +106,7 @@ RULES: dict[str, Rule] = {
     "env.gamma.clearance": NONNEG, "env.gamma.start": NUM, "env.gamma.step": POS, "env.gamma.max_dist": POS,
     # train / eval
     "train.max_iterations": COUNT, "train.init_at_random_ep_len": BOOL, "train.select_from": _optional(INDEX),
-    "train.validate_runs": _optional(INDEX), "train.evaluate": BOOL, "train.label": Rule("str"),
+    "train.validate_runs": _optional(INDEX), "train.evaluate": BOOL, "train.label": _optional(Rule("str")),
     "train.anneal.iterations": _optional(COUNT), "train.anneal.desired_kl": _optional(POS),
     "train.anneal.entropy_coef": _optional(NONNEG),
     "eval.runs_per_case": COUNT, "eval.plots": BOOL, "eval.paper": Rule("enum", choices=PAPER_POLICIES),
