@@ -8,7 +8,7 @@ PROFILE   ?= full
 LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
 
-.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation ablation-train lint clean
+.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation ablation-train camera-study lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -80,6 +80,11 @@ ablation: $(STAMP)
 # then a comparison table. PROFILE=smoke shrinks the budget to minutes; LAUNCHER=joblib trains them side by side.
 ablation-train: $(STAMP)
 	$(BIN)/pafl-ablation --profile $(PROFILE) --launcher $(LAUNCHER)
+
+# When does perception awareness matter? PA and k_pa = 0 students on Racing MW over horizontal field of view
+# 60/90/120 deg x mount pitch 0/45 deg (12 students per seed: hours here); table and plot into docs/.
+camera-study: $(STAMP)
+	$(BIN)/pafl-camera-study --world racing_mw --hfov 60 90 120 --pitch 0 45 --seeds $(or $(CAMERA_SEEDS),1) --runs 50 --out runs/camera_study --docs docs
 
 lint: $(STAMP)
 	$(BIN)/ruff check pafl tests plugins

@@ -32,13 +32,16 @@ PAPER_NAMES = {"state_nonpa": "non-PA state (teacher)", "student_nonpa": "non-PA
 
 @dataclass(frozen=True)
 class Job:
-    """One distillation: ``world``'s ``row`` teacher (its checkpoint), seed, run dir."""
+    """One distillation: ``world``'s ``row`` teacher (its checkpoint), seed, run dir; ``variant`` names a
+    setting of the study (e.g. a camera, :mod:`pafl.eval.camera_study`) given by ``overrides`` of pafl-vision."""
 
     world: str
     row: str
     seed: int
     teacher: Path
     run_dir: Path
+    variant: str = ""
+    overrides: tuple[str, ...] = ()
 
     def done(self, runs: int) -> bool:
         """Whether the run's student and teacher evaluations exist with ``runs`` flights per case."""
@@ -77,13 +80,14 @@ def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds
     return jobs
 
 
-def run_job(job: Job, runs: int, overrides: list[str]) -> None:
+def run_job(job: Job, runs: int, overrides: list[str], prog: str = "pafl-ablation") -> None:
     """Distil and evaluate one student with ``pafl-vision`` (its own process and log in the run dir)."""
     job.run_dir.mkdir(parents=True, exist_ok=True)
     cmd = [str(Path(sys.executable).with_name("pafl-vision")), f"experiment={STUDENT_EXPERIMENTS[job.world]}",
            f"student.teacher={job.teacher}", f"seed={job.seed}", f"eval.runs_per_case={runs}", "eval.plots=false",
-           f"run_name={job.world}_{STUDENT_OF[job.row]}_s{job.seed}", f"hydra.run.dir={job.run_dir}", *overrides]
-    print("pafl-ablation:", " ".join(cmd), flush=True)
+           f"run_name={job.world}_{STUDENT_OF[job.row]}_s{job.seed}", f"hydra.run.dir={job.run_dir}",
+           *job.overrides, *overrides]
+    print(f"{prog}:", " ".join(cmd), flush=True)
     with open(job.run_dir / "pafl-vision.log", "w") as log:
         subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT)
 
@@ -105,7 +109,8 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
         spread = json.loads(distill.read_text()).get("last3_spread_points") if distill.is_file() else None
         for who, policy in (("teacher", job.row), ("student", STUDENT_OF[job.row])):
             for c in _cases(job, who):
-                per_seed.append({"world": job.world, "case": int(c["case"]), "policy": policy, "seed": job.seed,
+                per_seed.append({"variant": job.variant, "world": job.world, "case": int(c["case"]),
+                                 "policy": policy, "seed": job.seed,
                                  "success_rate": c["success_rate"], "runs": int(c["runs"]),
                                  "time_mean_s": c["time_mean_s"], "time_std_s": c["time_std_s"],
                                  "yaw_error_deg": c.get("yaw_error_deg_median"), "pmm_bound_s": c["pmm_bound_s"],
@@ -113,12 +118,13 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
                                  "paper_time_s": c.get("paper_time_s"), "run_dir": str(job.run_dir),
                                  "last3_spread_points": spread if who == "student" else None})
     order = {p: i for i, p in enumerate(("state_nonpa", "student_nonpa", "teacher_pa", "student_pa"))}
-    keys = sorted({(r["world"], r["case"], r["policy"]) for r in per_seed},
-                  key=lambda k: (k[0], k[1], order[k[2]]))
+    variants = list(dict.fromkeys(j.variant for j in jobs))  # the study's order
+    keys = sorted({(r["variant"], r["world"], r["case"], r["policy"]) for r in per_seed},
+                  key=lambda k: (variants.index(k[0]), k[1], k[2], order[k[3]]))
     rows = []
-    for world, case, policy in keys:
-        group = sorted((r for r in per_seed if (r["world"], r["case"], r["policy"]) == (world, case, policy)),
-                       key=lambda r: r["seed"])
+    for variant, world, case, policy in keys:
+        group = sorted((r for r in per_seed if (r["variant"], r["world"], r["case"], r["policy"]) ==
+                        (variant, world, case, policy)), key=lambda r: r["seed"])
         rates = [r["success_rate"] for r in group]
         k = sum(round(r["success_rate"] * r["runs"]) for r in group)
         n = sum(r["runs"] for r in group)
@@ -132,7 +138,7 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
             t_mean = sum(t * c for t, _, c in ok) / m
             t_std = math.sqrt(sum(c * (s * s + (t - t_mean) ** 2) for t, s, c in ok) / m)
         yaws = [r["yaw_error_deg"] for r in group if r["yaw_error_deg"] is not None]
-        rows.append({"world": world, "case": case, "policy": policy, "name": PAPER_NAMES[policy],
+        rows.append({"variant": variant, "world": world, "case": case, "policy": policy, "name": PAPER_NAMES[policy],
                      "seeds": [r["seed"] for r in group], "success_per_seed": rates,
                      "last3_spread_per_seed": [r["last3_spread_points"] for r in group],
                      "success_mean": mean, "success_ci95_seeds": [lo, hi],

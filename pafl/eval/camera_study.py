@@ -1,0 +1,123 @@
+"""When does perception awareness matter? PA and k_pa = 0 students over a grid of camera field of view and mount.
+
+The paper gives no field of view; pafl's camera is 64 x 48 px with a 70 deg vertical (86 deg horizontal) field
+of view, tilted up 45 deg on the students. The study distils, for every horizontal field of view of ``hfovs``
+and mount pitch of ``pitches``, ``seeds`` students from each shipped teacher row of a world (PA and k_pa = 0,
+:mod:`pafl.eval.table3`), flies each beside its teacher, and writes success against field of view with
+intervals: ``camera_study.md``, ``camera_study.json``, ``camera_study.png``. ``pafl-camera-study`` /
+``make camera-study`` run it; finished students are kept, so the same ``--out`` resumes.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Any
+
+from pafl.eval.table3 import TEACHER_ROWS, Job, plan_jobs
+
+HFOVS = (60.0, 90.0, 120.0)
+PITCHES = (0.0, 45.0)
+
+
+def vfov_for(hfov_deg: float, width: int, height: int) -> float:
+    """The vertical field of view (degrees) of a pinhole ``width x height`` camera whose horizontal one is
+    ``hfov_deg``: ``2 atan(tan(hfov / 2) * height / width)``."""
+    if not 0.0 < hfov_deg < 180.0:
+        raise ValueError(f"camera study: a horizontal field of view must lie in (0, 180) degrees (got {hfov_deg})")
+    return math.degrees(2.0 * math.atan(math.tan(math.radians(hfov_deg) / 2.0) * height / width))
+
+
+def variant_name(hfov: float, pitch: float) -> str:
+    return f"hfov{hfov:g}_pitch{pitch:g}"
+
+
+def plan_study(manifest: dict[str, dict[str, Path]], world: str, hfovs: Iterable[float], pitches: Iterable[float],
+               seeds: Iterable[int], out: Path, width: int = 64, height: int = 48,
+               rows: Iterable[str] = TEACHER_ROWS) -> list[Job]:
+    """Every (field of view, pitch, teacher row, seed): ``<out>/<variant>/<world>/<row>_s<seed>``."""
+    jobs = []
+    for h in hfovs:
+        vfov = vfov_for(float(h), width, height)
+        for p in pitches:
+            name = variant_name(float(h), float(p))
+            cam = (f"sensor.camera.vfov_deg={vfov:.4f}", f"sensor.camera.mount_pitch_deg={float(p):g}")
+            for j in plan_jobs(manifest, [world], seeds, out / name, rows):
+                jobs.append(Job(j.world, j.row, j.seed, j.teacher, j.run_dir, variant=name, overrides=cam))
+    return jobs
+
+
+def study_rows(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The students' rows of :func:`pafl.eval.table3.aggregate` pooled over the world's cases, one per variant
+    and policy: success over all flights (Wilson) and the mean over seeds of the per-seed rates (t interval)."""
+    from pafl.eval.stats import t_interval, wilson_interval
+
+    out = []
+    for variant in dict.fromkeys(r["variant"] for r in rows):
+        for policy in ("student_nonpa", "student_pa", "state_nonpa", "teacher_pa"):
+            group = [r for r in rows if r["variant"] == variant and r["policy"] == policy]
+            if not group:
+                continue
+            k, n = sum(r["successes"] for r in group), sum(r["flights"] for r in group)
+            per_seed = [sum(r["success_per_seed"][i] for r in group) / len(group)
+                        for i in range(len(group[0]["seeds"]))]  # each seed's rate over the cases
+            mean, lo, hi = t_interval(per_seed)
+            wl, wh = wilson_interval(k, n)
+            hfov, pitch = (float(x) for x in variant.replace("hfov", "").split("_pitch"))
+            out.append({"variant": variant, "hfov_deg": hfov, "pitch_deg": pitch, "policy": policy,
+                        "seeds": len(per_seed), "success_per_seed": per_seed, "success_mean": mean,
+                        "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,
+                        "success_ci95_pooled": [wl, wh]})
+    return out
+
+
+def markdown(srows: list[dict[str, Any]]) -> str:
+    lines = ["| Horizontal FOV [°] | Mount pitch [°] | Policy | Seeds | Success per seed [%] | "
+             "Mean [%] (95 % t, seeds) | Pooled [%] (95 % Wilson) |", "|---|---|---|---|---|---|---|"]
+    for r in srows:
+        lo, hi = r["success_ci95_seeds"]
+        wl, wh = r["success_ci95_pooled"]
+        ci = f"[{100 * lo:.0f}–{100 * hi:.0f}]" if r["seeds"] > 1 else "(one seed)"
+        lines.append(f"| {r['hfov_deg']:g} | {r['pitch_deg']:g} | {r['policy']} | {r['seeds']} | "
+                     f"{', '.join(f'{100 * v:.0f}' for v in r['success_per_seed'])} | {100 * r['success_mean']:.0f} "
+                     f"{ci} | {100 * r['successes'] / r['flights']:.0f} [{100 * wl:.0f}–{100 * wh:.0f}] of "
+                     f"{r['flights']} |")
+    return "\n".join(lines) + "\n"
+
+
+def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
+    """Student success against horizontal field of view: PA and k_pa = 0, one line per mount pitch, with the
+    pooled flights' Wilson interval as error bars."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    styles = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student")}
+    pitches = sorted({r["pitch_deg"] for r in srows})
+    for policy, (colour, label) in styles.items():
+        for i, pitch in enumerate(pitches):
+            marker, dash = "osd^v"[i % 5], ("--", "-", ":", "-.")[i % 4]
+            pts = sorted(((r["hfov_deg"], r) for r in srows if r["policy"] == policy and r["pitch_deg"] == pitch),
+                         key=lambda t: t[0])
+            if not pts:
+                continue
+            x = [h for h, _ in pts]
+            y = [100 * r["successes"] / r["flights"] for _, r in pts]
+            err = [[100 * (r["successes"] / r["flights"] - r["success_ci95_pooled"][0]) for _, r in pts],
+                   [100 * (r["success_ci95_pooled"][1] - r["successes"] / r["flights"]) for _, r in pts]]
+            ax.errorbar(x, y, yerr=err, color=colour, marker=marker, linestyle=dash, capsize=3,
+                        label=f"{label}, pitch {pitch:g}°")
+    ax.set_xlabel("horizontal field of view [°]")
+    ax.set_ylabel("student success [%] (95 % Wilson, pooled flights)")
+    ax.set_ylim(-5, 105)
+    ax.set_title(title, fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
