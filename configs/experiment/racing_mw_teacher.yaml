@@ -1,19 +1,17 @@
 # @package _global_
-# The perception-aware teacher on Racing MW (7 gates, two storeys), k_pa = 0.1 (Table I last row), on the
-# stabilised PPO settings of the other Table I teachers (configs/experiment/_stable_ppo.yaml: std cap, annealed
-# trust region and entropy, 2048 envs x 32 steps, deterministic validation at every checkpoint).
-# The ablation (Table III) is experiment=racing_mw_nopa; `make ablation` runs both.
-# The shipped assets/racing_mw_teacher and assets/racing_mw_nopa record in their config.yaml which settings
-# trained them.
+# The perception-aware teacher on Racing MW (7 gates, two storeys), k_pa = 0.1 (Table I last row).
+# The ablation (Table III) is `reward.terms.perception_aware.weight=0`; `make ablation` runs both.
 defaults:
-  - _stable_ppo
   - override /world: racing_mw
   - override /quad: planner
   - override /reward: pa_racing_mw
   - override /curriculum: path_starts
-  - _self_
 run_name: racing_mw_teacher
+num_envs: 1024
 curriculum: {fraction: 0.8, min_fraction: 0.2, window: 1000}
-# validation flies the deterministic policy at every checkpoint; selection on validation starts stays a
-# safety net over the last checkpoints
-train: {max_iterations: 1501, select_from: 500, evaluate: true}
+# Deterministic success varies between neighbouring checkpoints (PA: 0-90 % of 20 validation flights over 1000-1999):
+# keep the best saved one from iteration 1000 on validation starts (pafl.training.select_checkpoint).
+# Not the stabilised settings of the other Table I teachers (_stable_ppo): with them (std cap, annealed KL and
+# entropy, 2048 envs) Racing MW validated at 0 % at all 61 checkpoints of 1500 iterations, never finishing the
+# track from the case start (docs/results.md, "Teachers shipped").
+train: {max_iterations: 2000, select_from: 1000, evaluate: true}
