@@ -153,8 +153,8 @@ env:
     step: 0.2
     max_dist: 4.5
 train:
-  max_iterations: 701
-  resume: null
+  max_iterations: 225
+  resume: runs/t1/columns_nopa_s2/model_151.pt
   init_at_random_ep_len: false
   select_from: null
   validate_runs: 20
@@ -162,7 +162,7 @@ train:
     desired_kl: 0.002
     entropy_coef: 0.0
   evaluate: false
-  label: null
+  label: teacher
 eval:
   runs_per_case: 20
   cases: all
