@@ -14,6 +14,7 @@ racing:
   state_nonpa: assets/racing_nopa
   teacher_pa: assets/racing_teacher
   student_pa: assets/racing_student_all    # as the Columns student, from racing_teacher
+  student_nonpa: assets/racing_student_nopa_all  # from racing_nopa
 racing_mw:
   state_nonpa: assets/racing_mw_nopa
   teacher_pa: assets/racing_mw_teacher
