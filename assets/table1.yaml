@@ -10,6 +10,7 @@ office:
   state_nonpa: assets/office_nopa           # iteration 825 of 900: the best validation (98.8 %), case 1 still swings
   teacher_pa: assets/office_teacher         # the office stand-in
   student_pa: assets/office_student_all     # as the Columns student, from office_teacher
+  student_nonpa: assets/office_student_nopa_all  # from office_nopa
 racing:
   state_nonpa: assets/racing_nopa
   teacher_pa: assets/racing_teacher
