@@ -24,7 +24,16 @@ from pafl.vision.student import STATE_DIM, StudentPolicy, load_student
 GROUPS = ("depth", "student")
 
 
-class RslVisionStudent(MLPModel):
+class FrozenEncoder:
+    """Mixin of the rsl-rl student models: ``train()`` leaves the frozen encoder in eval mode."""
+
+    def train(self, mode: bool = True):
+        super().train(mode)
+        self.core.encoder.eval()
+        return self
+
+
+class RslVisionStudent(FrozenEncoder, MLPModel):
     """``MLPModel`` whose latent is the student's features (normalised z ⊕ its chosen state parts).
 
     Args:
@@ -59,11 +68,6 @@ class RslVisionStudent(MLPModel):
         z = self.core.embed(depth_to_input(obs["depth"], self.core.max_range))
         return self.core.features(z, obs["student"])
 
-    def train(self, mode: bool = True) -> RslVisionStudent:
-        super().train(mode)
-        self.core.encoder.eval()
-        return self
-
     def to_student(self) -> StudentPolicy:
         """A :class:`StudentPolicy` with this model's encoder, normaliser and (deterministic) MLP."""
         student = copy.deepcopy(self.core)
@@ -71,7 +75,7 @@ class RslVisionStudent(MLPModel):
         return student.eval()
 
 
-class RslRecurrentVisionStudent(RNNModel):
+class RslRecurrentVisionStudent(FrozenEncoder, RNNModel):
     """``RNNModel`` whose GRU input is a recurrent student's features; its GRU and MLP head start as the
     saved student's.
 
@@ -101,8 +105,6 @@ class RslRecurrentVisionStudent(RNNModel):
     def get_latent(self, obs: TensorDict, masks: torch.Tensor | None = None, hidden_state=None) -> torch.Tensor:
         z = self.core.embed(depth_to_input(obs["depth"], self.core.max_range))
         return self.rnn(self.core.features(z, obs["student"]), masks, hidden_state).squeeze(0)
-
-    train = RslVisionStudent.train  # the frozen encoder stays in eval mode
 
     def to_student(self) -> StudentPolicy:
         """The recurrent :class:`StudentPolicy` with this model's encoder, normaliser, GRU and MLP."""
