@@ -48,7 +48,10 @@ def test_a_damaged_file_is_one_error_naming_it(tmp_path, damage, words):
 @pytest.mark.parametrize("ckpt", SHIPPED, ids=[p.parent.name for p in SHIPPED])
 def test_shipped_checkpoints_load_as_weights_only(ckpt):
     state = load_checkpoint(ckpt)
-    assert {"actor_state_dict", "iter"} <= set(state)
+    if state.get("kind") == "pafl_student":  # a vision student (pafl.vision.student.save_student)
+        assert {"state_dict", "encoder", "params"} <= set(state)
+    else:  # a PPO teacher
+        assert {"actor_state_dict", "iter"} <= set(state)
 
 
 def test_save_atomic_keeps_the_old_file_when_the_write_fails(tmp_path):
