@@ -28,7 +28,6 @@ from pafl.registry import (
     field_names,
     from_section,
 )
-from pafl.registry import split_section as split_name  # noqa: F401  (pafl.classical's name for it)
 from pafl.rewards import RewardComposer
 from pafl.validation import check_values
 from pafl.worlds import World

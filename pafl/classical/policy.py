@@ -23,9 +23,8 @@ from pafl.classical.controller import Reference
 from pafl.classical.planner import PlanError, PlannerConfig, PMMPlanner, Trajectory
 from pafl.classical.route import CollisionCheck, plan_case, plan_collision_free
 from pafl.dynamics import QuadParams
-from pafl.experiment import split_name
 from pafl.math3d import yaw_of
-from pafl.registry import CONTROLLERS, POLICIES, RegistryError
+from pafl.registry import CONTROLLERS, POLICIES, RegistryError, from_section
 
 _PLANS: dict[tuple, Trajectory | None] = {}  # (world, case, start, settings) -> plan, shared by every time scale
 _START_ROUNDS = 3  # via-ball rounds for a drawn start's plan (warm from the nominal route) before falling back
@@ -50,11 +49,7 @@ class ClassicalPolicy:
             raise ValueError(f"policy.lookahead_s={lookahead_s} must be >= 0")
         self.env, self.quad, self.time_scale, self.lookahead_s = env, quad, float(time_scale), float(lookahead_s)
         self.controller_name, self.controller = _controller(controller or {"name": "geometric"}, quad, env.device)
-        unknown = set(planner or {}) - set(PlannerConfig.__dataclass_fields__)
-        if unknown:
-            raise ValueError(f"policy.planner: unknown key(s) {sorted(unknown)}; allowed: "
-                             f"{sorted(PlannerConfig.__dataclass_fields__)}")
-        self.planner_cfg = PlannerConfig(**(planner or {}))
+        self.planner_cfg = from_section(PlannerConfig, planner, "policy.planner", error=ValueError)
         self.planner = PMMPlanner(self.planner_cfg, quad.a_max)
         self.check = CollisionCheck(env.world, env.cfg.clearance + self.planner_cfg.margin,
                                     self.planner_cfg.samples_per_segment)
@@ -167,12 +162,11 @@ class _Batch:
 
 def _controller(section: Mapping[str, Any], quad: QuadParams, device) -> tuple[str, Any]:
     """Build ``policy.controller`` (``{name, **gains}``); errors name the key."""
-    name, params = split_name(section, "policy.controller")
     try:
-        CONTROLLERS.check_params(name, params, provided=("quad", "device"))
+        name, _ = CONTROLLERS.check_section(section, "policy.controller", provided=("quad", "device"))
     except RegistryError as e:
         raise RegistryError(f"policy.controller: {e}") from None
-    return name, CONTROLLERS.build(name, quad=quad, device=device, **params)
+    return name, CONTROLLERS.build_section(section, "policy.controller", quad=quad, device=device)
 
 
 def policy_loader(cfg: Mapping[str, Any], checkpoint: Any, env) -> ClassicalPolicy:
@@ -181,9 +175,8 @@ def policy_loader(cfg: Mapping[str, Any], checkpoint: Any, env) -> ClassicalPoli
     section = cfg.get("policy")
     if not section:
         raise RegistryError("config has no 'policy' section: add policy=classical (configs/policy/classical.yaml)")
-    name, params = split_name(section, "policy")
     try:
-        POLICIES.check_params(name, params, provided=("env", "quad"))
+        POLICIES.check_section(section, "policy", provided=("env", "quad"))
     except RegistryError as e:
         raise RegistryError(f"policy: {e}") from None
-    return POLICIES.build(name, env=env, quad=QuadParams.from_dict(dict(cfg["quad"])), **params)
+    return POLICIES.build_section(section, "policy", env=env, quad=QuadParams.from_dict(dict(cfg["quad"])))

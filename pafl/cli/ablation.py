@@ -61,7 +61,7 @@ def train_teachers(sweep_dir: Path, overrides: list[str]) -> None:
 
 
 def distill_students(sweep_dir: Path, overrides: list[str]) -> None:
-    from pafl.training import run_checkpoint
+    from pafl.checkpoints import run_checkpoint
 
     for job in JOBS:
         ckpt = run_checkpoint(sweep_dir / job)  # the selected one (train.select_from), else the newest

@@ -16,7 +16,7 @@ from pathlib import Path
 
 
 def _student_checkpoint(path: str) -> Path:
-    from pafl.training import latest_checkpoint
+    from pafl.checkpoints import latest_checkpoint
 
     p = Path(path)
     if p.is_dir() and (p / "student").is_dir():  # a pafl-vision run dir

@@ -67,9 +67,9 @@ def _num(v: Any) -> float | None:
 def fly_policy(run_dir: Path, policy: str, out_dir: Path, runs: int, plots: bool, progress: bool,
                overrides: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     """Evaluate one shipped run on every case of its world: the paper column ``policy`` beside it."""
+    from pafl.checkpoints import run_checkpoint
     from pafl.cli.common import load_run_config
     from pafl.eval.evaluate import evaluate
-    from pafl.training import run_checkpoint
 
     ckpt = run_checkpoint(run_dir)
     cfg = copy.deepcopy(load_run_config(ckpt.parent))

@@ -59,7 +59,7 @@ def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds
               out: Path, rows: Iterable[str] = TEACHER_ROWS) -> list[Job]:
     """Every (world, teacher row, seed) of the study (``rows``: both teacher rows, or one, e.g. to split a
     study over two processes); fails naming the world whose teacher is not shipped."""
-    from pafl.training import run_checkpoint
+    from pafl.checkpoints import run_checkpoint
 
     rows = tuple(rows)
     unknown = [r for r in rows if r not in TEACHER_ROWS]

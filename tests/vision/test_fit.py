@@ -60,7 +60,8 @@ def _memory_store(root, collections=2, steps=40, n=8, seed=0) -> tuple[FrameStor
         label[1:, :, 0] = state[:-1, :, 0]
         label[20, 0, 0] = 0.0  # a new episode: nothing to remember
         arrays = {k: np.zeros((steps * n, *shape), dt) for k, (shape, dt) in store.fields.items()}
-        arrays |= {"student": state.reshape(-1, STATE_DIM), "teacher_action": label.reshape(-1, 4), "done": done.reshape(-1)}
+        arrays |= {"student": state.reshape(-1, STATE_DIM), "teacher_action": label.reshape(-1, 4),
+                   "done": done.reshape(-1)}
         store.write_shard(arrays, {"round": c, "collection": c, "num_envs": n})
         zs.append(torch.zeros(steps * n, 8))
     return store, torch.cat(zs)

@@ -86,7 +86,8 @@ def test_preprocess_torch_and_numpy_agree(tiny_student):
     assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0)[1][0, 12:], np.zeros(10))
     tgt = np.array([4.0, -1.0, 0.5], np.float32)  # the next waypoint relative to the vehicle
     _, st = student.preprocess(*(torch.from_numpy(v) for v in (depth, vel, q, w, a, tgt)))
-    assert np.array_equal(st.numpy()[0, 19:], tgt) and np.array_equal(preprocess_numpy(depth, vel, q, 10.0, w, a, tgt)[1][0, 19:], tgt)
+    assert np.array_equal(st.numpy()[0, 19:], tgt)
+    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0, w, a, tgt)[1][0, 19:], tgt)
 
 
 def test_checkpoint_round_trip_and_kind(tiny_student, tiny_env, tmp_path):
