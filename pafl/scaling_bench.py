@@ -27,9 +27,11 @@ from pafl.bench import BenchArgs, emit, median_rate, ppo_iteration_times
 from pafl.registry import BENCHMARKS
 
 OPT_IN = ("launcher", "device")  # minutes of trainings, or a device run: `pafl-bench` runs them only when named
-# the fixed small training both modes of the launcher benchmark run (per job)
-LAUNCHER_TRAINING = ["experiment=columns_teacher", "logger=none", "num_envs=256", "algo.num_steps_per_env=16",
-                     "train.max_iterations=12", "train.validate_runs=0", "algo.save_interval=1000", "seed=0,1"]
+# the fixed small training both modes of the launcher benchmark run (per job): long enough (about 15 s of PPO per
+# job on one core) that the training, not the process start-up (imports, config, envs: ~3 s), is what is timed;
+# with 256 envs x 16 steps x 12 iterations each job was mostly start-up and the ratio read 0.92
+LAUNCHER_TRAINING = ["experiment=columns_teacher", "logger=none", "num_envs=1024", "algo.num_steps_per_env=32",
+                     "train.max_iterations=16", "train.validate_runs=0", "algo.save_interval=1000", "seed=0,1"]
 
 
 def _sweep_seconds(sweep_dir: Path, launcher: list[str], threads: int | None = None) -> float:
@@ -112,9 +114,8 @@ def bench_device(args: BenchArgs) -> None:
     """The teacher env, one PPO iteration and the torch depth camera on ``--device`` at ``--num-envs``."""
     from pafl.cli.common import compose
     from pafl.experiment import build_env
-    from pafl.runner import PaflRunner
+    from pafl.runner import PaflRunner, runner_config
     from pafl.sensors.depth import CameraConfig, DepthCamera
-    from pafl.training import runner_config
 
     dev, n = args.device, args.num_envs
     cfg = compose(["experiment=columns_teacher", "logger=none", f"device={dev}", f"num_envs={n}"])
