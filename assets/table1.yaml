@@ -19,3 +19,4 @@ racing:
 racing_mw:
   state_nonpa: assets/racing_mw_nopa
   teacher_pa: assets/racing_mw_teacher
+  student_pa: assets/racing_mw_student      # seed 1 of the Table III study (the best of 3 over 50 runs: 92 %)
