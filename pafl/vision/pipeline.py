@@ -148,7 +148,10 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
         raise ValueError(f"student.teacher: {checkpoint} was trained with other {differ} than this experiment's "
                          f"(its {k}: {what(run)!r}; this experiment's: {what(cfg)!r})")
     # the teacher labels right only in the observation frame it learnt in (a multi-case teacher: case_rel)
-    frame, ours = (run.get("env") or {}).get("obs_frame", "world"), (cfg.get("env") or {}).get("obs_frame", "world")
+    from pafl.env.flight_env import EnvConfig
+
+    default = EnvConfig.obs_frame  # runs saved before env.obs_frame existed observed in it
+    frame, ours = (run.get("env") or {}).get("obs_frame", default), (cfg.get("env") or {}).get("obs_frame", default)
     if frame != ours:
         raise ValueError(f"env.obs_frame: the teacher {checkpoint} observes in the {frame!r} frame, this experiment's "
                          f"env in {ours!r}; set env.obs_frame={frame}")
