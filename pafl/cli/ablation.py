@@ -168,12 +168,8 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
         jobs = table3.plan_jobs(load_manifest(args.manifest), args.worlds, range(args.seeds), out, args.rows)
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-ablation: error: {e}") from None
-    todo = [j for j in jobs if not j.done(args.runs)]
-    print(f"pafl-ablation: {len(jobs)} students ({len(jobs) - len(todo)} already done) in {out}", flush=True)
-    extra = [o for o in [*profile["vision"], *args.overrides] if not o.startswith("eval.runs_per_case=")]  # --runs
-    for job in todo:
-        table3.run_job(job, args.runs, extra)
-    rows, per_seed = table3.aggregate(jobs)
+    print(f"pafl-ablation: the study in {out}", flush=True)
+    rows, per_seed = table3.run_study(jobs, args.runs, [*profile["vision"], *args.overrides], "pafl-ablation")
     (out / "comparison.json").write_text(json.dumps({"rows": rows, "per_seed": per_seed}, indent=2))
     table = table3.markdown(rows)
     (out / "comparison.md").write_text(table)

@@ -43,13 +43,10 @@ def main(argv: list[str] | None = None) -> None:
                                        range(args.seeds), args.out)
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-camera-study: error: {e}") from None
-    todo = [j for j in jobs if not j.done(args.runs)]
-    print(f"pafl-camera-study: {len(jobs)} students ({len(jobs) - len(todo)} already done) in {args.out}", flush=True)
-    extra = [o for o in [*PROFILES[args.profile]["vision"], *args.overrides] if not o.startswith("eval.runs_per_case=")]
-    for job in todo:
-        table3.run_job(job, args.runs, extra, prog="pafl-camera-study")
-    rows, per_seed = table3.aggregate(jobs)
-    srows = camera_study.study_rows(rows)
+    print(f"pafl-camera-study: the study in {args.out}", flush=True)
+    rows, per_seed = table3.run_study(jobs, args.runs, [*PROFILES[args.profile]["vision"], *args.overrides],
+                                      "pafl-camera-study")
+    srows = camera_study.study_rows(rows, camera_study.settings(args.hfov, args.pitch))
     out = args.out
     (out / "camera_study.json").write_text(json.dumps({"settings": srows, "rows": rows, "per_seed": per_seed},
                                                       indent=2))

@@ -33,24 +33,27 @@ def variant_name(hfov: float, pitch: float) -> str:
     return f"hfov{hfov:g}_pitch{pitch:g}"
 
 
+def settings(hfovs: Iterable[float], pitches: Iterable[float]) -> dict[str, tuple[float, float]]:
+    """Variant name -> (horizontal field of view, mount pitch), degrees, in the study's order."""
+    return {variant_name(float(h), float(p)): (float(h), float(p)) for h in hfovs for p in pitches}
+
+
 def plan_study(manifest: dict[str, dict[str, Path]], world: str, hfovs: Iterable[float], pitches: Iterable[float],
                seeds: Iterable[int], out: Path, width: int = 64, height: int = 48,
                rows: Iterable[str] = TEACHER_ROWS) -> list[Job]:
     """Every (field of view, pitch, teacher row, seed): ``<out>/<variant>/<world>/<row>_s<seed>``."""
     jobs = []
-    for h in hfovs:
-        vfov = vfov_for(float(h), width, height)
-        for p in pitches:
-            name = variant_name(float(h), float(p))
-            cam = (f"sensor.camera.vfov_deg={vfov:.4f}", f"sensor.camera.mount_pitch_deg={float(p):g}")
-            for j in plan_jobs(manifest, [world], seeds, out / name, rows):
-                jobs.append(Job(j.world, j.row, j.seed, j.teacher, j.run_dir, variant=name, overrides=cam))
+    for name, (h, p) in settings(hfovs, pitches).items():
+        cam = (f"sensor.camera.vfov_deg={vfov_for(h, width, height):.4f}", f"sensor.camera.mount_pitch_deg={p:g}")
+        for j in plan_jobs(manifest, [world], seeds, out / name, rows):
+            jobs.append(Job(j.world, j.row, j.seed, j.teacher, j.run_dir, variant=name, overrides=cam))
     return jobs
 
 
-def study_rows(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
-    """The students' rows of :func:`pafl.eval.table3.aggregate` pooled over the world's cases, one per variant
-    and policy: success over all flights (Wilson) and the mean over seeds of the per-seed rates (t interval)."""
+def study_rows(rows: list[dict[str, Any]], cameras: dict[str, tuple[float, float]]) -> list[dict[str, Any]]:
+    """The rows of :func:`pafl.eval.table3.aggregate` pooled over the world's cases, one per variant (its camera
+    from ``cameras``, :func:`settings`) and policy: success over all flights (Wilson) and the mean over seeds of
+    the per-seed rates (t interval)."""
     from pafl.eval.stats import t_interval, wilson_interval
 
     out = []
@@ -64,7 +67,7 @@ def study_rows(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
                         for i in range(len(group[0]["seeds"]))]  # each seed's rate over the cases
             mean, lo, hi = t_interval(per_seed)
             wl, wh = wilson_interval(k, n)
-            hfov, pitch = (float(x) for x in variant.replace("hfov", "").split("_pitch"))
+            hfov, pitch = cameras[variant]
             out.append({"variant": variant, "hfov_deg": hfov, "pitch_deg": pitch, "policy": policy,
                         "seeds": len(per_seed), "success_per_seed": per_seed, "success_mean": mean,
                         "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,

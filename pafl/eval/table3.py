@@ -92,6 +92,18 @@ def run_job(job: Job, runs: int, overrides: list[str], prog: str = "pafl-ablatio
         subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT)
 
 
+def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str
+              ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """Distil and evaluate every job not done yet (``--runs`` decides the flights: an ``eval.runs_per_case``
+    among ``overrides`` is dropped), then :func:`aggregate` them all."""
+    todo = [j for j in jobs if not j.done(runs)]
+    print(f"{prog}: {len(jobs)} students ({len(jobs) - len(todo)} already done)", flush=True)
+    extra = [o for o in overrides if not o.startswith("eval.runs_per_case=")]
+    for job in todo:
+        run_job(job, runs, extra, prog)
+    return aggregate(jobs)
+
+
 def _cases(job: Job, who: str) -> list[dict[str, Any]]:
     return json.loads((job.run_dir / "eval" / who / "results.json").read_text())["cases"]
 

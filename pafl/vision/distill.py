@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import copy
 import json
-import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -28,6 +27,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from pafl.eval.stats import wilson_interval
 from pafl.registry import DISTILLERS
 from pafl.vision.autoencoder import depth_to_input
 from pafl.vision.data import FrameStore, collect
@@ -91,13 +91,9 @@ def validate(ctx: DistillContext, runs: int, seed: int) -> float:
 
 
 def wilson95(successes: float, n: int) -> list[float]:
-    """Wilson's 95 % interval of a success rate ``successes / n``: ``[low, high]``."""
-    if n <= 0:
-        return [0.0, 1.0]
-    z, p = 1.959964, successes / n
-    mid = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n)
-    return [max(0.0, mid - half), min(1.0, mid + half)]
+    """Wilson's 95 % interval of a success rate ``successes / n``: ``[low, high]``
+    (:func:`pafl.eval.stats.wilson_interval` on the nearest whole count)."""
+    return list(wilson_interval(round(successes), n))
 
 
 def _fit(ctx: DistillContext, fit: FitConfig, seed: int) -> dict[str, Any]:

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from pafl.eval.camera_study import markdown, plan_study, plot, study_rows, vfov_for
+from pafl.eval.camera_study import markdown, plan_study, plot, settings, study_rows, vfov_for
 from pafl.eval.stats import wilson_interval
 
 MANIFEST = {"racing_mw": {"state_nonpa": Path("assets/racing_mw_nopa"),
@@ -53,7 +53,7 @@ def test_pooled_success_per_camera_and_the_plot(tmp_path):
     for j in jobs:
         _results(j.run_dir, "teacher", 1.0)
         _results(j.run_dir, "student", rates[j.variant][j.row][j.seed])
-    srows = study_rows(aggregate(jobs)[0])
+    srows = study_rows(aggregate(jobs)[0], settings([60, 90], [45]))
     pa60 = next(r for r in srows if r["variant"] == "hfov60_pitch45" and r["policy"] == "student_pa")
     assert pa60["hfov_deg"] == 60 and pa60["pitch_deg"] == 45 and pa60["success_per_seed"] == [0.9, 1.0]
     assert pa60["successes"] == 19 and pa60["flights"] == 20
