@@ -4,7 +4,7 @@ VENV      := .venv
 BIN       := $(VENV)/bin
 STAMP     := $(VENV)/.installed
 PROFILE   ?= full
-# Hydra launcher of the sweeps (ablation, train-table1): basic (one job after another), joblib, submitit_local, slurm
+# Hydra launcher of the sweeps (ablation, ablation-train, camera-study, train-table1): basic (one job after another), joblib, submitit_local, slurm
 LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
 
@@ -74,7 +74,7 @@ SEEDS   ?= 3
 WORLDS  ?= racing_mw
 RUNS    ?= 50
 ablation: $(STAMP)
-	$(BIN)/pafl-ablation --seeds $(SEEDS) --worlds $(WORLDS) --runs $(RUNS) --profile $(PROFILE)
+	$(BIN)/pafl-ablation --seeds $(SEEDS) --worlds $(WORLDS) --runs $(RUNS) --profile $(PROFILE) --launcher $(LAUNCHER)
 
 # The teachers too: PA teacher vs k_pa = 0 teacher on Racing MW trained in one Hydra multirun, a student from each,
 # then a comparison table. PROFILE=smoke shrinks the budget to minutes; LAUNCHER=joblib trains them side by side.
@@ -84,7 +84,7 @@ ablation-train: $(STAMP)
 # When does perception awareness matter? PA and k_pa = 0 students on Racing MW over horizontal field of view
 # 60/90/120 deg x mount pitch 0/45 deg (12 students per seed: hours here); table and plot into docs/.
 camera-study: $(STAMP)
-	$(BIN)/pafl-camera-study --world racing_mw --hfov 60 90 120 --pitch 0 45 --seeds $(or $(CAMERA_SEEDS),1) --runs 50 --out runs/camera_study --docs docs
+	$(BIN)/pafl-camera-study --world racing_mw --hfov 60 90 120 --pitch 0 45 --seeds $(or $(CAMERA_SEEDS),1) --runs 50 --out runs/camera_study --docs docs --launcher $(LAUNCHER)
 
 lint: $(STAMP)
 	$(BIN)/ruff check pafl tests plugins

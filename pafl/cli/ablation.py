@@ -107,8 +107,9 @@ def main(argv: list[str] | None = None) -> None:
                     help="take the trained and evaluated teachers from this dir instead of training them")
     ap.add_argument("--teachers-only", action="store_true", help="stop after the teachers (no students)")
     ap.add_argument("--launcher", default=None, metavar="NAME",
-                    help="Hydra launcher of the teachers' sweep: basic (one after the other), joblib (side by side "
-                         "on this machine), submitit_local, slurm / submitit_slurm (docs/scaling.md)")
+                    help="Hydra launcher of the teachers' (with --seeds: the students') sweep: basic (one after "
+                         "the other), joblib (side by side on this machine), submitit_local, slurm / submitit_slurm "
+                         "(docs/scaling.md)")
     ap.add_argument("--seeds", type=int, default=None, metavar="N",
                     help="Table III with statistics: N distillation seeds per shipped teacher (see above)")
     ap.add_argument("--worlds", nargs="+", default=["racing_mw"], metavar="WORLD",
@@ -157,7 +158,10 @@ def main(argv: list[str] | None = None) -> None:
 
 
 def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None:
-    """``--seeds``: distil N students per shipped teacher and world, then the Table III with intervals."""
+    """``--seeds``: distil N students per shipped teacher and world (one Hydra multirun per world on
+    ``--launcher``), then the Table III with intervals."""
+    from pafl.cli.common import config_dir
+    from pafl.cli.launch import check_launcher
     from pafl.eval import table3
     from pafl.eval.table1 import load_manifest
 
@@ -166,10 +170,12 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
     out = args.out or Path("runs/ablation") / f"seeds_{'_'.join(args.worlds)}"
     try:
         jobs = table3.plan_jobs(load_manifest(args.manifest), args.worlds, range(args.seeds), out, args.rows)
+        check_launcher(args.launcher, config_dir())
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-ablation: error: {e}") from None
     print(f"pafl-ablation: the study in {out}", flush=True)
-    rows, per_seed = table3.run_study(jobs, args.runs, [*profile["vision"], *args.overrides], "pafl-ablation")
+    rows, per_seed = table3.run_study(jobs, args.runs, [*profile["vision"], *args.overrides], "pafl-ablation",
+                                      args.launcher)
     (out / "comparison.json").write_text(json.dumps({"rows": rows, "per_seed": per_seed}, indent=2))
     table = table3.markdown(rows)
     (out / "comparison.md").write_text(table)

@@ -18,6 +18,7 @@ from pathlib import Path
 
 def main(argv: list[str] | None = None) -> None:
     from pafl.cli.ablation import PROFILES
+    from pafl.eval.table3 import TEACHER_ROWS
 
     ap = argparse.ArgumentParser(prog="pafl-camera-study", description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="racing_mw")
@@ -31,8 +32,15 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--docs", type=Path, default=None, help="also write the table and plot into this folder")
     ap.add_argument("--manifest", type=Path, default=Path("assets/table1.yaml"))
     ap.add_argument("--profile", choices=sorted(PROFILES), default="full", help="smoke: toy budgets (a test)")
+    ap.add_argument("--rows", nargs="+", default=list(TEACHER_ROWS), metavar="ROW",
+                    help="teacher rows to distil from (state_nonpa, teacher_pa): split the study over processes")
+    ap.add_argument("--launcher", default=None, metavar="NAME",
+                    help="Hydra launcher of the students' multirun: basic (one after the other), joblib (side by "
+                         "side on this machine), submitit_local, slurm (docs/scaling.md)")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every pafl-vision run")
     args = ap.parse_args(argv)
+    from pafl.cli.common import config_dir
+    from pafl.cli.launch import check_launcher
     from pafl.eval import camera_study, table3
     from pafl.eval.table1 import load_manifest
 
@@ -40,12 +48,13 @@ def main(argv: list[str] | None = None) -> None:
         if args.seeds < 1 or args.runs < 1:
             raise ValueError(f"--seeds and --runs must be >= 1 (got {args.seeds}, {args.runs})")
         jobs = camera_study.plan_study(load_manifest(args.manifest), args.world, args.hfov, args.pitch,
-                                       range(args.seeds), args.out)
+                                       range(args.seeds), args.out, rows=args.rows)
+        check_launcher(args.launcher, config_dir())
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-camera-study: error: {e}") from None
     print(f"pafl-camera-study: the study in {args.out}", flush=True)
     rows, per_seed = table3.run_study(jobs, args.runs, [*PROFILES[args.profile]["vision"], *args.overrides],
-                                      "pafl-camera-study")
+                                      "pafl-camera-study", args.launcher)
     srows = camera_study.study_rows(rows, camera_study.settings(args.hfov, args.pitch))
     out = args.out
     (out / "camera_study.json").write_text(json.dumps({"settings": srows, "rows": rows, "per_seed": per_seed},

@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import re
 import subprocess
 import sys
 from collections.abc import Iterable
@@ -80,27 +82,60 @@ def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds
     return jobs
 
 
-def run_job(job: Job, runs: int, overrides: list[str], prog: str = "pafl-ablation") -> None:
-    """Distil and evaluate one student with ``pafl-vision`` (its own process and log in the run dir)."""
-    job.run_dir.mkdir(parents=True, exist_ok=True)
-    cmd = [str(Path(sys.executable).with_name("pafl-vision")), f"experiment={STUDENT_EXPERIMENTS[job.world]}",
-           f"student.teacher={job.teacher}", f"seed={job.seed}", f"eval.runs_per_case={runs}", "eval.plots=false",
-           f"run_name={job.world}_{STUDENT_OF[job.row]}_s{job.seed}", f"hydra.run.dir={job.run_dir}",
-           *job.overrides, *overrides]
-    print(f"{prog}:", " ".join(cmd), flush=True)
-    with open(job.run_dir / "pafl-vision.log", "w") as log:
-        subprocess.run(cmd, check=True, stdout=log, stderr=subprocess.STDOUT)
+def _job_config(job: Job, runs: int, subdir: str) -> str:
+    """One job of the study as a ``# @package _global_`` config of the ``study`` group: its teacher, seed, run
+    name, flights, the variant's overrides and its place under the sweep dir (``hydra.sweep.subdir``)."""
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.from_dotlist([f"student.teacher={job.teacher}", f"seed={job.seed}",
+                                  f"run_name={job.world}_{STUDENT_OF[job.row]}_s{job.seed}",
+                                  f"eval.runs_per_case={runs}", "eval.plots=false", *job.overrides])
+    cfg.hydra = {"sweep": {"subdir": subdir}}
+    return "# @package _global_\n" + OmegaConf.to_yaml(cfg)
 
 
-def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str
+def sweep_command(jobs: list[Job], runs: int, overrides: list[str], launcher: str | None = None
+                  ) -> tuple[list[str], Path]:
+    """One ``pafl-vision -m`` Hydra multirun over ``jobs`` (all of one world) on ``launcher``, and its sweep dir.
+
+    Each job becomes an option of a ``study`` config group written under ``<sweep dir>/.study`` (the sweep dir is
+    the jobs' common parent), so the multirun sweeps ``+study=<job>,<job>,...`` and each job lands in its own
+    run dir; :func:`pafl.cli.launch.sweep_overrides` shares the cores out on a parallel launcher.
+    """
+    from pafl.cli.launch import sweep_overrides
+
+    worlds = {j.world for j in jobs}
+    if len(worlds) != 1:
+        raise ValueError(f"table3: one sweep runs one world's student experiment (got {sorted(worlds)})")
+    dirs = [j.run_dir.resolve() for j in jobs]
+    root = Path(os.path.commonpath(dirs)) if len(dirs) > 1 else dirs[0].parent
+    group = root / ".study" / "study"
+    group.mkdir(parents=True, exist_ok=True)
+    names = []
+    for job, d in zip(jobs, dirs, strict=True):
+        rel = d.relative_to(root).as_posix()
+        names.append(re.sub(r"[^A-Za-z0-9_-]", "_", rel.replace("/", "__")))
+        (group / f"{names[-1]}.yaml").write_text(_job_config(job, runs, rel))
+    cmd = [str(Path(sys.executable).with_name("pafl-vision")), "-m", f"experiment={STUDENT_EXPERIMENTS[worlds.pop()]}",
+           "+study=" + ",".join(names), f"hydra.searchpath=[file://{group.parent}]", f"hydra.sweep.dir={root}",
+           *sweep_overrides(launcher, len(jobs)), *overrides]
+    return cmd, root
+
+
+def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str, launcher: str | None = None
               ) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
-    """Distil and evaluate every job not done yet (``--runs`` decides the flights: an ``eval.runs_per_case``
-    among ``overrides`` is dropped), then :func:`aggregate` them all."""
+    """Distil and evaluate every job not done yet, one Hydra multirun per world (:func:`sweep_command`; ``--runs``
+    decides the flights: an ``eval.runs_per_case`` among ``overrides`` is dropped), then :func:`aggregate` them
+    all. The sweep's output goes to ``<sweep dir>/<prog>.log``."""
     todo = [j for j in jobs if not j.done(runs)]
     print(f"{prog}: {len(jobs)} students ({len(jobs) - len(todo)} already done)", flush=True)
     extra = [o for o in overrides if not o.startswith("eval.runs_per_case=")]
-    for job in todo:
-        run_job(job, runs, extra, prog)
+    for world in dict.fromkeys(j.world for j in todo):
+        cmd, root = sweep_command([j for j in todo if j.world == world], runs, extra, launcher)
+        log = root / f"{prog}.log"
+        print(f"{prog}:", " ".join(cmd), f"\n{prog}: its output: {log}", flush=True)
+        with open(log, "a") as f:
+            subprocess.run(cmd, check=True, stdout=f, stderr=subprocess.STDOUT)
     return aggregate(jobs)
 
 

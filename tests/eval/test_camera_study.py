@@ -67,12 +67,14 @@ def test_pooled_success_per_camera_and_the_plot(tmp_path):
 
 @pytest.mark.slow
 def test_camera_study_end_to_end_at_toy_budgets(tmp_path):
-    """`pafl-camera-study --profile smoke` on Columns: 2 fields of view x 1 pitch x 2 teachers, table and plot."""
+    """`pafl-camera-study --profile smoke --launcher joblib` on Columns: 2 fields of view x 1 pitch x 2 teachers as
+    one Hydra multirun, two jobs at a time; the table and the plot."""
     from tests.test_cli import BIN, run
 
     root = Path(__file__).resolve().parents[2]
     run([str(BIN / "pafl-camera-study"), "--world", "columns", "--hfov", "60", "120", "--pitch", "45", "--runs", "2",
-         "--profile", "smoke", "--out", str(tmp_path / "cam"), "--docs", str(tmp_path / "docs")], cwd=root)
+         "--profile", "smoke", "--out", str(tmp_path / "cam"), "--docs", str(tmp_path / "docs"),
+         "--launcher", "joblib"], cwd=root)
     data = json.loads((tmp_path / "cam" / "camera_study.json").read_text())
     assert {(r["hfov_deg"], r["policy"]) for r in data["settings"] if r["policy"].startswith("student")} == {
         (h, p) for h in (60.0, 120.0) for p in ("student_pa", "student_nonpa")}

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from pafl.eval.stats import t_interval, wilson_interval
-from pafl.eval.table3 import Job, aggregate, markdown, plan_jobs
+from pafl.eval.table3 import Job, aggregate, markdown, plan_jobs, sweep_command
 
 
 def _write(job: Job, who: str, rate: float, runs: int, t: float | None, sd: float | None, yaw: float) -> None:
@@ -71,6 +71,35 @@ def test_plan_jobs_names_what_is_missing(tmp_path):
     assert [(j.row, j.seed) for j in one] == [("teacher_pa", 0)]
     with pytest.raises(ValueError, match="rows \\['pa'\\]"):
         plan_jobs({}, ["columns"], [0], tmp_path, rows=["pa"])
+
+
+def test_the_study_is_one_hydra_multirun_per_world(tmp_path):
+    """Each job is an option of a generated `study` group whose config sets its teacher, seed, camera and run
+    dir; the multirun sweeps them on the launcher, cores shared out, and composes to each job's settings."""
+    from omegaconf import OmegaConf
+
+    teacher = tmp_path / "t" / "model_1.pt"
+    jobs = [Job("racing_mw", row, 0, teacher, tmp_path / "hfov60.5_pitch0" / "racing_mw" / f"{row}_s0",
+                variant="hfov60.5_pitch0", overrides=("sensor.camera.vfov_deg=47.2", "sensor.camera.mount_pitch_deg=0"))
+            for row in ("state_nonpa", "teacher_pa")]
+    cmd, root = sweep_command(jobs, 50, ["distill.rounds=1"], launcher="joblib")
+    assert root == (tmp_path / "hfov60.5_pitch0" / "racing_mw").resolve()
+    assert cmd[1:3] == ["-m", "experiment=racing_mw_student"]
+    assert "+study=state_nonpa_s0,teacher_pa_s0" in cmd and f"hydra.sweep.dir={root}" in cmd
+    assert f"hydra.searchpath=[file://{root / '.study'}]" in cmd
+    assert cmd[-3:] == ["hydra/launcher=joblib", "hydra.launcher.n_jobs=2", "distill.rounds=1"]
+    text = (root / ".study" / "study" / "teacher_pa_s0.yaml").read_text()
+    assert text.startswith("# @package _global_\n")
+    cfg = OmegaConf.create(text)
+    assert cfg.student.teacher == str(teacher) and cfg.seed == 0 and cfg.run_name == "racing_mw_student_pa_s0"
+    assert cfg.sensor.camera.vfov_deg == 47.2 and cfg.sensor.camera.mount_pitch_deg == 0
+    assert cfg.eval.runs_per_case == 50 and cfg.hydra.sweep.subdir == "teacher_pa_s0"
+    # the names stay option names when the run dirs sit in different variants (dots and slashes replaced)
+    cmd, root = sweep_command([jobs[0], Job("racing_mw", "teacher_pa", 1, teacher, tmp_path / "v2" / "x_s1")], 5, [])
+    assert "+study=hfov60_5_pitch0__racing_mw__state_nonpa_s0,v2__x_s1" in cmd and root == tmp_path.resolve()
+    assert not any(a.startswith("hydra/launcher=") for a in cmd)  # basic: one after the other
+    with pytest.raises(ValueError, match="one sweep runs one world"):
+        sweep_command([jobs[0], Job("columns", "teacher_pa", 0, teacher, tmp_path / "c")], 5, [])
 
 
 @pytest.mark.slow
