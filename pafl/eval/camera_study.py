@@ -100,22 +100,33 @@ def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     styles = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student")}
     pitches = sorted({r["pitch_deg"] for r in srows})
-    for policy, (colour, label) in styles.items():
+    n_series = len(styles) * len(pitches)
+    lows = [100.0]
+    for k, (policy, (colour, label)) in enumerate(styles.items()):
         for i, pitch in enumerate(pitches):
             marker, dash = "osd^v"[i % 5], ("--", "-", ":", "-.")[i % 4]
             pts = sorted(((r["hfov_deg"], r) for r in srows if r["policy"] == policy and r["pitch_deg"] == pitch),
                          key=lambda t: t[0])
             if not pts:
                 continue
-            x = [h for h, _ in pts]
+            dodge = 1.2 * (k * len(pitches) + i - (n_series - 1) / 2)  # degrees, so that equal points stay apart
+            x = [h + dodge for h, _ in pts]
             y = [100 * r["successes"] / r["flights"] for _, r in pts]
-            err = [[100 * (r["successes"] / r["flights"] - r["success_ci95_pooled"][0]) for _, r in pts],
-                   [100 * (r["success_ci95_pooled"][1] - r["successes"] / r["flights"]) for _, r in pts]]
-            ax.errorbar(x, y, yerr=err, color=colour, marker=marker, linestyle=dash, capsize=3,
-                        label=f"{label}, pitch {pitch:g}°")
+            lo = [100 * r["success_ci95_pooled"][0] for _, r in pts]
+            hi = [100 * r["success_ci95_pooled"][1] for _, r in pts]
+            lows += lo
+            ax.errorbar(x, y, yerr=[[a - b for a, b in zip(y, lo)], [b - a for a, b in zip(y, hi)]], color=colour,
+                        marker=marker, linestyle=dash, capsize=3, label=f"{label}, pitch {pitch:g}°")
+    # the state teachers see no camera: one rate each, drawn as a reference
+    for policy, colour, label in (("teacher_pa", "tab:blue", "PA teacher"), ("state_nonpa", "tab:orange",
+                                                                           "k_pa = 0 teacher")):
+        group = [r for r in srows if r["policy"] == policy]
+        if group:
+            rate = 100 * sum(r["successes"] for r in group) / sum(r["flights"] for r in group)
+            ax.axhline(rate, color=colour, linestyle=":", linewidth=1, label=f"{label} (state), {rate:.0f} %")
     ax.set_xlabel("horizontal field of view [°]")
     ax.set_ylabel("student success [%] (95 % Wilson, pooled flights)")
-    ax.set_ylim(-5, 105)
+    ax.set_ylim(max(-5.0, 10 * math.floor(min(lows) / 10) - 5), 105)
     ax.set_title(title, fontsize=10)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

@@ -49,7 +49,7 @@ def test_pooled_success_per_camera_and_the_plot(tmp_path):
 
     jobs = plan_study(MANIFEST, "racing_mw", [60, 90], [45], [0, 1], tmp_path)
     rates = {"hfov60_pitch45": {"state_nonpa": (0.3, 0.5), "teacher_pa": (0.9, 1.0)},
-             "hfov90_pitch45": {"state_nonpa": (0.7, 0.7), "teacher_pa": (0.8, 1.0)}}
+             "hfov90_pitch45": {"state_nonpa": (0.7, 0.7), "teacher_pa": (1.0, 1.0)}}  # n of n: an error bar of 0
     for j in jobs:
         _results(j.run_dir, "teacher", 1.0)
         _results(j.run_dir, "student", rates[j.variant][j.row][j.seed])

@@ -11,6 +11,12 @@ def test_wilson_all_successes_of_twenty():
     assert lo == pytest.approx(0.8389, abs=1e-3) and hi == 1.0
 
 
+def test_wilson_bound_is_exactly_the_rate_at_zero_or_all_successes():
+    """At 50/50 centre + half rounds to 1 - 1e-16; a plot's error bar (hi - rate) must not be negative."""
+    for n in (1, 7, 20, 50, 64, 150):
+        assert wilson_interval(n, n)[1] == 1.0 and wilson_interval(0, n)[0] == 0.0
+
+
 def test_wilson_half_of_twenty():
     lo, hi = wilson_interval(10, 20)
     assert (lo, hi) == pytest.approx((0.2993, 0.7007), abs=1e-3)
