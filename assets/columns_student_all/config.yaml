@@ -151,7 +151,7 @@ encoder:
     val_fraction: 0.1
 distill:
   name: dagger
-  rounds: 6
+  rounds: 9
   beta0: 0.5
   decay: 0.5
   steps_per_round: 200
@@ -214,10 +214,10 @@ train:
   validate_runs: 20
   anneal: null
   evaluate: false
-  label: null
+  label: teacher
 eval:
   runs_per_case: 20
   cases: all
   out_dir: null
-  plots: true
+  plots: false
   paper: student_pa
