@@ -151,7 +151,7 @@ encoder:
     val_fraction: 0.1
 distill:
   name: dagger
-  rounds: 6
+  rounds: 9
   beta0: 0.5
   decay: 0.5
   steps_per_round: 200
