@@ -3,7 +3,7 @@ writes, the newest usable checkpoint of a run, and the curriculum's state carrie
 
 from __future__ import annotations
 
-import os
+import random
 from pathlib import Path
 
 import pytest
@@ -32,7 +32,8 @@ def test_a_payload_runs_nothing_and_the_error_names_the_file(tmp_path):
 
 @pytest.mark.parametrize("damage, words", [
     (lambda b: b[: len(b) // 2], "damaged or truncated"),
-    (lambda b: os.urandom(4096), "not a torch checkpoint or is damaged"),
+    # fixed garbage: some random draws happen to start like a legacy pickle and fail as "damaged or truncated"
+    (lambda b: random.Random(0).randbytes(4096), "not a torch checkpoint or is damaged"),
     (lambda b: b"", "empty (0 bytes)"),
 ])
 def test_a_damaged_file_is_one_error_naming_it(tmp_path, damage, words):
