@@ -47,6 +47,7 @@ class TrainConfig:
     select_from: int | None = None
     validate_runs: int | None = 20
     anneal: dict[str, Any] | None = None
+    stop_when: dict[str, Any] | None = None
     evaluate: bool = False
     label: str | None = "teacher"  # None (runs saved before this default): the run's name
 

@@ -10,6 +10,10 @@ It also anneals PPO's trust region (``train.anneal``): the adaptive schedule's `
 geometrically and the entropy bonus linearly towards their final values over a number of iterations, so
 that late updates are small and neighbouring checkpoints fly alike (``Train/desired_kl`` is logged).
 
+With a stopping rule (``train.stop_when``, :class:`StopWhen`) training ends by itself once the last few
+validated checkpoints all reach a success rate on every case, and writes ``<run dir>/stopped.json`` (the
+iteration, the wall time since training started): "trains to the bar in N minutes" is one command.
+
 Checkpoints are read as weights only and written atomically (:class:`pafl.checkpoints.SafeCheckpoints`); they
 carry the curriculum's and case sampler's state, which a resume takes back. SIGINT or SIGTERM during
 :meth:`PaflRunner.learn` stops after the current iteration, saves, closes the logger and raises
@@ -22,6 +26,7 @@ import copy
 import json
 import os
 import sys
+import time
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -33,6 +38,7 @@ from pafl.logging import runner_logger_cfg
 from pafl.signals import StopOnSignal, StopRequested, TrainingInterrupted
 
 VALIDATION_FILE = "validation.json"
+STOPPED_FILE = "stopped.json"
 
 # (policy) -> {"success_rate": float, "time_mean_s": float | None, "cases": {case: success_rate}}
 Validator = Callable[[Callable[[Any], Any]], dict[str, Any]]
@@ -76,6 +82,39 @@ class PaflDistillationRunner(SafeCheckpoints, DistillationRunner):
     """rsl-rl's distillation runner with weights-only loads (the teacher checkpoint) and atomic saves."""
 
 
+class StopWhen:
+    """Stop training once the last ``checkpoints`` validations each reach ``success`` on every validated case.
+
+    Args:
+        success: the success rate every case must reach, in (0, 1].
+        checkpoints: how many consecutive validated checkpoints must reach it (>= 1).
+    """
+
+    def __init__(self, success: float, checkpoints: int = 5):
+        if not 0.0 < success <= 1.0:
+            raise ValueError(f"train.stop_when.success={success} must be in (0, 1]")
+        if checkpoints < 1:
+            raise ValueError(f"train.stop_when.checkpoints={checkpoints} must be >= 1")
+        self.success, self.checkpoints = float(success), int(checkpoints)
+
+    def reached(self, history: list[dict[str, Any]]) -> bool:
+        """Whether the newest ``checkpoints`` records of a validation history (by iteration) all reach it."""
+        recs = sorted(history, key=lambda r: r["iteration"])[-self.checkpoints:]
+        return len(recs) == self.checkpoints and all(_worst_case(r) >= self.success for r in recs)
+
+    def describe(self) -> str:
+        return f"the last {self.checkpoints} checkpoints validated >= {100 * self.success:g} % on every case"
+
+
+def _worst_case(record: dict[str, Any]) -> float:
+    cases = record.get("cases") or {}
+    return min(cases.values()) if cases else float(record["success_rate"])
+
+
+class _Reached(Exception):
+    """Raised out of rsl-rl's loop by :meth:`PaflRunner.save` when the stopping rule is met."""
+
+
 class PaflRunner(SafeOnPolicyRunner):
     """rsl-rl's on-policy runner with a validation hook on every save, the env's curriculum state in each
     checkpoint, and a clean stop on SIGINT/SIGTERM.
@@ -84,13 +123,20 @@ class PaflRunner(SafeOnPolicyRunner):
         validator: flies a deterministic policy and scores it (:func:`pafl.training.make_validator`);
             None validates nothing.
         anneal: PPO step-size schedule (:class:`Anneal`); None keeps the algorithm's settings.
+        stop_when: stopping rule on the validation history (:class:`StopWhen`); None trains every iteration.
         Others as :class:`rsl_rl.runners.OnPolicyRunner`.
     """
 
     def __init__(self, env, train_cfg: dict, log_dir: str | None = None, device: str = "cpu",
-                 validator: Validator | None = None, anneal: Anneal | None = None) -> None:
+                 validator: Validator | None = None, anneal: Anneal | None = None,
+                 stop_when: StopWhen | None = None) -> None:
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
         self.validator = validator
+        if stop_when is not None and validator is None:
+            raise ValueError("train.stop_when needs validation: set train.validate_runs > 0")
+        self.stop_when = stop_when
+        self.stopped: dict[str, Any] | None = None  # the stopping rule's record, once it ended a run
+        self._learning_since: float | None = None
         self._validated: set[int] = set()
         self.anneal = anneal
         if anneal is not None:
@@ -142,6 +188,8 @@ class PaflRunner(SafeOnPolicyRunner):
                 w.add_scalar("Eval/time_mean_s", record["time_mean_s"], it)
             for c, rate in record.get("cases", {}).items():
                 w.add_scalar(f"Eval/success_case{c}", rate, it)
+        if self.stop_when is not None and self._learning_since is not None and self.stop_when.reached(history):
+            raise _Reached(it)
 
     def learn(self, num_learning_iterations: int, init_at_random_ep_len: bool = False) -> None:
         """rsl-rl's learning loop; a SIGINT/SIGTERM stops it after the iteration in progress, with a checkpoint
@@ -154,12 +202,29 @@ class PaflRunner(SafeOnPolicyRunner):
 
         with StopOnSignal() as stop:
             self.logger.log = log_then_check  # called once per iteration, after the update
+            self._learning_since = time.monotonic()
             try:
                 super().learn(num_learning_iterations, init_at_random_ep_len=init_at_random_ep_len)
             except StopRequested as s:
                 raise self._stop(s.signum) from None
+            except _Reached as r:
+                self._finish_reached(int(str(r)))
             finally:
                 del self.logger.log
+                self._learning_since = None
+
+    def _finish_reached(self, it: int) -> None:
+        """The stopping rule held at the checkpoint of iteration ``it`` (saved and validated): close the logger
+        and write ``stopped.json``."""
+        wall = time.monotonic() - self._learning_since
+        self.stopped = {"iteration": it, "checkpoint": f"model_{it}.pt", "wall_s": round(wall, 1),
+                        "rule": {"success": self.stop_when.success, "checkpoints": self.stop_when.checkpoints}}
+        if self.logger.writer is not None:
+            self.logger.stop_logging_writer()
+        if self.logger.log_dir is not None:
+            (Path(self.logger.log_dir) / STOPPED_FILE).write_text(json.dumps(self.stopped, indent=1))
+        print(f"pafl-train: stopped at iteration {it} after {wall / 60:.1f} min: {self.stop_when.describe()}")
+        sys.stdout.flush()
 
     def _stop(self, signum: int) -> TrainingInterrupted:
         """Save the iteration just finished (without validating it) and close the logger."""

@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import json
 import random
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -82,6 +83,26 @@ def make_anneal(cfg: dict[str, Any]):
     return Anneal(**spec)
 
 
+def make_stop_when(cfg: dict[str, Any]):
+    """``train.stop_when`` -> :class:`~pafl.runner.StopWhen` (None when absent, or with a warning when validation
+    is off: the rule reads the validation history)."""
+    from pafl.runner import StopWhen
+
+    train = train_settings(cfg)
+    if not train.stop_when:
+        return None
+    spec = dict(train.stop_when)
+    check_keys(spec, ("success", "checkpoints"), "train.stop_when", ValueError)
+    if "success" not in spec:
+        raise ValueError("train.stop_when: give success (e.g. {success: 1.0, checkpoints: 5})")
+    rule = StopWhen(**spec)
+    if train.validate_runs in (0, None):
+        print("pafl: warning: train.stop_when is ignored with train.validate_runs=0 (it reads the validation "
+              "history): training runs its train.max_iterations", file=sys.stderr)
+        return None
+    return rule
+
+
 def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: int, progress: bool = True) -> Path:
     """Fly each saved checkpoint from ``from_iteration`` on (and always the newest) on *validation* starts and
     keep the best: highest success over the validation runs per evaluated case, then the lowest mean
@@ -134,6 +155,12 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     resume = settings.resume
     validate(local)
     resume_ckpt = resume_checkpoint(resume) if resume else None  # fail on a missing or damaged checkpoint now
+    stop_when = make_stop_when(cfg)
+    if stop_when is not None and world.is_distributed:
+        if world.is_main:
+            print("pafl: warning: train.stop_when is ignored under torchrun (rank 0 alone validates, and cannot "
+                  "stop the other ranks): training runs its train.max_iterations", file=sys.stderr)
+        stop_when = None
     run_dir.mkdir(parents=True, exist_ok=True)
     if world.is_main:  # rank 0 alone writes the run dir
         (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
@@ -142,7 +169,7 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     starts = env.dyn.state.pos[:2].clone()
     runner = PaflRunner(env, runner_config(cfg, str(cfg["run_name"])), log_dir=str(run_dir),
                         device=str(local["device"]), validator=make_validator(cfg) if world.is_main else None,
-                        anneal=make_anneal(cfg))
+                        anneal=make_anneal(cfg), stop_when=stop_when)
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
     runner.learn(int(settings.max_iterations), init_at_random_ep_len=bool(settings.init_at_random_ep_len))

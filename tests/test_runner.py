@@ -57,3 +57,41 @@ def test_validation_runs_at_every_save_and_logs_eval_scalars(tmp_path):
 def test_no_validation_when_switched_off():
     cfg = copy.deepcopy(composed("experiment=columns_teacher", "train.validate_runs=0"))
     assert make_validator(cfg) is None
+
+
+def test_stop_when_ends_training_once_the_last_checkpoints_all_reach_the_bar(tmp_path):
+    from pafl.experiment import build_env
+    from pafl.runner import STOPPED_FILE, StopWhen
+
+    cfg = copy.deepcopy(composed("experiment=columns_teacher", "num_envs=16", "algo.num_steps_per_env=4",
+                                 "algo.save_interval=1", "train.validate_runs=1"))
+    # a scripted validator: case 1 reaches 100 % from iteration 2 on, dips at 3, holds from 4
+    rates = iter([0.5, 0.5, 1.0, 0.75, 1.0, 1.0, 1.0, 1.0])
+
+    def validator(policy):
+        r = next(rates)
+        return {"success_rate": (1.0 + r) / 2, "runs": 2, "time_mean_s": 1.0, "cases": {"0": 1.0, "1": r}}
+
+    runner = PaflRunner(build_env(cfg), runner_config(cfg, "t"), log_dir=str(tmp_path), validator=validator,
+                        stop_when=StopWhen(success=1.0, checkpoints=2))
+    runner.learn(8)
+    assert [r["iteration"] for r in load_validation(tmp_path)] == [0, 1, 2, 3, 4, 5]  # 4 and 5 both at 100 %
+    stopped = json.loads((tmp_path / STOPPED_FILE).read_text())
+    assert stopped["iteration"] == 5 and stopped["checkpoint"] == "model_5.pt" and stopped["wall_s"] >= 0.0
+    assert (tmp_path / "model_5.pt").is_file() and not (tmp_path / "model_6.pt").exists()
+    assert runner.stopped == stopped
+    assert StopWhen(0.95, 3).reached([{"iteration": i, "success_rate": 0.97, "cases": {"0": 0.95}} for i in range(3)])
+    assert not StopWhen(0.95, 3).reached([{"iteration": i, "success_rate": 0.97} for i in range(2)])
+
+
+def test_stop_when_bad_input_names_the_key(capsys):
+    from pafl.training import make_stop_when
+
+    with pytest.raises(ValueError, match="train.stop_when.success"):
+        make_stop_when(composed("experiment=columns_teacher", "train.stop_when={success: 1.5}"))
+    with pytest.raises(ValueError, match="train.stop_when: give success"):
+        make_stop_when(composed("train.stop_when={checkpoints: 3}"))
+    off = composed("experiment=columns_teacher", "train.stop_when={success: 1.0}", "train.validate_runs=0")
+    assert make_stop_when(off) is None and "ignored with train.validate_runs=0" in capsys.readouterr().err
+    cfg = composed("experiment=columns_teacher", "train.stop_when={success: 0.95, checkpoints: 5}")
+    assert make_stop_when(cfg).checkpoints == 5

@@ -11,7 +11,9 @@ run_name: _stable_ppo   # a building block: each Table I experiment that include
 #   policy that training measured flew saturated bang-bang noise, unlike the deterministic mean evaluated;
 # - value bootstrapping on time-outs (the env's time_outs, rsl-rl's PPO) and observation normalisation stay on;
 # - deterministic validation (20 flights per case) at every checkpoint, every 25 iterations: Eval/* curves and
-#   validation.json, from which the spread of the last 5 checkpoints is read.
+#   validation.json, from which the spread of the last 5 checkpoints is read;
+# - train.stop_when: training ends by itself once 5 validated checkpoints in a row fly every case at >= 95 %
+#   (Table I's bar), so the wall time to the bar is one command (<run dir>/stopped.json).
 num_envs: 2048
 # multi-case teachers observe in their case's start frame (origin at the case start, x along its start yaw): every
 # straight case begins as the same task. In the world frame the first Columns runs flew only case 3 after 225
@@ -28,3 +30,4 @@ algo:
 train:
   validate_runs: 20
   anneal: {desired_kl: 0.002, entropy_coef: 0.0}
+  stop_when: {success: 0.95, checkpoints: 5}
