@@ -115,7 +115,8 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
         cells.setdefault((r["world"], r["case"]), {})[r["policy"]] = r
     head = "| World | Case | PMM bound [s] | " + " | ".join(policies) + " |"
     lines = [f"Table I as flown by pafl: {runs} runs per case from uniform starts. Each cell: success % "
-             "[95 % Wilson interval], flight time mean ± std (s); below, the paper's (success %, time s).", "",
+             "[95 % Wilson interval], flight time mean ± std (s) and its ratio to the case's PMM bound; below, "
+             "the paper's (success %, time s).", "",
              head, "|" + "---|" * (3 + len(policies))]
     for (world, case), by_policy in cells.items():
         bound = next((r["pmm_bound_s"] for r in by_policy.values() if r["pmm_bound_s"] is not None), None)
@@ -124,6 +125,7 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
             r = by_policy.get(p)
             row.append(_cell(r) if r else "–")
         lines.append("| " + " | ".join(row) + " |")
+    lines += ["", bar_summary(rows)]
     spreads = {(r["world"], r["policy"]): r.get("validation_spread_last5_pts") for r in rows}
     shown = [f"{WORLD_TITLES.get(w, w)} {p}: {v:.0f} points" for (w, p), v in spreads.items() if v is not None]
     if shown:
@@ -132,11 +134,37 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+STATE_POLICIES = ("state_nonpa", "teacher_pa")
+BAR_SUCCESS, BAR_TIME_OVER_PMM = 0.95, 1.25  # Table I's bar for the state policies (issue 8)
+
+
+def bar_summary(rows: list[dict[str, Any]]) -> str:
+    """One sentence: on how many (case, state policy) cells success >= 95 % and time <= 1.25 x the PMM bound,
+    naming the cells that miss either."""
+    cells = [r for r in rows if r["policy"] in STATE_POLICIES]
+    if not cells:
+        return "No state policy in this table: the bar (success >= 95 %, time <= 1.25 x PMM) is not read."
+    slow = [r for r in cells if r.get("time_over_pmm") is None or r["time_over_pmm"] > BAR_TIME_OVER_PMM]
+    weak = [r for r in cells if r["success_rate"] < BAR_SUCCESS]
+
+    def names(rs: list[dict[str, Any]], ratio: bool) -> str:
+        return ", ".join(f"{WORLD_TITLES.get(r['world'], r['world'])} {r['case']} {r['policy']}"
+                         + (f" ({r['time_over_pmm']:.2f}×)" if ratio and r.get("time_over_pmm") else "")
+                         for r in rs) or "none"
+
+    ok = sum(r not in slow and r not in weak for r in cells)
+    return (f"State policies at the bar (success ≥ {100 * BAR_SUCCESS:.0f} % and time ≤ {BAR_TIME_OVER_PMM} × "
+            f"PMM bound): {ok} of {len(cells)} cells. Below {100 * BAR_SUCCESS:.0f} %: {names(weak, False)}. "
+            f"Over {BAR_TIME_OVER_PMM} × PMM: {names(slow, True)}.")
+
+
 def _cell(r: dict[str, Any]) -> str:
     if r.get("plan_error"):
         return "no collision-free plan"
     lo, hi = r["success_ci95"]
     t = f"{r['time_mean_s']:.2f} ± {r['time_std_s']:.2f}" if r["time_mean_s"] is not None else "–"
+    if r.get("time_over_pmm") is not None:
+        t += f" ({r['time_over_pmm']:.2f}×)"
     paper = ""
     if r.get("paper_success_pct") is not None:
         pt = f", {r['paper_time_s']:.2f}" if r.get("paper_time_s") is not None else ""

@@ -1,0 +1,27 @@
+"""Table I's markdown: each cell's ratio to the PMM bound, and the sentence that reads the bar."""
+
+from __future__ import annotations
+
+from pafl.eval.table1 import bar_summary, markdown
+
+
+def _row(world, case, policy, success, time_s, bound):
+    return {"world": world, "case": case, "policy": policy, "success_rate": success, "success_ci95": (0.8, 1.0),
+            "time_mean_s": time_s, "time_std_s": 0.01, "pmm_bound_s": bound,
+            "time_over_pmm": time_s / bound if time_s else None, "paper_success_pct": None, "paper_time_s": None}
+
+
+def test_cells_show_the_ratio_and_the_bar_names_what_misses_it():
+    rows = [_row("columns", 0, "teacher_pa", 1.0, 1.10, 1.0),      # at the bar
+            _row("columns", 0, "state_nonpa", 1.0, 1.30, 1.0),     # too slow: 1.30 x
+            _row("columns", 1, "teacher_pa", 0.90, 1.00, 1.0),     # too few successes
+            _row("columns", 1, "student_pa", 0.50, 2.00, 1.0)]     # a student: not a state policy
+    md = markdown(rows, runs=20)
+    assert "1.10 ± 0.01 (1.10×)" in md and "1.30 ± 0.01 (1.30×)" in md
+    summary = bar_summary(rows)
+    assert summary in md
+    assert "1 of 3 cells" in summary
+    assert "Below 95 %: Columns 1 teacher_pa." in summary
+    assert "Over 1.25 × PMM: Columns 0 state_nonpa (1.30×)." in summary
+    assert "student_pa" not in summary
+    assert "not read" in bar_summary([rows[-1]])
