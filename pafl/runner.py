@@ -11,7 +11,7 @@ geometrically and the entropy bonus linearly towards their final values over a n
 that late updates are small and neighbouring checkpoints fly alike (``Train/desired_kl`` is logged).
 
 With a stopping rule (``train.stop_when``, :class:`StopWhen`) training ends by itself once the last few
-validated checkpoints all reach a success rate on every case, and writes ``<run dir>/stopped.json`` (the
+validated checkpoints all reach a success rate (the newest on every case), and writes ``<run dir>/stopped.json`` (the
 iteration, the wall time since training started): "trains to the bar in N minutes" is one command.
 
 Checkpoints are read as weights only and written atomically (:class:`pafl.checkpoints.SafeCheckpoints`); they
@@ -83,11 +83,15 @@ class PaflDistillationRunner(SafeCheckpoints, DistillationRunner):
 
 
 class StopWhen:
-    """Stop training once the last ``checkpoints`` validations each reach ``success`` on every validated case.
+    """Stop training once the last ``checkpoints`` validations each reach ``success`` overall and the newest
+    reaches it on every validated case: Table I's bar read on validation starts (the kept checkpoint >= the
+    rate on each case, its neighbours within ``1 - success`` of it). Asking every case of every one of the
+    last checkpoints instead is a much stricter rule than the bar: at a true 97 % per case, 20 flights per
+    case, 4 cases and 5 checkpoints it passes about 1 time in 12.
 
     Args:
-        success: the success rate every case must reach, in (0, 1].
-        checkpoints: how many consecutive validated checkpoints must reach it (>= 1).
+        success: the success rate to reach, in (0, 1].
+        checkpoints: how many consecutive validated checkpoints must reach it overall (>= 1).
     """
 
     def __init__(self, success: float, checkpoints: int = 5):
@@ -98,12 +102,21 @@ class StopWhen:
         self.success, self.checkpoints = float(success), int(checkpoints)
 
     def reached(self, history: list[dict[str, Any]]) -> bool:
-        """Whether the newest ``checkpoints`` records of a validation history (by iteration) all reach it."""
+        """Whether the newest ``checkpoints`` records of a validation history (by iteration) all reach the rate
+        overall and the newest of them on each of its cases."""
         recs = sorted(history, key=lambda r: r["iteration"])[-self.checkpoints:]
-        return len(recs) == self.checkpoints and all(_worst_case(r) >= self.success for r in recs)
+        return (len(recs) == self.checkpoints and all(r["success_rate"] >= self.success for r in recs)
+                and _worst_case(recs[-1]) >= self.success)
+
+    def first_reached(self, history: list[dict[str, Any]]) -> int | None:
+        """The first iteration of a whole validation history at which the rule holds (None: never): where a run
+        trained on past it would have stopped."""
+        recs = sorted(history, key=lambda r: r["iteration"])
+        return next((recs[i]["iteration"] for i in range(len(recs)) if self.reached(recs[:i + 1])), None)
 
     def describe(self) -> str:
-        return f"the last {self.checkpoints} checkpoints validated >= {100 * self.success:g} % on every case"
+        return (f"the last {self.checkpoints} checkpoints validated >= {100 * self.success:g} %, the newest on "
+                f"every case")
 
 
 def _worst_case(record: dict[str, Any]) -> float:

@@ -80,8 +80,15 @@ def test_stop_when_ends_training_once_the_last_checkpoints_all_reach_the_bar(tmp
     assert stopped["iteration"] == 5 and stopped["checkpoint"] == "model_5.pt" and stopped["wall_s"] >= 0.0
     assert (tmp_path / "model_5.pt").is_file() and not (tmp_path / "model_6.pt").exists()
     assert runner.stopped == stopped
-    assert StopWhen(0.95, 3).reached([{"iteration": i, "success_rate": 0.97, "cases": {"0": 0.95}} for i in range(3)])
-    assert not StopWhen(0.95, 3).reached([{"iteration": i, "success_rate": 0.97} for i in range(2)])
+    rule = StopWhen(0.95, 3)
+    recs = [{"iteration": i, "success_rate": 0.975, "cases": {"0": 1.0, "1": 0.95}} for i in range(3)]
+    assert rule.reached(recs)
+    assert not rule.reached(recs[:2])  # too few checkpoints
+    assert not rule.reached(recs[:2] + [{"iteration": 2, "success_rate": 0.95, "cases": {"0": 1.0, "1": 0.9}}])
+    assert rule.reached([{"iteration": 0, "success_rate": 0.96, "cases": {"0": 1.0, "1": 0.9}}] + recs[1:])
+    assert not rule.reached([{"iteration": 0, "success_rate": 0.9, "cases": {"0": 1.0, "1": 0.8}}] + recs[1:])
+    assert StopWhen(1.0, 2).first_reached(load_validation(tmp_path)) == 5
+    assert rule.first_reached(recs[:2]) is None
 
 
 def test_stop_when_bad_input_names_the_key(capsys):
