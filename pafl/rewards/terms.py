@@ -68,9 +68,14 @@ def body_rate(state: RewardState) -> torch.Tensor:
 
 
 @REWARDS.register("perception_aware")
-def perception_aware(state: RewardState) -> torch.Tensor:
-    """r_pa = exp(-|theta_yaw - theta_dir|), angle difference wrapped to [-pi, pi)."""
-    return torch.exp(-wrap_angle(state.yaw - state.dir_yaw).abs())
+def perception_aware(state: RewardState, baseline: float = 0.0) -> torch.Tensor:
+    """r_pa = exp(-|theta_yaw - theta_dir|) - ``baseline``, angle difference wrapped to [-pi, pi).
+
+    The paper's term is ``baseline = 0``: positive every step, so each step of flight pays up to k_pa
+    whatever the heading, a small reward for flying longer. ``baseline = 1`` (a pafl option) makes it a
+    penalty, ``r_pa - 1 <= 0``, with the same gradient in yaw and no reward for time spent.
+    """
+    return torch.exp(-wrap_angle(state.yaw - state.dir_yaw).abs()) - baseline
 
 
 @REWARDS.register("success")

@@ -69,6 +69,9 @@ def test_perception_aware_wraps_across_pi():
     opposite = _state(yaw=[0.0, math.pi / 2, -math.pi / 2], dir_yaw=[math.pi, -math.pi / 2, math.pi / 2])
     torch.testing.assert_close(T.perception_aware(opposite), torch.full((N,), math.exp(-math.pi)),
                                atol=1e-5, rtol=0)
+    # the penalty form: aligned costs nothing, opposite costs 1 - e^-pi; the yaw gradient is the paper's
+    torch.testing.assert_close(T.perception_aware(st, baseline=1.0), expect - 1.0, atol=1e-5, rtol=0)
+    assert float(T.perception_aware(opposite, baseline=1.0).max()) == pytest.approx(math.exp(-math.pi) - 1.0, abs=1e-5)
 
 
 def test_every_registered_term_returns_one_value_per_env():
