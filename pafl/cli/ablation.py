@@ -176,10 +176,13 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
     print(f"pafl-ablation: the study in {out}", flush=True)
     rows, per_seed = table3.run_study(jobs, args.runs, [*profile["vision"], *args.overrides], "pafl-ablation",
                                       args.launcher)
-    (out / "comparison.json").write_text(json.dumps({"rows": rows, "per_seed": per_seed}, indent=2))
-    table = table3.markdown(rows)
+    summary = table3.world_summary(rows)
+    (out / "comparison.json").write_text(json.dumps({"rows": rows, "per_seed": per_seed, "summary": summary},
+                                                    indent=2))
+    table = (table3.markdown(rows) + "\nEvery case pooled, per world (the PA question asked once per world):\n\n"
+             + table3.summary_markdown(summary))
     (out / "comparison.md").write_text(table)
-    run_id = table3.log_wandb(out, rows, per_seed)
+    run_id = table3.log_wandb(out, rows, per_seed, summary)
     print(table)
     print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")
 

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from pafl.eval.stats import t_interval, wilson_interval
+from pafl.eval.stats import difference_interval, t_interval, wilson_interval
 
 # the student experiment per world (each distils from a student.teacher given on the command line)
 STUDENT_EXPERIMENTS = {"columns": "columns_student_all", "office": "office_student_all",
@@ -220,9 +220,67 @@ def markdown(rows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def log_wandb(out: Path, rows: list[dict[str, Any]], per_seed: list[dict[str, Any]]) -> str:
-    """The table and the per-seed rows as wandb Tables in one offline run, ``job_type="ablation"``, grouped by
-    the study's folder name (the sweep). Returns the run id."""
+def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """A line per (variant, world) and policy with every case pooled: ``successes``/``flights`` and their Wilson
+    interval, the mean over seeds of each seed's success over the cases with its t interval; and, per
+    (variant, world), ``pa_minus_nonpa``: the PA student's pooled rate minus the non-PA student's, with Newcombe's
+    interval (flights treated as independent, which seeds only approximate)."""
+    out = []
+    groups = list(dict.fromkeys((r["variant"], r["world"]) for r in rows))
+    order = ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa")
+    for variant, world in groups:
+        pooled = {}
+        for policy in order:
+            rs = [r for r in rows if (r["variant"], r["world"], r["policy"]) == (variant, world, policy)]
+            if not rs:
+                continue
+            k, n = sum(r["successes"] for r in rs), sum(r["flights"] for r in rs)
+            seeds = rs[0]["seeds"]
+            per_seed = [sum(r["success_per_seed"][i] for r in rs) / len(rs) for i in range(len(seeds))]
+            mean, lo, hi = t_interval(per_seed)
+            wl, wh = wilson_interval(k, n)
+            pooled[policy] = (k, n)
+            out.append({"variant": variant, "world": world, "policy": policy, "name": PAPER_NAMES[policy],
+                        "cases": len(rs), "seeds": seeds, "success_per_seed": per_seed, "success_mean": mean,
+                        "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,
+                        "success_ci95_pooled": [round(wl, 4), round(wh, 4)]})
+        if "student_pa" in pooled and "student_nonpa" in pooled:
+            d, lo, hi = difference_interval(*pooled["student_pa"], *pooled["student_nonpa"])
+            for r in out:
+                if (r["variant"], r["world"]) == (variant, world) and r["policy"] == "student_pa":
+                    r["pa_minus_nonpa"] = [d, lo, hi]
+    return out
+
+
+def summary_markdown(summary: list[dict[str, Any]]) -> str:
+    """The per-world pooled table (:func:`world_summary`) and, per world, one sentence on the PA question."""
+    lines = ["| World | Policy | Cases | Success per seed, mean over cases [%] | Mean [%] (95 % t, seeds) | "
+             "Pooled [%] (95 % Wilson, flights) | PA − non-PA student [points] (95 % Newcombe) |",
+             "|---|---|---|---|---|---|---|"]
+    verdicts = []
+    for r in summary:
+        lo, hi = r["success_ci95_seeds"]
+        wl, wh = r["success_ci95_pooled"]
+        diff = "–"
+        if "pa_minus_nonpa" in r:
+            d, dl, dh = (100 * v for v in r["pa_minus_nonpa"])
+            diff = f"{d:+.1f} [{dl:+.1f}, {dh:+.1f}]"
+            verdict = ("PA better" if dl > 0 else "non-PA better" if dh < 0 else "not distinguishable")
+            verdicts.append(f"{r['world']}{' (' + r['variant'] + ')' if r['variant'] else ''}: PA student "
+                            f"{100 * r['successes'] / r['flights']:.1f} % vs non-PA, {diff} points: {verdict} "
+                            f"at {r['flights']} flights each.")
+        world = r["world"] + (f" ({r['variant']})" if r["variant"] else "")
+        seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
+        lines.append(f"| {world} | {r['name']} | {r['cases']} | {seeds} | {100 * r['success_mean']:.1f} "
+                     f"[{100 * lo:.0f}–{100 * hi:.0f}] | {100 * r['successes'] / r['flights']:.1f} "
+                     f"[{100 * wl:.1f}–{100 * wh:.1f}] of {r['flights']} | {diff} |")
+    return "\n".join(lines + [""] + verdicts) + "\n"
+
+
+def log_wandb(out: Path, rows: list[dict[str, Any]], per_seed: list[dict[str, Any]],
+              summary: list[dict[str, Any]] | None = None) -> str:
+    """The table, the per-seed rows (and the per-world summary) as wandb Tables in one offline run,
+    ``job_type="ablation"``, grouped by the study's folder name (the sweep). Returns the run id."""
     import os
 
     import wandb
@@ -237,6 +295,11 @@ def log_wandb(out: Path, rows: list[dict[str, Any]], per_seed: list[dict[str, An
                                         data=[[r[c] for c in cols] + list(r["success_ci95_seeds"]) for r in rows])})
     scols = ["world", "case", "policy", "seed", "success_rate", "runs", "time_mean_s", "yaw_error_deg"]
     run.log({"table3/per_seed": wandb.Table(columns=scols, data=[[r[c] for c in scols] for r in per_seed])})
+    if summary:
+        wcols = ["world", "policy", "cases", "success_mean", "successes", "flights"]
+        run.log({"table3/per_world": wandb.Table(
+            columns=[*wcols, "pa_minus_nonpa", "diff_lo", "diff_hi"],
+            data=[[r[c] for c in wcols] + list(r.get("pa_minus_nonpa") or [None] * 3) for r in summary])})
     run_id = run.id
     run.finish()
     return run_id

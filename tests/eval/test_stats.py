@@ -26,3 +26,14 @@ def test_wilson_rejects_impossible_counts():
     assert wilson_interval(0, 0) == (0.0, 1.0)
     with pytest.raises(ValueError):
         wilson_interval(5, 4)
+
+
+def test_difference_interval_matches_newcombes_examples():
+    from pafl.eval.stats import difference_interval
+
+    d, lo, hi = difference_interval(56, 70, 48, 80)  # Newcombe (1998), Stat. Med. 17:873, method 10
+    assert d == pytest.approx(0.2) and lo == pytest.approx(0.0524, abs=1e-4) and hi == pytest.approx(0.3339, abs=1e-4)
+    d, lo, hi = difference_interval(9, 10, 3, 10)
+    assert lo == pytest.approx(0.1705, abs=1e-4) and hi == pytest.approx(0.8090, abs=1e-4)
+    d, lo, hi = difference_interval(50, 50, 50, 50)  # equal and at the edge: the interval still has width
+    assert d == 0.0 and lo < 0.0 < hi

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from pafl.eval.stats import t_interval, wilson_interval
-from pafl.eval.table3 import Job, aggregate, markdown, plan_jobs, sweep_command
+from pafl.eval.table3 import Job, aggregate, markdown, plan_jobs, summary_markdown, sweep_command, world_summary
 
 
 def _write(job: Job, who: str, rate: float, runs: int, t: float | None, sd: float | None, yaw: float) -> None:
@@ -116,5 +116,27 @@ def test_seeds_study_end_to_end_at_toy_budgets(tmp_path):
     assert {(r["policy"], tuple(r["seeds"])) for r in data["rows"]} == {
         (p, (0, 1)) for p in ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa")}
     assert len(data["per_seed"]) == 4 * 4 * 2 and any((out / "wandb").iterdir())
+    assert [r["policy"] for r in data["summary"]] == ["state_nonpa", "student_nonpa", "teacher_pa", "student_pa"]
+    assert "pa_minus_nonpa" in data["summary"][-1] and "Every case pooled" in (out / "comparison.md").read_text()
     again = run(cmd, cwd=Path(__file__).resolve().parents[2])
     assert "4 students (4 already done)" in again.stdout and "experiment=columns_student_all" not in again.stdout
+
+
+def test_world_summary_pools_cases_and_compares_the_students(tmp_path):
+    from pafl.eval.stats import difference_interval
+
+    def row(case, policy, rates, runs=50):
+        return {"variant": "", "world": "office", "case": case, "policy": policy, "seeds": [0, 1],
+                "success_per_seed": rates, "successes": sum(round(r * runs) for r in rates),
+                "flights": runs * len(rates)}
+
+    rows = [row(0, "student_nonpa", [0.8, 0.9]), row(1, "student_nonpa", [1.0, 0.9]),
+            row(0, "student_pa", [1.0, 1.0]), row(1, "student_pa", [0.98, 1.0])]
+    summary = world_summary(rows)
+    nonpa, pa = summary
+    assert (nonpa["policy"], nonpa["cases"], nonpa["successes"], nonpa["flights"]) == ("student_nonpa", 2, 180, 200)
+    assert nonpa["success_per_seed"] == pytest.approx([0.9, 0.9])  # seed 0: (0.8 + 1.0) / 2; seed 1: (0.9 + 0.9) / 2
+    assert pa["successes"] == 199 and "pa_minus_nonpa" not in nonpa
+    assert pa["pa_minus_nonpa"] == pytest.approx(list(difference_interval(199, 200, 180, 200)))
+    md = summary_markdown(summary)
+    assert "| office | PA vision (student) | 2 |" in md and "+9.5 [" in md and "PA better at 200 flights" in md
