@@ -14,6 +14,7 @@ import json
 import math
 import os
 import re
+import shutil
 import subprocess
 import sys
 from collections.abc import Iterable
@@ -129,6 +130,11 @@ def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str, launc
     all. The sweep's output goes to ``<sweep dir>/<prog>.log``."""
     todo = [j for j in jobs if not j.done(runs)]
     print(f"{prog}: {len(jobs)} students ({len(jobs) - len(todo)} already done)", flush=True)
+    for j in todo:  # a job stopped part-way left frames behind, which a new run into the same dir refuses
+        if j.run_dir.exists():
+            print(f"{prog}: {j.run_dir} holds an unfinished run (no evaluation with {runs} flights per case): "
+                  f"removed, the job starts again", flush=True)
+            shutil.rmtree(j.run_dir)
     extra = [o for o in overrides if not o.startswith("eval.runs_per_case=")]
     for world in dict.fromkeys(j.world for j in todo):
         cmd, root = sweep_command([j for j in todo if j.world == world], runs, extra, launcher)

@@ -140,3 +140,29 @@ def test_world_summary_pools_cases_and_compares_the_students(tmp_path):
     assert pa["pa_minus_nonpa"] == pytest.approx(list(difference_interval(199, 200, 180, 200)))
     md = summary_markdown(summary)
     assert "| office | PA vision (student) | 2 |" in md and "+9.5 [" in md and "PA better at 200 flights" in md
+
+
+def test_run_study_clears_an_unfinished_run_dir_before_running_it_again(tmp_path, monkeypatch):
+    """A job stopped part-way leaves frames that a new run into the same dir refuses (FrameStore.create): the
+    study removes such a dir and runs the job again; finished jobs are left alone."""
+    from pafl.eval import table3
+
+    done, stale = (Job("columns", "teacher_pa", s, Path("t.pt"), tmp_path / f"teacher_pa_s{s}") for s in (0, 1))
+    for who in ("teacher", "student"):
+        _write(done, who, 1.0, 2, 1.1, 0.0, 5.0)
+    (stale.run_dir / "data").mkdir(parents=True)
+    (stale.run_dir / "data" / "index.json").write_text("{}")
+    calls = []
+
+    def fake_run(cmd, **kwargs):
+        calls.append(cmd)
+        assert not stale.run_dir.exists()  # cleared before the sweep starts
+        for who in ("teacher", "student"):
+            _write(stale, who, 0.5, 2, 1.2, 0.0, 5.0)
+
+    monkeypatch.setattr(table3.subprocess, "run", fake_run)
+    rows, _ = table3.run_study([done, stale], 2, [], "test")
+    assert len(calls) == 1 and "+study=teacher_pa_s1" in calls[0]
+    kept = json.loads((done.run_dir / "eval" / "student" / "results.json").read_text())
+    assert kept["cases"][0]["success_rate"] == 1.0
+    assert [r["success_per_seed"] for r in rows] == [[1.0, 0.5], [1.0, 0.5]]  # teacher, student: seeds 0, 1
