@@ -19,5 +19,5 @@ racing:
 racing_mw:
   state_nonpa: assets/racing_mw_nopa
   teacher_pa: assets/racing_mw_teacher
-  student_pa: assets/racing_mw_student      # seed 1 of the Table III study (the best of 3 over 50 runs: 92 %)
+  student_pa: assets/racing_mw_student      # seed 2 of the Table III study: its smallest DAgger last-3 spread (5 points)
   student_nonpa: assets/table3/racing_mw/state_nonpa_s1  # seed 1 of the Table III study (best of 3 over 50 runs: 100 %), as student_pa

@@ -185,8 +185,8 @@ student:
   from_run: null
   init_checkpoint: null
   threads: 1
-run_name: racing_mw_student_pa_s1
-seed: 1
+run_name: racing_mw_student_pa_s2
+seed: 2
 device: cpu
 num_envs: 1024
 env:
