@@ -110,6 +110,8 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
     """Shaped like the paper's Table I: a line per world and case, a column per policy; each cell the success
     rate (95 % Wilson interval) and mean ± std flight time, the paper's figures beneath in brackets."""
     policies = [p for p in POLICIES if any(r["policy"] == p for r in rows)]
+    if not rows:
+        return "Table I as flown by pafl: no rows (every listed run was missing; see the lines above).\n"
     cells: dict[tuple[str, int], dict[str, dict[str, Any]]] = {}
     for r in rows:
         cells.setdefault((r["world"], r["case"]), {})[r["policy"]] = r

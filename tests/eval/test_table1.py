@@ -25,3 +25,7 @@ def test_cells_show_the_ratio_and_the_bar_names_what_misses_it():
     assert "Over 1.25 × PMM: Columns 0 state_nonpa (1.30×)." in summary
     assert "student_pa" not in summary
     assert "not read" in bar_summary([rows[-1]])
+
+
+def test_an_empty_table_says_so():
+    assert "no rows" in markdown([], runs=20)
