@@ -56,8 +56,9 @@ train:
                          # 0: off
   anneal: null           # {desired_kl: 0.002, entropy_coef: 0.0, iterations: null}: shrink PPO's KL target
                          # geometrically and the entropy bonus linearly over `iterations` (null: max_iterations)
-  stop_when: null        # {success: 1.0, checkpoints: 5}: stop once the last `checkpoints` validations reach
-                         # `success` on every case (<run dir>/stopped.json: iteration, wall_s); null: train on
+  stop_when: null        # {success: 0.95, checkpoints: 5}: stop once the last `checkpoints` validations reach
+                         # `success` overall, the newest on every case (<run dir>/stopped.json: iteration,
+                         # wall_s); null: train on
   evaluate: false        # evaluate the last (or selected) checkpoint after training (eval.* settings, <run dir>/eval)
   label: teacher         # policy label in evaluation tables (null, as older runs saved it: the run_name)
 

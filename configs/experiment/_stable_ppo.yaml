@@ -12,8 +12,8 @@ run_name: _stable_ppo   # a building block: each Table I experiment that include
 # - value bootstrapping on time-outs (the env's time_outs, rsl-rl's PPO) and observation normalisation stay on;
 # - deterministic validation (20 flights per case) at every checkpoint, every 25 iterations: Eval/* curves and
 #   validation.json, from which the spread of the last 5 checkpoints is read;
-# - train.stop_when: training ends by itself once 5 validated checkpoints in a row fly every case at >= 95 %
-#   (Table I's bar), so the wall time to the bar is one command (<run dir>/stopped.json).
+# - train.stop_when: training ends by itself once 5 validated checkpoints in a row fly >= 95 %, the newest on
+#   every case (Table I's bar), so the wall time to the bar is one command (<run dir>/stopped.json).
 num_envs: 2048
 # multi-case teachers observe in their case's start frame (origin at the case start, x along its start yaw): every
 # straight case begins as the same task. In the world frame the first Columns runs flew only case 3 after 225
