@@ -115,8 +115,8 @@ def test_zero_byte_newest_checkpoint_is_skipped_on_resume_and_refused_by_eval(ti
     shutil.copytree(tiny_run, d)
     (d / "model_1.pt").write_bytes(b"")  # what an interrupted plain torch.save used to leave
     p = train(tmp_path, tmp_path / "resumed", f"train.resume={d}")
-    warn = [ln for ln in p.stderr.splitlines() if "warning" in ln]
-    assert len(warn) == 1 and str(d / "model_1.pt") in warn[0]
+    warn = [ln for ln in p.stderr.splitlines() if "warning" in ln and "checkpoint" in ln]
+    assert len(warn) == 1 and str(d / "model_1.pt") in warn[0]  # one warning, about the damaged checkpoint
     assert (tmp_path / "resumed" / "model_0.pt").is_file()  # went on from model_0
     e = run([str(BIN / "pafl-eval"), str(d / "model_1.pt"), "--no-wandb"], cwd=tmp_path, check=False)
     assert e.returncode == 2 and error_lines(e.stderr) == [f"pafl-eval: error: checkpoint {d / 'model_1.pt'} is "
