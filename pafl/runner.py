@@ -125,7 +125,11 @@ def _worst_case(record: dict[str, Any]) -> float:
 
 
 class _Reached(Exception):
-    """Raised out of rsl-rl's loop by :meth:`PaflRunner.save` when the stopping rule is met."""
+    """Raised out of rsl-rl's loop by :meth:`PaflRunner.save` when the stopping rule is met at ``iteration``."""
+
+    def __init__(self, iteration: int) -> None:
+        super().__init__(iteration)
+        self.iteration = iteration
 
 
 class PaflRunner(SafeOnPolicyRunner):
@@ -221,7 +225,7 @@ class PaflRunner(SafeOnPolicyRunner):
             except StopRequested as s:
                 raise self._stop(s.signum) from None
             except _Reached as r:
-                self._finish_reached(int(str(r)))
+                self._finish_reached(r.iteration)
             finally:
                 del self.logger.log
                 self._learning_since = None

@@ -109,9 +109,9 @@ def build_table(manifest: dict[str, dict[str, Path]], out: Path, runs: int = 20,
 def markdown(rows: list[dict[str, Any]], runs: int) -> str:
     """Shaped like the paper's Table I: a line per world and case, a column per policy; each cell the success
     rate (95 % Wilson interval) and mean ± std flight time, the paper's figures beneath in brackets."""
-    policies = [p for p in POLICIES if any(r["policy"] == p for r in rows)]
     if not rows:
         return "Table I as flown by pafl: no rows (every listed run was missing; see the lines above).\n"
+    policies = [p for p in POLICIES if any(r["policy"] == p for r in rows)]
     cells: dict[tuple[str, int], dict[str, dict[str, Any]]] = {}
     for r in rows:
         cells.setdefault((r["world"], r["case"]), {})[r["policy"]] = r
@@ -146,15 +146,20 @@ def bar_summary(rows: list[dict[str, Any]]) -> str:
     cells = [r for r in rows if r["policy"] in STATE_POLICIES]
     if not cells:
         return "No state policy in this table: the bar (success >= 95 %, time <= 1.25 x PMM) is not read."
-    slow = [r for r in cells if r.get("time_over_pmm") is None or r["time_over_pmm"] > BAR_TIME_OVER_PMM]
-    weak = [r for r in cells if r["success_rate"] < BAR_SUCCESS]
+    def is_slow(r: dict[str, Any]) -> bool:
+        return r.get("time_over_pmm") is None or r["time_over_pmm"] > BAR_TIME_OVER_PMM
+
+    def is_weak(r: dict[str, Any]) -> bool:
+        return r["success_rate"] < BAR_SUCCESS
+
+    slow, weak = [r for r in cells if is_slow(r)], [r for r in cells if is_weak(r)]
 
     def names(rs: list[dict[str, Any]], ratio: bool) -> str:
         return ", ".join(f"{WORLD_TITLES.get(r['world'], r['world'])} {r['case']} {r['policy']}"
                          + (f" ({r['time_over_pmm']:.2f}×)" if ratio and r.get("time_over_pmm") else "")
                          for r in rs) or "none"
 
-    ok = sum(r not in slow and r not in weak for r in cells)
+    ok = sum(not (is_slow(r) or is_weak(r)) for r in cells)
     return (f"State policies at the bar (success ≥ {100 * BAR_SUCCESS:.0f} % and time ≤ {BAR_TIME_OVER_PMM} × "
             f"PMM bound): {ok} of {len(cells)} cells. Below {100 * BAR_SUCCESS:.0f} %: {names(weak, False)}. "
             f"Over {BAR_TIME_OVER_PMM} × PMM: {names(slow, True)}.")

@@ -235,7 +235,7 @@ def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     groups = list(dict.fromkeys((r["variant"], r["world"]) for r in rows))
     order = ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa")
     for variant, world in groups:
-        pooled = {}
+        pooled: dict[str, dict[str, Any]] = {}
         for policy in order:
             rs = [r for r in rows if (r["variant"], r["world"], r["policy"]) == (variant, world, policy)]
             if not rs:
@@ -245,16 +245,15 @@ def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
             per_seed = [sum(r["success_per_seed"][i] for r in rs) / len(rs) for i in range(len(seeds))]
             mean, lo, hi = t_interval(per_seed)
             wl, wh = wilson_interval(k, n)
-            pooled[policy] = (k, n)
-            out.append({"variant": variant, "world": world, "policy": policy, "name": PAPER_NAMES[policy],
-                        "cases": len(rs), "seeds": seeds, "success_per_seed": per_seed, "success_mean": mean,
-                        "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,
-                        "success_ci95_pooled": [round(wl, 4), round(wh, 4)]})
-        if "student_pa" in pooled and "student_nonpa" in pooled:
-            d, lo, hi = difference_interval(*pooled["student_pa"], *pooled["student_nonpa"])
-            for r in out:
-                if (r["variant"], r["world"]) == (variant, world) and r["policy"] == "student_pa":
-                    r["pa_minus_nonpa"] = [d, lo, hi]
+            pooled[policy] = {"variant": variant, "world": world, "policy": policy, "name": PAPER_NAMES[policy],
+                              "cases": len(rs), "seeds": seeds, "success_per_seed": per_seed, "success_mean": mean,
+                              "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,
+                              "success_ci95_pooled": [round(wl, 4), round(wh, 4)]}
+        pa, nonpa = pooled.get("student_pa"), pooled.get("student_nonpa")
+        if pa and nonpa:
+            pa["pa_minus_nonpa"] = list(difference_interval(pa["successes"], pa["flights"],
+                                                            nonpa["successes"], nonpa["flights"]))
+        out += pooled.values()
     return out
 
 
