@@ -17,7 +17,9 @@ racing:
   student_pa: assets/racing_student_all    # as the Columns student, from racing_teacher
   student_nonpa: assets/racing_student_nopa_all  # from racing_nopa
 racing_mw:
-  state_nonpa: assets/racing_mw_nopa
-  teacher_pa: assets/racing_mw_teacher
+  # the earlier session's teachers (assets/racing_mw_nopa, assets/racing_mw_teacher: the students' teachers) fine-tuned
+  # with the stabilised PPO settings until the stopping rule held (docs/results.md, "Racing MW teachers that hold still")
+  state_nonpa: assets/racing_mw_nopa_stable
+  teacher_pa: assets/racing_mw_teacher_stable
   student_pa: assets/racing_mw_student      # seed 2 of the Table III study: its smallest DAgger last-3 spread (5 points)
   student_nonpa: assets/table3/racing_mw/state_nonpa_s1  # seed 1 of the Table III study (best of 3 over 50 runs: 100 %), as student_pa
