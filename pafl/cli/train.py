@@ -12,7 +12,7 @@ def _train(cfg: dict[str, Any], run_dir: str) -> None:
 
     ckpt = train(cfg, run_dir)
     if ckpt is not None:  # None on torchrun's ranks other than 0, which write nothing
-        print(f"pafl-train: done; last checkpoint {ckpt}")
+        print(f"pafl-train: done; kept checkpoint {ckpt} (train.select_from's choice, else the last)")
 
 
 main = hydra_main("pafl-train", _train)
