@@ -3,7 +3,8 @@
 
 ``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
 <world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
-side or on a cluster), then builds the table from those runs.
+side or on a cluster), then, where an experiment has a second stage (``<experiment>_stable``: Racing MW), trains
+that on from the run's kept checkpoint, and builds the table from those runs.
 """
 
 from __future__ import annotations
@@ -18,6 +19,9 @@ from pafl.cli.common import USER_ERRORS, report_error
 MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
 # which experiment retrains which manifest entry
 EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
+# a second stage where an experiment has one (racing_mw_teacher -> racing_mw_teacher_stable): trained on from the
+# first stage's kept checkpoint, it is what the table reads
+SECOND_STAGE = "{experiment}_stable"
 
 
 def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
@@ -41,7 +45,28 @@ def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
                *sweep_overrides(launcher, len(exps))]
         print("pafl-table1:", " ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
-    return fresh
+    return _second_stages(fresh, out)
+
+
+def _second_stages(manifest: dict, out: Path) -> dict:
+    """Train on each fresh run whose experiment has a second stage (:data:`SECOND_STAGE`), one after the other
+    (each resumes its own run's kept checkpoint); returns the manifest pointing at the second stages' runs."""
+    from pafl.checkpoints import run_checkpoint
+    from pafl.cli.common import config_dir
+
+    train_dir = out / "train"
+    for policies in manifest.values():
+        for policy, run in policies.items():
+            run = Path(run)
+            stage = SECOND_STAGE.format(experiment=run.name)
+            if run.parent != train_dir or not (Path(config_dir()) / "experiment" / f"{stage}.yaml").is_file():
+                continue
+            cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={stage}",
+                   f"train.resume={run_checkpoint(run)}", f"hydra.run.dir={train_dir / stage}"]
+            print("pafl-table1:", " ".join(cmd), flush=True)
+            subprocess.run(cmd, check=True)
+            policies[policy] = train_dir / stage
+    return manifest
 
 
 TABLE_WORLDS = ("columns", "office", "racing", "racing_mw")

@@ -30,12 +30,21 @@ def test_ablation_teachers_sweep_on_joblib(commands, tmp_path):
 def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_path):
     manifest = {"columns": {"teacher_pa": "assets/columns_teacher"},
                 "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "student_pa": "assets/x"}}
+    first = tmp_path / "train" / "racing_mw_nopa"  # what the (mocked) sweep would have written
+    first.mkdir(parents=True)
+    for it in (25, 50):
+        (first / f"model_{it}.pt").write_bytes(b"")
+    (first / "selection.json").write_text('{"checkpoint": "model_25.pt"}')
     fresh = table1.retrain(manifest, tmp_path, launcher="submitit_local")
-    (cmd,) = commands
-    assert "experiment=columns_teacher,racing_mw_nopa" in cmd and "hydra/launcher=submitit_local" in cmd
-    assert f"hydra.sweep.dir={tmp_path / 'train'}" in cmd and "hydra.sweep.subdir=${run_name}" in cmd
+    sweep, stage = commands
+    assert "experiment=columns_teacher,racing_mw_nopa" in sweep and "hydra/launcher=submitit_local" in sweep
+    assert f"hydra.sweep.dir={tmp_path / 'train'}" in sweep and "hydra.sweep.subdir=${run_name}" in sweep
+    # Racing MW's second stage trains on from the first run's kept (selected) checkpoint; Columns has none
+    assert stage[1:] == ["experiment=racing_mw_nopa_stable", f"train.resume={first / 'model_25.pt'}",
+                         f"hydra.run.dir={tmp_path / 'train' / 'racing_mw_nopa_stable'}"]
     assert fresh == {"columns": {"teacher_pa": tmp_path / "train" / "columns_teacher"},
-                     "racing_mw": {"state_nonpa": tmp_path / "train" / "racing_mw_nopa", "student_pa": "assets/x"}}
+                     "racing_mw": {"state_nonpa": tmp_path / "train" / "racing_mw_nopa_stable",
+                                   "student_pa": "assets/x"}}
 
 
 def test_ablation_with_a_missing_launcher_stops_before_training(commands, monkeypatch):
