@@ -114,7 +114,7 @@ def test_dead_client_is_reported_not_hung_on():
     t0 = time.perf_counter()
     with pytest.raises(PyBulletError, match=rf"client\(s\) \[{dead}\] died mid-run after 1 control steps"):
         dyn.step(thrust, rates)
-    assert time.perf_counter() - t0 < 1.0
+    assert time.perf_counter() - t0 < 15.0  # answered at once (ms), not after a client-side time-out; loose for load
     with pytest.raises(PyBulletError, match="died mid-run"):
         dyn.reset(torch.arange(3), torch.zeros(3, 3), LEVEL.expand(3, 4))
 

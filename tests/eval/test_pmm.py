@@ -1,7 +1,6 @@
 """PMM bound: hand-computed single segments, waypoint behaviour, monotonicity, the shipped cases."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -58,13 +57,12 @@ def test_monotone_in_a_max():
     assert np.all(np.diff(single) < 0)
 
 
-def test_racing_mw_fast_deterministic_and_between_simple_bounds():
+def test_racing_mw_deterministic_and_between_simple_bounds():
+    # its speed (about 0.3 s here) is a benchmark figure, not a test: a timed assert fails on a loaded machine
     world = shipped_world("racing_mw")
     case = world.case(0)
     pts = np.array([case.start, *case.waypoints, case.goal])
-    t0 = time.perf_counter()
     r = pmm_solve(pts, A)
-    assert time.perf_counter() - t0 < 3.0  # about 0.3 s; generous for a loaded machine
     assert pmm_solve(pts, A).time == r.time
     assert r.leg_times.shape == (8,) and r.velocities.shape == (9, 3)
     # at least the first leg from rest; at most flying every leg from rest to rest
