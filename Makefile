@@ -7,6 +7,8 @@ PROFILE   ?= full
 # Hydra launcher of the sweeps (ablation, ablation-train, camera-study, train-table1): basic (one job after another), joblib, submitit_local, slurm
 LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
+# pytest workers of the test targets (pytest-xdist; one torch thread each, tests/conftest.py): one per core here
+TEST_WORKERS ?= 2
 
 .PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation ablation-train camera-study lint clean
 
@@ -21,15 +23,15 @@ $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject
 install: $(STAMP)
 
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadgroup
 
 # Trust: hostile and damaged checkpoints, kill during a save, SIGINT/SIGTERM, bad input, the Gymnasium view
 # (also part of `make test`; docs/trust.md).
 test-trust: $(STAMP)
-	$(BIN)/python -m pytest -q tests/trust tests/env/test_gym_env.py
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadgroup tests/trust tests/env/test_gym_env.py
 
 test-all: $(STAMP)
-	$(BIN)/python -m pytest -q -m ""
+	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadgroup -m ""
 
 # The main job: evaluate the shipped Columns teacher, write the table and plots; then the shipped vision student
 # flies every Columns case from depth alone beside the multi-case teacher (Table I rows), and a strip of the depth

@@ -7,9 +7,16 @@ import os
 from pathlib import Path
 
 import pytest
+import torch
 
 from pafl.path.prm import cached_path
 from tests.helpers import prm_config, shipped_world
+
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    # `make test` runs one pytest worker per core (pytest -n 2): each worker, and the CLI subprocesses its tests
+    # start, keeps to one torch thread, so that the workers share the cores instead of fighting over them.
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+    torch.set_num_threads(1)
 
 
 @pytest.fixture(scope="session", autouse=True)

@@ -31,6 +31,10 @@ COLUMN = (2.0, 0.0)  # the one column of the test world, r = 0.1
 TEACHER = CONFIGS.parent / "assets" / "columns_teacher"  # the shipped Columns teacher
 
 
+# one pytest-xdist worker runs this module (make test: --dist loadgroup), so its module fixtures run once
+pytestmark = pytest.mark.xdist_group("guard_runs")
+
+
 def _world(columns=((*COLUMN, 0.1, 0.0, 3.0),)) -> World:
     return World("test", geometry_from_lists([list(c) for c in columns], [], []), (-20.0, -20.0, 0.0),
                  (20.0, 20.0, 5.0), [])

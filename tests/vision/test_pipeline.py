@@ -15,6 +15,9 @@ from tests.helpers import CONFIGS
 from tests.test_cli import BIN, run
 from tests.vision.conftest import vision_cfg
 
+# one pytest-xdist worker runs this module (make test: --dist loadgroup), so its module fixtures run once
+pytestmark = pytest.mark.xdist_group("vision_smoke_run")
+
 
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
