@@ -7,8 +7,11 @@ columns:
   student_pa: assets/columns_student_all   # depth + v, R, omega, last action, next waypoint; from columns_teacher_all
   student_nonpa: assets/columns_student_nopa_all  # the same student from columns_nopa_all
 office:
-  state_nonpa: assets/office_nopa           # iteration 825 of 900: the best validation (98.8 %), case 1 still swings
-  teacher_pa: assets/office_teacher         # the office stand-in
+  # assets/office_nopa (iteration 825) and assets/office_teacher (425) trained on with 100 validation flights per case
+  # and the stopping rule at 97 % (docs/results.md, "Office teachers trained on with 100 validation flights per
+  # case"); the old ones stay the Office students' teachers
+  state_nonpa: assets/office_nopa_stable
+  teacher_pa: assets/office_teacher_stable
   student_pa: assets/office_student_all     # as the Columns student, from office_teacher
   student_nonpa: assets/office_student_nopa_all  # from office_nopa
 racing:

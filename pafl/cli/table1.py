@@ -3,8 +3,8 @@
 
 ``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
 <world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
-side or on a cluster), then, where an experiment has a second stage (``<experiment>_stable``: Racing MW), trains
-that on from the run's kept checkpoint, and builds the table from those runs.
+side or on a cluster), then, where an experiment has a second stage (``<experiment>_stable``: Racing MW,
+Office), trains that on from the run's kept checkpoint, and builds the table from those runs.
 """
 
 from __future__ import annotations
