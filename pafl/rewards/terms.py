@@ -26,23 +26,43 @@ def path_scale(state: RewardState, dmax: float | None) -> torch.Tensor:
     return torch.exp((dmax - state.path_dist).clamp(max=0.0))
 
 
+def speed_scale(state: RewardState, vmax: float | None, vmin: float | None) -> torch.Tensor:
+    """``10^(vmax - |v|)`` above ``vmax``, ``10^(|v| - vmin)`` below ``vmin``, else 1 (speeds in m/s).
+
+    FlightBench's s_vmax * s_vmin (shared/reference): progress stops paying where the vehicle flies faster
+    than ``vmax`` (a tenth per m/s over it), so a policy is not drawn into speeds it cannot brake from, and
+    where it creeps slower than ``vmin``. ``None`` switches either side off; both off (the default) is 1.
+    """
+    scale = torch.ones_like(state.path_dist)
+    if vmax is None and vmin is None:
+        return scale
+    speed = state.vel.norm(dim=-1)
+    if vmax is not None:
+        scale = scale * torch.pow(10.0, (vmax - speed).clamp(max=0.0))
+    if vmin is not None:
+        scale = scale * torch.pow(10.0, (speed - vmin).clamp(max=0.0))
+    return scale
+
+
 @REWARDS.register("progress")
-def progress(state: RewardState, dmax: float | None = None) -> torch.Tensor:
+def progress(state: RewardState, dmax: float | None = None, vmax: float | None = None,
+             vmin: float | None = None) -> torch.Tensor:
     """r_p: progress along the guiding path this step, s(p_t) - s(p_{t-1}) (m), times
-    :func:`path_scale`."""
-    return state.progress * path_scale(state, dmax)
+    :func:`path_scale` and :func:`speed_scale`."""
+    return state.progress * path_scale(state, dmax) * speed_scale(state, vmax, vmin)
 
 
 @REWARDS.register("reached_distance")
-def reached_distance(state: RewardState, dmax: float | None = None, normalized: bool = False) -> torch.Tensor:
+def reached_distance(state: RewardState, dmax: float | None = None, normalized: bool = False,
+                     vmax: float | None = None, vmin: float | None = None) -> torch.Tensor:
     """s(p): the arc length reached along the guiding path (m; a fraction of the path length when
-    ``normalized``), times :func:`path_scale`.
+    ``normalized``), times :func:`path_scale` and :func:`speed_scale`.
 
     On long tracks the metre form pays more per step for hovering far along than finishing pays
     (Racing MW: 0.01 x 80 m = 0.8 per step); ``normalized`` keeps it below k_s per step.
     """
     s = state.s / state.path_length if normalized else state.s
-    return s * path_scale(state, dmax)
+    return s * path_scale(state, dmax) * speed_scale(state, vmax, vmin)
 
 
 @REWARDS.register("waypoint")

@@ -149,3 +149,15 @@ def test_reached_distance_normalized_by_path_length():
     st = _state(s=[0.0, 5.0, 10.0], path_length=10.0)
     torch.testing.assert_close(REWARDS.get("reached_distance")(st, normalized=True), torch.tensor([0.0, 0.5, 1.0]))
     torch.testing.assert_close(REWARDS.get("reached_distance")(st), torch.tensor([0.0, 5.0, 10.0]))
+
+
+def test_speed_scaling_fades_progress_outside_the_speed_band():
+    # FlightBench's s_vmax * s_vmin: 10^(vmax - |v|) above vmax, 10^(|v| - vmin) below vmin, 1 between
+    vel = [[3.0, 4.0, 0.0], [0.0, 0.0, 12.0], [0.5, 0.0, 0.0]]  # |v| = 5, 12, 0.5 m/s
+    st = _state(progress=[0.2, 0.2, 0.2], s=[4.0, 4.0, 4.0], vel=vel)
+    torch.testing.assert_close(T.progress(st, vmax=10.0, vmin=1.0), torch.tensor([0.2, 0.2 * 0.01, 0.2 / 10 ** 0.5]))
+    torch.testing.assert_close(T.reached_distance(st, vmax=10.0), torch.tensor([4.0, 0.04, 4.0]))
+    torch.testing.assert_close(T.progress(st), torch.tensor([0.2, 0.2, 0.2]))  # off by default
+    # it multiplies the path fading: 1.5 m from the path at dmax 0.5, 11 m/s at vmax 10
+    st2 = _state(progress=[0.3, 0.0, 0.0], path_dist=[1.5, 0.0, 0.0], vel=[[11.0, 0.0, 0.0], [0, 0, 0], [0, 0, 0]])
+    assert T.progress(st2, dmax=0.5, vmax=10.0)[0].item() == pytest.approx(0.3 * math.exp(-1.0) * 0.1, rel=1e-5)
