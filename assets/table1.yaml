@@ -12,7 +12,8 @@ office:
   # case"); the old ones stay the Office students' teachers
   state_nonpa: assets/office_nopa_stable
   teacher_pa: assets/office_teacher_stable
-  student_pa: assets/office_student_all     # as the Columns student, from office_teacher
+  student_pa: assets/office_student_stable  # as the Columns student, from office_teacher_stable (the row above);
+                                            # assets/office_student_all is the one from office_teacher
   student_nonpa: assets/office_student_nopa_all  # from office_nopa
 racing:
   state_nonpa: assets/racing_nopa
