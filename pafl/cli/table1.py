@@ -3,8 +3,9 @@
 
 ``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
 <world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
-side or on a cluster), then, where an experiment has a second stage (``<experiment>_stable``: Racing MW,
-Office), trains that on from the run's kept checkpoint, and builds the table from those runs.
+side or on a cluster), then, where an experiment has later stages (``<experiment>_stable``: Racing MW, Office;
+``<experiment>_fast``: Columns, Racing k_pa = 0), trains each on in that order from the run before's kept
+checkpoint, and builds the table from the last runs.
 """
 
 from __future__ import annotations
@@ -19,9 +20,10 @@ from pafl.cli.common import USER_ERRORS, report_error
 MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
 # which experiment retrains which manifest entry
 EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
-# a second stage where an experiment has one (racing_mw_teacher -> racing_mw_teacher_stable): trained on from the
-# first stage's kept checkpoint, it is what the table reads
-SECOND_STAGE = "{experiment}_stable"
+# later stages where an experiment has them, in this order (racing_mw_teacher -> racing_mw_teacher_stable,
+# columns_teacher -> columns_teacher_fast): each trained on from the stage before's kept checkpoint; the table reads
+# the last
+LATER_STAGES = ("{experiment}_stable", "{experiment}_fast")
 
 
 def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
@@ -49,8 +51,8 @@ def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
 
 
 def _second_stages(manifest: dict, out: Path) -> dict:
-    """Train on each fresh run whose experiment has a second stage (:data:`SECOND_STAGE`), one after the other
-    (each resumes its own run's kept checkpoint); returns the manifest pointing at the second stages' runs."""
+    """Train on each fresh run whose experiment has later stages (:data:`LATER_STAGES`), one after the other (each
+    resumes the kept checkpoint of the run before it); returns the manifest pointing at the last stages' runs."""
     from pafl.checkpoints import run_checkpoint
     from pafl.cli.common import config_dir
 
@@ -58,14 +60,18 @@ def _second_stages(manifest: dict, out: Path) -> dict:
     for policies in manifest.values():
         for policy, run in policies.items():
             run = Path(run)
-            stage = SECOND_STAGE.format(experiment=run.name)
-            if run.parent != train_dir or not (Path(config_dir()) / "experiment" / f"{stage}.yaml").is_file():
+            if run.parent != train_dir:
                 continue
-            cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={stage}",
-                   f"train.resume={run_checkpoint(run)}", f"hydra.run.dir={train_dir / stage}"]
-            print("pafl-table1:", " ".join(cmd), flush=True)
-            subprocess.run(cmd, check=True)
-            policies[policy] = train_dir / stage
+            experiment = run.name
+            for stage in (s.format(experiment=experiment) for s in LATER_STAGES):
+                if not (Path(config_dir()) / "experiment" / f"{stage}.yaml").is_file():
+                    continue
+                cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={stage}",
+                       f"train.resume={run_checkpoint(run)}", f"hydra.run.dir={train_dir / stage}"]
+                print("pafl-table1:", " ".join(cmd), flush=True)
+                subprocess.run(cmd, check=True)
+                run = train_dir / stage
+            policies[policy] = run
     return manifest
 
 

@@ -27,24 +27,55 @@ def test_ablation_teachers_sweep_on_joblib(commands, tmp_path):
     assert cmd[-1] == "num_envs=64"  # the user's overrides come last and win
 
 
+def _fake_run(run, iterations=(25, 50), kept=None):
+    """What a (mocked) pafl-train would have written: checkpoints and, with ``kept``, selection.json."""
+    run.mkdir(parents=True)
+    for it in iterations:
+        (run / f"model_{it}.pt").write_bytes(b"")
+    if kept is not None:
+        (run / "selection.json").write_text(f'{{"checkpoint": "model_{kept}.pt"}}')
+
+
 def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_path):
     manifest = {"columns": {"teacher_pa": "assets/columns_teacher"},
                 "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "student_pa": "assets/x"}}
-    first = tmp_path / "train" / "racing_mw_nopa"  # what the (mocked) sweep would have written
-    first.mkdir(parents=True)
-    for it in (25, 50):
-        (first / f"model_{it}.pt").write_bytes(b"")
-    (first / "selection.json").write_text('{"checkpoint": "model_25.pt"}')
+    train = tmp_path / "train"
+    _fake_run(train / "columns_teacher")
+    _fake_run(train / "racing_mw_nopa", kept=25)
     fresh = table1.retrain(manifest, tmp_path, launcher="submitit_local")
-    sweep, stage = commands
+    sweep, columns_stage, mw_stage = commands
     assert "experiment=columns_teacher,racing_mw_nopa" in sweep and "hydra/launcher=submitit_local" in sweep
-    assert f"hydra.sweep.dir={tmp_path / 'train'}" in sweep and "hydra.sweep.subdir=${run_name}" in sweep
-    # Racing MW's second stage trains on from the first run's kept (selected) checkpoint; Columns has none
-    assert stage[1:] == ["experiment=racing_mw_nopa_stable", f"train.resume={first / 'model_25.pt'}",
-                         f"hydra.run.dir={tmp_path / 'train' / 'racing_mw_nopa_stable'}"]
-    assert fresh == {"columns": {"teacher_pa": tmp_path / "train" / "columns_teacher"},
-                     "racing_mw": {"state_nonpa": tmp_path / "train" / "racing_mw_nopa_stable",
-                                   "student_pa": "assets/x"}}
+    assert f"hydra.sweep.dir={train}" in sweep and "hydra.sweep.subdir=${run_name}" in sweep
+    # Columns' later stage is columns_teacher_fast, from the newest checkpoint; Racing MW's is the _stable one,
+    # from the first run's kept (selected) checkpoint
+    assert columns_stage[1:] == ["experiment=columns_teacher_fast",
+                                 f"train.resume={train / 'columns_teacher' / 'model_50.pt'}",
+                                 f"hydra.run.dir={train / 'columns_teacher_fast'}"]
+    assert mw_stage[1:] == ["experiment=racing_mw_nopa_stable",
+                            f"train.resume={train / 'racing_mw_nopa' / 'model_25.pt'}",
+                            f"hydra.run.dir={train / 'racing_mw_nopa_stable'}"]
+    assert fresh == {"columns": {"teacher_pa": train / "columns_teacher_fast"},
+                     "racing_mw": {"state_nonpa": train / "racing_mw_nopa_stable", "student_pa": "assets/x"}}
+
+
+def test_table1_later_stages_chain_stable_then_fast(commands, tmp_path, monkeypatch):
+    from pafl.cli import common
+
+    configs = tmp_path / "configs"
+    (configs / "experiment").mkdir(parents=True)
+    for name in ("w_teacher_fast", "w_teacher_stable"):
+        (configs / "experiment" / f"{name}.yaml").write_text("")
+    monkeypatch.setattr(common, "config_dir", lambda: str(configs))
+    train = tmp_path / "train"
+    _fake_run(train / "w_teacher", kept=25)
+    _fake_run(train / "w_teacher_stable", iterations=(75,))  # what the mocked second stage would have written
+    out = table1._second_stages({"w": {"teacher_pa": train / "w_teacher"}}, tmp_path)
+    stable, fast = commands
+    assert stable[1:] == ["experiment=w_teacher_stable", f"train.resume={train / 'w_teacher' / 'model_25.pt'}",
+                          f"hydra.run.dir={train / 'w_teacher_stable'}"]
+    assert fast[1:] == ["experiment=w_teacher_fast", f"train.resume={train / 'w_teacher_stable' / 'model_75.pt'}",
+                        f"hydra.run.dir={train / 'w_teacher_fast'}"]
+    assert out == {"w": {"teacher_pa": train / "w_teacher_fast"}}
 
 
 def test_ablation_with_a_missing_launcher_stops_before_training(commands, monkeypatch):
