@@ -58,7 +58,8 @@ train:
                          # geometrically and the entropy bonus linearly over `iterations` (null: max_iterations)
   stop_when: null        # {success: 0.95, checkpoints: 5}: stop once the last `checkpoints` validations reach
                          # `success` overall, the newest on every case (<run dir>/stopped.json: iteration,
-                         # wall_s); null: train on
+                         # wall_s); with time_over_pmm: 1.25 the newest must also fly each case in <= 1.25 x
+                         # its PMM bound (mean over its successful validation flights); null: train on
   evaluate: false        # evaluate the last (or selected) checkpoint after training (eval.* settings, <run dir>/eval)
   label: teacher         # policy label in evaluation tables (null, as older runs saved it: the run_name)
 

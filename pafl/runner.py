@@ -89,24 +89,42 @@ class StopWhen:
     last checkpoints instead is a much stricter rule than the bar: at a true 97 % per case, 20 flights per
     case, 4 cases and 5 checkpoints it passes about 1 time in 12.
 
+    With ``time_over_pmm``, the newest must also fly every case in at most that multiple of the case's PMM
+    bound (mean over its successful validation flights; the record's ``case_time_over_pmm``): Table I's time bar
+    (1.25) read the same way.
+
     Args:
         success: the success rate to reach, in (0, 1].
         checkpoints: how many consecutive validated checkpoints must reach it overall (>= 1).
+        time_over_pmm: the largest mean flight time per case over its PMM bound (> 1), or None: no time bar.
     """
 
-    def __init__(self, success: float, checkpoints: int = 5):
+    def __init__(self, success: float, checkpoints: int = 5, time_over_pmm: float | None = None):
         if not 0.0 < success <= 1.0:
             raise ValueError(f"train.stop_when.success={success} must be in (0, 1]")
         if checkpoints < 1:
             raise ValueError(f"train.stop_when.checkpoints={checkpoints} must be >= 1")
+        if time_over_pmm is not None and not time_over_pmm > 1.0:
+            raise ValueError(f"train.stop_when.time_over_pmm={time_over_pmm} must be > 1 (the PMM bound is a lower "
+                             "bound on the flight time) or null")
         self.success, self.checkpoints = float(success), int(checkpoints)
+        self.time_over_pmm = None if time_over_pmm is None else float(time_over_pmm)
 
     def reached(self, history: list[dict[str, Any]]) -> bool:
         """Whether the newest ``checkpoints`` records of a validation history (by iteration) all reach the rate
-        overall and the newest of them on each of its cases."""
+        overall and the newest of them on each of its cases (and, with ``time_over_pmm``, flies each fast enough)."""
         recs = sorted(history, key=lambda r: r["iteration"])[-self.checkpoints:]
         return (len(recs) == self.checkpoints and all(r["success_rate"] >= self.success for r in recs)
-                and _worst_case(recs[-1]) >= self.success)
+                and _worst_case(recs[-1]) >= self.success and self._fast_enough(recs[-1]))
+
+    def _fast_enough(self, record: dict[str, Any]) -> bool:
+        if self.time_over_pmm is None:
+            return True
+        ratios = record.get("case_time_over_pmm")
+        if not ratios:
+            raise ValueError("train.stop_when.time_over_pmm: the validation record has no case_time_over_pmm "
+                             "(a history written before it was recorded)")
+        return all(r is not None and r <= self.time_over_pmm for r in ratios.values())
 
     def first_reached(self, history: list[dict[str, Any]]) -> int | None:
         """The first iteration of a whole validation history at which the rule holds (None: never): where a run
@@ -114,9 +132,17 @@ class StopWhen:
         recs = sorted(history, key=lambda r: r["iteration"])
         return next((recs[i]["iteration"] for i in range(len(recs)) if self.reached(recs[:i + 1])), None)
 
+    def as_dict(self) -> dict[str, Any]:
+        out = {"success": self.success, "checkpoints": self.checkpoints}
+        if self.time_over_pmm is not None:
+            out["time_over_pmm"] = self.time_over_pmm
+        return out
+
     def describe(self) -> str:
+        time = (f", each case in <= {self.time_over_pmm:g} x its PMM bound" if self.time_over_pmm is not None
+                else "")
         return (f"the last {self.checkpoints} checkpoints validated >= {100 * self.success:g} %, the newest on "
-                f"every case")
+                f"every case{time}")
 
 
 def _worst_case(record: dict[str, Any]) -> float:
@@ -205,6 +231,9 @@ class PaflRunner(SafeOnPolicyRunner):
                 w.add_scalar("Eval/time_mean_s", record["time_mean_s"], it)
             for c, rate in record.get("cases", {}).items():
                 w.add_scalar(f"Eval/success_case{c}", rate, it)
+            for c, ratio in (record.get("case_time_over_pmm") or {}).items():
+                if ratio is not None:
+                    w.add_scalar(f"Eval/time_over_pmm_case{c}", ratio, it)
         if self.stop_when is not None and self._learning_since is not None and self.stop_when.reached(history):
             raise _Reached(it)
 
@@ -235,7 +264,7 @@ class PaflRunner(SafeOnPolicyRunner):
         and write ``stopped.json``."""
         wall = time.monotonic() - self._learning_since
         self.stopped = {"iteration": it, "checkpoint": f"model_{it}.pt", "wall_s": round(wall, 1),
-                        "rule": {"success": self.stop_when.success, "checkpoints": self.stop_when.checkpoints}}
+                        "rule": self.stop_when.as_dict()}
         if self.logger.writer is not None:
             self.logger.stop_logging_writer()
         if self.logger.log_dir is not None:

@@ -48,16 +48,36 @@ def validation_envs(cfg: dict[str, Any], world=None) -> dict[int, Any]:
     return {c: evaluation_env(vcfg, c, runs, world=world) for c in eval_cases(cfg, world)}
 
 
-def score_policy(envs: dict[int, Any], policy) -> dict[str, Any]:
-    """Fly ``policy`` once from every env's starts: overall and per-case success, mean time of successes."""
+def validation_bounds(cfg: dict[str, Any], cases) -> dict[int, float]:
+    """The PMM bound (s) of each validated case, as the evaluation tables give it (the quad's ``a_max``)."""
+    from pafl.dynamics.base import QuadParams
+    from pafl.eval.pmm import pmm_bound_for_case
+    from pafl.experiment import build_world
+
+    world = build_world(cfg, str(cfg["device"]))
+    quad = QuadParams.from_dict(dict(cfg["quad"]))
+    return {c: pmm_bound_for_case(world, world.case(c), quad) for c in cases}
+
+
+def score_policy(envs: dict[int, Any], policy, bounds: dict[int, float] | None = None) -> dict[str, Any]:
+    """Fly ``policy`` once from every env's starts: overall and per-case success, mean time of successes
+    (overall and per case, ``case_times_s``: None where a case had none) and, with the cases' PMM ``bounds``,
+    each case's mean time over its bound (``case_time_over_pmm``)."""
     from pafl.eval.flights import fly_case
 
     per_case = {c: fly_case(env, policy) for c, env in envs.items()}
     flights = [f for fl in per_case.values() for f in fl]
     times = [f.time_s for f in flights if f.success]
-    return {"success_rate": len(times) / len(flights), "runs": len(flights),
-            "time_mean_s": sum(times) / len(times) if times else None,
-            "cases": {str(c): sum(f.success for f in fl) / len(fl) for c, fl in per_case.items()}}
+    case_times = {c: [f.time_s for f in fl if f.success] for c, fl in per_case.items()}
+    case_mean = {c: (sum(t) / len(t) if t else None) for c, t in case_times.items()}
+    record = {"success_rate": len(times) / len(flights), "runs": len(flights),
+              "time_mean_s": sum(times) / len(times) if times else None,
+              "cases": {str(c): sum(f.success for f in fl) / len(fl) for c, fl in per_case.items()},
+              "case_times_s": {str(c): t for c, t in case_mean.items()}}
+    if bounds is not None:
+        record["case_time_over_pmm"] = {str(c): (t / bounds[c] if t is not None else None)
+                                        for c, t in case_mean.items()}
+    return record
 
 
 def make_validator(cfg: dict[str, Any]):
@@ -65,7 +85,8 @@ def make_validator(cfg: dict[str, Any]):
     if train_settings(cfg).validate_runs in (0, None):
         return None
     envs = validation_envs(cfg)
-    return lambda policy: score_policy(envs, policy)
+    bounds = validation_bounds(cfg, envs)
+    return lambda policy: score_policy(envs, policy, bounds)
 
 
 def make_anneal(cfg: dict[str, Any]):
@@ -92,7 +113,7 @@ def make_stop_when(cfg: dict[str, Any]):
     if not train.stop_when:
         return None
     spec = dict(train.stop_when)
-    check_keys(spec, ("success", "checkpoints"), "train.stop_when", ValueError)
+    check_keys(spec, ("success", "checkpoints", "time_over_pmm"), "train.stop_when", ValueError)
     if "success" not in spec:
         raise ValueError("train.stop_when: give success (e.g. {success: 1.0, checkpoints: 5})")
     rule = StopWhen(**spec)

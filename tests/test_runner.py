@@ -102,3 +102,51 @@ def test_stop_when_bad_input_names_the_key(capsys):
     assert make_stop_when(off) is None and "ignored with train.validate_runs=0" in capsys.readouterr().err
     cfg = composed("experiment=columns_teacher", "train.stop_when={success: 0.95, checkpoints: 5}")
     assert make_stop_when(cfg).checkpoints == 5
+    with pytest.raises(ValueError, match="train.stop_when.time_over_pmm"):
+        make_stop_when(composed("experiment=columns_teacher", "+train.stop_when.time_over_pmm=0.9"))
+    timed = composed("experiment=columns_teacher", "+train.stop_when.time_over_pmm=1.25")
+    assert make_stop_when(timed).time_over_pmm == 1.25
+
+
+def test_stop_when_time_over_pmm_asks_the_newest_checkpoint_to_fly_every_case_fast_enough():
+    from pafl.runner import StopWhen
+
+    rule = StopWhen(0.95, 2, time_over_pmm=1.25)
+
+    def rec(i, ratios):
+        return {"iteration": i, "success_rate": 1.0, "cases": {"0": 1.0, "1": 1.0}, "case_time_over_pmm": ratios}
+
+    assert rule.reached([rec(0, {"0": 1.4, "1": 1.4}), rec(1, {"0": 1.2, "1": 1.25})])  # only the newest is read
+    assert not rule.reached([rec(0, {"0": 1.2, "1": 1.2}), rec(1, {"0": 1.2, "1": 1.26})])
+    assert not rule.reached([rec(0, {"0": 1.2, "1": 1.2}), rec(1, {"0": 1.2, "1": None})])  # a case never flown
+    assert StopWhen(0.95, 2).reached([rec(0, {"0": 1.4}), rec(1, {"0": 1.4})])  # no time bar asked
+    assert rule.first_reached([rec(i, {"0": 1.5 - 0.1 * i, "1": 1.2}) for i in range(5)]) == 3
+    assert rule.as_dict() == {"success": 0.95, "checkpoints": 2, "time_over_pmm": 1.25}
+    assert "1.25 x its PMM bound" in rule.describe()
+    with pytest.raises(ValueError, match="case_time_over_pmm"):
+        rule.reached([{"iteration": i, "success_rate": 1.0, "cases": {"0": 1.0}} for i in range(2)])
+
+
+def test_validation_record_has_per_case_times_and_their_ratio_to_the_pmm_bound():
+    from pafl.training import score_policy, validation_bounds
+
+    cfg = composed("experiment=columns_teacher", "train.validate_runs=2", "eval.cases=[0,3]")
+    bounds = validation_bounds(cfg, [0, 3])
+    assert bounds[0] == pytest.approx(0.9266, abs=1e-3) and bounds[3] == pytest.approx(1.1277, abs=1e-3)
+
+    class Flight:
+        def __init__(self, success, time_s):
+            self.success, self.time_s = success, time_s
+
+    import pafl.eval.flights as flights
+
+    flown = {"a": [Flight(True, 1.0), Flight(True, 1.2)], "b": [Flight(False, 0.3), Flight(False, 0.5)]}
+    orig = flights.fly_case
+    flights.fly_case = lambda env, policy: flown[env]
+    try:
+        r = score_policy({0: "a", 3: "b"}, None, bounds)
+    finally:
+        flights.fly_case = orig
+    assert r["cases"] == {"0": 1.0, "3": 0.0} and r["success_rate"] == 0.5
+    assert r["case_times_s"] == {"0": pytest.approx(1.1), "3": None}
+    assert r["case_time_over_pmm"]["0"] == pytest.approx(1.1 / bounds[0]) and r["case_time_over_pmm"]["3"] is None
