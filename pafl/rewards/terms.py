@@ -98,6 +98,14 @@ def perception_aware(state: RewardState, baseline: float = 0.0) -> torch.Tensor:
     return torch.exp(-wrap_angle(state.yaw - state.dir_yaw).abs()) - baseline
 
 
+@REWARDS.register("time")
+def elapsed(state: RewardState) -> torch.Tensor:
+    """dt, the seconds this step lasted (a pafl addition, not in the paper): with a negative weight, a cost per
+    second of flight, the plain form of minimum time. The paper's stage reward has none; its positive s(p) and
+    r_pa pay for time spent instead (docs/rewards.md)."""
+    return torch.full_like(state.progress, state.dt)
+
+
 @REWARDS.register("success")
 def success(state: RewardState) -> torch.Tensor:
     """1 on the step the goal is reached after every waypoint (a pafl addition, not in the paper).

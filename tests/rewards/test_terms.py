@@ -161,3 +161,10 @@ def test_speed_scaling_fades_progress_outside_the_speed_band():
     # it multiplies the path fading: 1.5 m from the path at dmax 0.5, 11 m/s at vmax 10
     st2 = _state(progress=[0.3, 0.0, 0.0], path_dist=[1.5, 0.0, 0.0], vel=[[11.0, 0.0, 0.0], [0, 0, 0], [0, 0, 0]])
     assert T.progress(st2, dmax=0.5, vmax=10.0)[0].item() == pytest.approx(0.3 * math.exp(-1.0) * 0.1, rel=1e-5)
+
+
+def test_time_term_is_the_step_length_so_its_weight_is_a_cost_per_second():
+    st = _state(dt=0.02)
+    torch.testing.assert_close(T.elapsed(st), torch.full((N,), 0.02))
+    comp = RewardComposer({"time": {"weight": -1.5}}, N, "cpu")
+    torch.testing.assert_close(sum(comp(st) for _ in range(50)), torch.full((N,), -1.5))  # one second of flight
