@@ -2,22 +2,27 @@
 # repository root). Each run dir holds config.yaml and its checkpoint (the one selection.json names, else the
 # newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
 columns:
-  state_nonpa: assets/columns_nopa_all
-  teacher_pa: assets/columns_teacher_all   # one policy for all four cases (assets/columns_teacher: case 0 only)
+  # the multi-case teachers (assets/columns_nopa_all, assets/columns_teacher_all: the students' teachers) trained on
+  # for minimum time, s(p) off and r_pa as a penalty (docs/results.md, "Flight time: a last stage that pays nothing
+  # for time spent"; experiment=columns_{nopa,teacher}_fast)
+  state_nonpa: assets/columns_nopa_fast
+  teacher_pa: assets/columns_teacher_fast  # one policy for all four cases (assets/columns_teacher: case 0 only)
   student_pa: assets/columns_student_all   # depth + v, R, omega, last action, next waypoint; from columns_teacher_all
   student_nonpa: assets/columns_student_nopa_all  # the same student from columns_nopa_all
 office:
   # assets/office_nopa (iteration 825) and assets/office_teacher (425) trained on with 100 validation flights per case
   # and the stopping rule at 97 % (docs/results.md, "Office teachers trained on with 100 validation flights per
-  # case"); the old ones stay the Office students' teachers
+  # case"); the k_pa = 0 student is still the one from assets/office_nopa
   state_nonpa: assets/office_nopa_stable
   teacher_pa: assets/office_teacher_stable
   student_pa: assets/office_student_stable  # as the Columns student, from office_teacher_stable (the row above);
                                             # assets/office_student_all is the one from office_teacher
   student_nonpa: assets/office_student_nopa_all  # from office_nopa
 racing:
-  state_nonpa: assets/racing_nopa
-  teacher_pa: assets/racing_teacher
+  # trained on for minimum time as Columns (experiment=racing_{nopa,teacher}_fast); the students' teachers are
+  # assets/racing_nopa and assets/racing_teacher
+  state_nonpa: assets/racing_nopa_fast
+  teacher_pa: assets/racing_teacher_fast
   student_pa: assets/racing_student_all    # as the Columns student, from racing_teacher
   student_nonpa: assets/racing_student_nopa_all  # from racing_nopa
 racing_mw:

@@ -1,6 +1,6 @@
 # @package _global_
-# Table I's Columns PA teacher trained on for minimum time (docs/results.md, "Flight time: a second stage that
-# pays nothing for time spent"): from the shipped columns_teacher_all (model_350), two changes to the paper's
+# Table I's Columns PA teacher trained on for minimum time (docs/results.md, "Flight time: a last stage that pays
+# nothing for time spent"): from the shipped columns_teacher_all (model_350), two changes to the paper's
 # stage reward, both removing a reward for flying longer:
 # - s(p) off (k_s = 0): the paper's k_s s(p) pays up to 0.01 x 14 m per step for being far along the path, ~10 %
 #   of a Columns episode's return, whatever the speed;

@@ -1,7 +1,7 @@
 # @package _global_
 # Table I's Racing k_pa = 0 teacher trained on for minimum time, as columns_nopa_fast (s(p) off): from the shipped
 # racing_nopa (model_200). pafl-table1 --train runs it as racing_nopa's last stage. docs/results.md, "Flight time:
-# a second stage that pays nothing for time spent".
+# a last stage that pays nothing for time spent".
 defaults:
   - racing_nopa
   - _self_
