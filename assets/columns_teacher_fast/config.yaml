@@ -134,7 +134,7 @@ distill:
   name: none
 student:
   name: none
-run_name: columns_teacher_fast2
+run_name: columns_teacher_fast3
 seed: 0
 device: cpu
 num_envs: 2048
@@ -155,8 +155,8 @@ env:
     step: 0.2
     max_dist: 4.5
 train:
-  max_iterations: 200
-  resume: assets/columns_teacher_fast/stage1/model_499.pt
+  max_iterations: 100
+  resume: assets/columns_teacher_fast/stage2/model_698.pt
   init_at_random_ep_len: false
   select_from: null
   validate_runs: 20

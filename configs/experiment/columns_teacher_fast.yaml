@@ -7,8 +7,8 @@
 # - r_pa in its penalty form (r_pa - 1 <= 0, same k_pa and the same gradient in yaw; docs/rewards.md).
 # The stopping rule is off (the teacher already flies every case; this stage is about its time): a fixed number of
 # iterations, validated every 25 as before. pafl-table1 --train runs it as columns_teacher's last stage.
-# The shipped assets/columns_teacher_fast is two runs of this file: 150 iterations, then 200 more from the first
-# run's model_499.pt (train.resume=<run>/model_499.pt train.max_iterations=200).
+# The shipped assets/columns_teacher_fast is three runs of this file: 150 iterations (stage1/model_499), 200 more from
+# there (train.resume=<run>/model_499.pt train.max_iterations=200: stage2/model_698), and 100 more (model_797).
 defaults:
   - columns_teacher
   - _self_
