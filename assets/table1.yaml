@@ -12,12 +12,12 @@ columns:
 office:
   # assets/office_nopa (iteration 825) and assets/office_teacher (425) trained on with 100 validation flights per case
   # and the stopping rule at 97 % (docs/results.md, "Office teachers trained on with 100 validation flights per
-  # case"); the k_pa = 0 student is still the one from assets/office_nopa
+  # case"); the students are distilled from these
   state_nonpa: assets/office_nopa_stable
   teacher_pa: assets/office_teacher_stable
   student_pa: assets/office_student_stable  # as the Columns student, from office_teacher_stable (the row above);
                                             # assets/office_student_all is the one from office_teacher
-  student_nonpa: assets/office_student_nopa_all  # from office_nopa
+  student_nonpa: assets/office_student_nopa_stable  # from office_nopa_stable (assets/office_student_nopa_all: from office_nopa)
 racing:
   # trained on for minimum time as Columns (experiment=racing_{nopa,teacher}_fast); the students' teachers are
   # assets/racing_nopa and assets/racing_teacher
