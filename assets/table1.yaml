@@ -7,7 +7,8 @@ columns:
   # for time spent"; experiment=columns_{nopa,teacher}_fast)
   state_nonpa: assets/columns_nopa_fast
   teacher_pa: assets/columns_teacher_fast  # one policy for all four cases (assets/columns_teacher: case 0 only)
-  student_pa: assets/columns_student_all   # depth + v, R, omega, last action, next waypoint; from columns_teacher_all
+  student_pa: assets/columns_student_fast  # depth + v, R, omega, last action, next waypoint; from columns_teacher_fast
+                                           # (assets/columns_student_all: from columns_teacher_all)
   student_nonpa: assets/columns_student_nopa_all  # the same student from columns_nopa_all
 office:
   # assets/office_nopa (iteration 825) and assets/office_teacher (425) trained on with 100 validation flights per case
