@@ -63,7 +63,15 @@ def load_checkpoint(path: str | Path, map_location: str | torch.device | None = 
                                   f"checkpoints with weights_only=True and runs nothing from them") from None
         raise CheckpointError(f"checkpoint {p} is not a torch checkpoint or is damaged ({why})") from None
     except (EOFError, RuntimeError, OSError, ValueError, KeyError, IndexError) as e:
+        if not _zip_magic(p):  # torch's files are zip archives: bytes that do not start as one are another file
+            raise CheckpointError(f"checkpoint {p} is not a torch checkpoint or is damaged ({_reason(e)})") from None
         raise CheckpointError(f"checkpoint {p} is damaged or truncated ({_reason(e)})") from None
+
+
+def _zip_magic(p: Path) -> bool:
+    """Whether the file begins as a zip archive does (``PK\\x03\\x04``), as every ``torch.save`` file does."""
+    with open(p, "rb") as f:
+        return f.read(4) == b"PK\x03\x04"
 
 
 def save_atomic(obj: Any, path: str | Path) -> Path:

@@ -51,6 +51,7 @@ def load_run_config(path: str | Path) -> dict[str, Any]:
 
 
 USER_ERRORS = (KeyError, ValueError, FileNotFoundError, RuntimeError)
+RANK_EXIT_DELAY_S = 5.0  # s a torchrun rank other than 0 waits before leaving on a user error (rank 0 reports it)
 
 
 def print_table(table: Path, line: str) -> None:
@@ -127,6 +128,9 @@ def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callabl
             remove_failed_run_dir(hc.runtime.output_dir, started)
             if launch.torchrun_rank() in (None, 0):  # torchrun: every rank fails alike; rank 0 says so once
                 raise report_error(prog, e) from None
+            # the other ranks leave a moment later: torchrun stops every process as soon as one exits with an
+            # error, and a rank that left first could cut rank 0 off before it printed (seen under load)
+            time.sleep(RANK_EXIT_DELAY_S)
             raise SystemExit(2) from None
         finally:
             if launch.is_temporary_run_dir(hc.runtime.output_dir):  # torchrun's ranks other than 0

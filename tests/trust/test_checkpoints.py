@@ -32,8 +32,10 @@ def test_a_payload_runs_nothing_and_the_error_names_the_file(tmp_path):
 
 @pytest.mark.parametrize("damage, words", [
     (lambda b: b[: len(b) // 2], "damaged or truncated"),
-    # fixed garbage: some random draws happen to start like a legacy pickle and fail as "damaged or truncated"
     (lambda b: random.Random(0).randbytes(4096), "not a torch checkpoint or is damaged"),
+    # garbage that starts like a legacy pickle (torch's unpickler fails with IndexError: pop from empty list): it
+    # is not a zip archive as every torch.save file is, so not "truncated" (the CLI test draws os.urandom bytes)
+    (lambda b: b"." + bytes(4095), "not a torch checkpoint or is damaged"),
     (lambda b: b"", "empty (0 bytes)"),
 ])
 def test_a_damaged_file_is_one_error_naming_it(tmp_path, damage, words):
