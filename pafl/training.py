@@ -48,13 +48,13 @@ def validation_envs(cfg: dict[str, Any], world=None) -> dict[int, Any]:
     return {c: evaluation_env(vcfg, c, runs, world=world) for c in eval_cases(cfg, world)}
 
 
-def validation_bounds(cfg: dict[str, Any], cases) -> dict[int, float]:
+def validation_bounds(cfg: dict[str, Any], cases, world=None) -> dict[int, float]:
     """The PMM bound (s) of each validated case, as the evaluation tables give it (the quad's ``a_max``)."""
     from pafl.dynamics.base import QuadParams
     from pafl.eval.pmm import pmm_bound_for_case
     from pafl.experiment import build_world
 
-    world = build_world(cfg, str(cfg["device"]))
+    world = world or build_world(cfg, str(cfg["device"]))
     quad = QuadParams.from_dict(dict(cfg["quad"]))
     return {c: pmm_bound_for_case(world, world.case(c), quad) for c in cases}
 
@@ -66,11 +66,11 @@ def score_policy(envs: dict[int, Any], policy, bounds: dict[int, float] | None =
     from pafl.eval.flights import fly_case
 
     per_case = {c: fly_case(env, policy) for c, env in envs.items()}
-    flights = [f for fl in per_case.values() for f in fl]
-    times = [f.time_s for f in flights if f.success]
+    runs = sum(len(fl) for fl in per_case.values())
     case_times = {c: [f.time_s for f in fl if f.success] for c, fl in per_case.items()}
+    times = [t for ts in case_times.values() for t in ts]
     case_mean = {c: (sum(t) / len(t) if t else None) for c, t in case_times.items()}
-    record = {"success_rate": len(times) / len(flights), "runs": len(flights),
+    record = {"success_rate": len(times) / runs, "runs": runs,
               "time_mean_s": sum(times) / len(times) if times else None,
               "cases": {str(c): sum(f.success for f in fl) / len(fl) for c, fl in per_case.items()},
               "case_times_s": {str(c): t for c, t in case_mean.items()}}
@@ -84,8 +84,11 @@ def make_validator(cfg: dict[str, Any]):
     """The :class:`~pafl.runner.PaflRunner` validator of a training config; None with ``train.validate_runs: 0``."""
     if train_settings(cfg).validate_runs in (0, None):
         return None
-    envs = validation_envs(cfg)
-    bounds = validation_bounds(cfg, envs)
+    from pafl.experiment import build_world
+
+    world = build_world(cfg, str(cfg["device"]))
+    envs = validation_envs(cfg, world)
+    bounds = validation_bounds(cfg, envs, world)
     return lambda policy: score_policy(envs, policy, bounds)
 
 

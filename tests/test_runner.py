@@ -127,7 +127,7 @@ def test_stop_when_time_over_pmm_asks_the_newest_checkpoint_to_fly_every_case_fa
         rule.reached([{"iteration": i, "success_rate": 1.0, "cases": {"0": 1.0}} for i in range(2)])
 
 
-def test_validation_record_has_per_case_times_and_their_ratio_to_the_pmm_bound():
+def test_validation_record_has_per_case_times_and_their_ratio_to_the_pmm_bound(monkeypatch):
     from pafl.training import score_policy, validation_bounds
 
     cfg = composed("experiment=columns_teacher", "train.validate_runs=2", "eval.cases=[0,3]")
@@ -141,12 +141,8 @@ def test_validation_record_has_per_case_times_and_their_ratio_to_the_pmm_bound()
     import pafl.eval.flights as flights
 
     flown = {"a": [Flight(True, 1.0), Flight(True, 1.2)], "b": [Flight(False, 0.3), Flight(False, 0.5)]}
-    orig = flights.fly_case
-    flights.fly_case = lambda env, policy: flown[env]
-    try:
-        r = score_policy({0: "a", 3: "b"}, None, bounds)
-    finally:
-        flights.fly_case = orig
+    monkeypatch.setattr(flights, "fly_case", lambda env, policy: flown[env])
+    r = score_policy({0: "a", 3: "b"}, None, bounds)
     assert r["cases"] == {"0": 1.0, "3": 0.0} and r["success_rate"] == 0.5
     assert r["case_times_s"] == {"0": pytest.approx(1.1), "3": None}
     assert r["case_time_over_pmm"]["0"] == pytest.approx(1.1 / bounds[0]) and r["case_time_over_pmm"]["3"] is None

@@ -47,10 +47,10 @@ def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
                *sweep_overrides(launcher, len(exps))]
         print("pafl-table1:", " ".join(cmd), flush=True)
         subprocess.run(cmd, check=True)
-    return _second_stages(fresh, out)
+    return _later_stages(fresh, out)
 
 
-def _second_stages(manifest: dict, out: Path) -> dict:
+def _later_stages(manifest: dict, out: Path) -> dict:
     """Train on each fresh run whose experiment has later stages (:data:`LATER_STAGES`), one after the other (each
     resumes the kept checkpoint of the run before it); returns the manifest pointing at the last stages' runs."""
     from pafl.checkpoints import run_checkpoint

@@ -69,7 +69,7 @@ def test_table1_later_stages_chain_stable_then_fast(commands, tmp_path, monkeypa
     train = tmp_path / "train"
     _fake_run(train / "w_teacher", kept=25)
     _fake_run(train / "w_teacher_stable", iterations=(75,))  # what the mocked second stage would have written
-    out = table1._second_stages({"w": {"teacher_pa": train / "w_teacher"}}, tmp_path)
+    out = table1._later_stages({"w": {"teacher_pa": train / "w_teacher"}}, tmp_path)
     stable, fast = commands
     assert stable[1:] == ["experiment=w_teacher_stable", f"train.resume={train / 'w_teacher' / 'model_25.pt'}",
                           f"hydra.run.dir={train / 'w_teacher_stable'}"]
