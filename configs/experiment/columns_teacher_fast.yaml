@@ -2,8 +2,8 @@
 # Table I's Columns PA teacher trained on for minimum time (docs/results.md, "Flight time: a last stage that pays
 # nothing for time spent"): from the shipped columns_teacher_all (model_350), two changes to the paper's
 # stage reward, both removing a reward for flying longer:
-# - s(p) off (k_s = 0): the paper's k_s s(p) pays up to 0.01 x 14 m per step for being far along the path, ~10 %
-#   of a Columns episode's return, whatever the speed;
+# - s(p) off (k_s = 0): the paper's k_s s(p) pays up to 0.01 x 14 m per step for being far along the path,
+#   whatever the speed;
 # - r_pa in its penalty form (r_pa - 1 <= 0, same k_pa and the same gradient in yaw; docs/rewards.md).
 # The stopping rule is off (the teacher already flies every case; this stage is about its time): a fixed number of
 # iterations, validated every 25 as before. pafl-table1 --train runs it as columns_teacher's last stage.
