@@ -56,6 +56,7 @@ train:
                          # 0: off
   anneal: null           # {desired_kl: 0.002, entropy_coef: 0.0, iterations: null}: shrink PPO's KL target
                          # geometrically and the entropy bonus linearly over `iterations` (null: max_iterations)
+                         # from iteration 0; restart: true counts them from the iteration a resumed run starts at
   stop_when: null        # {success: 0.95, checkpoints: 5}: stop once the last `checkpoints` validations reach
                          # `success` overall, the newest on every case (<run dir>/stopped.json: iteration,
                          # wall_s); with time_over_pmm: 1.25 the newest must also fly each case in <= 1.25 x

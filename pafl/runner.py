@@ -49,12 +49,17 @@ class Anneal:
     ``entropy_coef`` to ``entropy_coef`` linearly, over ``iterations`` (then held).
 
     Args:
-        iterations: length of the schedule, in PPO iterations from iteration 0.
+        iterations: length of the schedule, in PPO iterations from iteration 0 (``restart``: from the iteration
+            the run starts at).
         desired_kl: final KL target of the adaptive learning-rate schedule (None: unchanged).
         entropy_coef: final entropy bonus (None: unchanged).
+        restart: a resumed run anneals over its own iterations, from the algorithm's settings again, instead of
+            going on where the schedule stood at the resumed iteration (past its end, for a run resumed from a
+            finished one: every update at the final KL target, no entropy bonus).
     """
 
-    def __init__(self, iterations: int, desired_kl: float | None = None, entropy_coef: float | None = None):
+    def __init__(self, iterations: int, desired_kl: float | None = None, entropy_coef: float | None = None,
+                 restart: bool = False):
         if iterations < 1:
             raise ValueError(f"train.anneal.iterations={iterations} must be >= 1")
         if desired_kl is not None and desired_kl <= 0:
@@ -62,12 +67,18 @@ class Anneal:
         if entropy_coef is not None and entropy_coef < 0:
             raise ValueError(f"train.anneal.entropy_coef={entropy_coef} must be >= 0")
         self.iterations, self.kl_end, self.ent_end = iterations, desired_kl, entropy_coef
+        self.restart, self.origin = restart, 0
 
     def start_from(self, alg) -> None:
         self.kl_start, self.ent_start = alg.desired_kl, alg.entropy_coef
 
+    def begin(self, it: int) -> None:
+        """Training starts (or resumes) at iteration ``it``: with ``restart`` the schedule counts from there."""
+        if self.restart:
+            self.origin = it
+
     def apply(self, alg, it: int) -> None:
-        f = min(1.0, max(0.0, it / self.iterations))
+        f = min(1.0, max(0.0, (it - self.origin) / self.iterations))
         if self.kl_end is not None and self.kl_start:
             alg.desired_kl = self.kl_start * (self.kl_end / self.kl_start) ** f
         if self.ent_end is not None:
@@ -249,6 +260,8 @@ class PaflRunner(SafeOnPolicyRunner):
         with StopOnSignal() as stop:
             self.logger.log = log_then_check  # called once per iteration, after the update
             self._learning_since = time.monotonic()
+            if self.anneal is not None:
+                self.anneal.begin(self.current_learning_iteration)
             try:
                 super().learn(num_learning_iterations, init_at_random_ep_len=init_at_random_ep_len)
             except StopRequested as s:

@@ -103,7 +103,7 @@ def make_anneal(cfg: dict[str, Any]):
     spec = dict(train.anneal)
     if spec.get("iterations") is None:
         spec["iterations"] = int(train.max_iterations)
-    check_keys(spec, ("iterations", "desired_kl", "entropy_coef"), "train.anneal", ValueError)
+    check_keys(spec, ("iterations", "desired_kl", "entropy_coef", "restart"), "train.anneal", ValueError)
     return Anneal(**spec)
 
 

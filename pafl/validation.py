@@ -108,7 +108,7 @@ RULES: dict[str, Rule] = {
     "train.max_iterations": COUNT, "train.init_at_random_ep_len": BOOL, "train.select_from": _optional(INDEX),
     "train.validate_runs": _optional(INDEX), "train.evaluate": BOOL, "train.label": _optional(Rule("str")),
     "train.anneal.iterations": _optional(COUNT), "train.anneal.desired_kl": _optional(POS),
-    "train.anneal.entropy_coef": _optional(NONNEG),
+    "train.anneal.entropy_coef": _optional(NONNEG), "train.anneal.restart": BOOL,
     "train.stop_when.success": Rule("num", lo=0, lo_open=True, hi=1), "train.stop_when.checkpoints": COUNT,
     "eval.runs_per_case": COUNT, "eval.plots": BOOL, "eval.paper": Rule("enum", choices=PAPER_POLICIES),
     "logger.mode": Rule("enum", choices=("offline", "online", "disabled")), "logger.project": Rule("str"),
