@@ -5,7 +5,9 @@ columns:
   # the multi-case teachers (assets/columns_nopa_all, assets/columns_teacher_all: the students' teachers) trained on
   # for minimum time, s(p) off and r_pa as a penalty (docs/results.md, "Flight time: a last stage that pays nothing
   # for time spent"; experiment=columns_{nopa,teacher}_fast)
-  state_nonpa: assets/columns_nopa_fast
+  state_nonpa: assets/columns_nopa_timecost  # k_pa = 0: trained from scratch for minimum time (s(p) off, a cost per
+                                             # second of flight), then twice on with the annealing restarted
+                                             # (assets/columns_nopa_fast: from columns_nopa_all, case 2 at 1.39 x)
   teacher_pa: assets/columns_teacher_fast  # one policy for all four cases (assets/columns_teacher: case 0 only)
   student_pa: assets/columns_student_fast  # depth + v, R, omega, last action, next waypoint; from columns_teacher_fast
                                            # (assets/columns_student_all: from columns_teacher_all)
@@ -20,11 +22,14 @@ office:
                                             # assets/office_student_all is the one from office_teacher
   student_nonpa: assets/office_student_nopa_stable  # from office_nopa_stable (assets/office_student_nopa_all: from office_nopa)
 racing:
-  # trained on for minimum time as Columns (experiment=racing_{nopa,teacher}_fast); the students' teachers are
-  # assets/racing_nopa and assets/racing_teacher
+  # k_pa = 0: trained on for minimum time as Columns (experiment=racing_nopa_fast); PA: trained from scratch with r_pa
+  # in its penalty form (experiment=racing_teacher; the paper-form teacher trained on for minimum time,
+  # assets/racing_teacher_fast, flies case 0 at 1.43 x its PMM bound). The k_pa = 0 student's teacher is
+  # assets/racing_nopa
   state_nonpa: assets/racing_nopa_fast
-  teacher_pa: assets/racing_teacher_fast
-  student_pa: assets/racing_student_all    # as the Columns student, from racing_teacher
+  teacher_pa: assets/racing_teacher_pa_penalty
+  student_pa: assets/racing_student_pa_penalty  # as the Columns student, from racing_teacher_pa_penalty (the row above;
+                                                # assets/racing_student_all: from racing_teacher)
   student_nonpa: assets/racing_student_nopa_all  # from racing_nopa
 racing_mw:
   # the earlier session's teachers (assets/racing_mw_nopa, assets/racing_mw_teacher: the students' teachers) fine-tuned

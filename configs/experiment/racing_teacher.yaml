@@ -1,6 +1,11 @@
 # @package _global_
 # Table I teacher for Racing: one perception-aware policy for all four cases (env.cases: all), stabilised PPO
 # (configs/experiment/_stable_ppo.yaml). The non-PA ablation is experiment=racing_nopa.
+# r_pa in its penalty form, r_pa - 1 <= 0 (same k_pa, the same gradient in yaw; docs/rewards.md): with the paper's
+# r_pa = exp(-|dpsi|), which pays up to k_pa for every step flown, the Racing PA teacher brakes in the second half of
+# case 0 and flies it at 1.57 x its PMM bound (assets/racing_teacher, trained with baseline: 0.0, the students'
+# teacher); in the penalty form it flies every case at <= 1.22 x (assets/racing_teacher_pa_penalty, Table I's row).
+# docs/results.md, "Flight time: the paper's r_pa pays for time spent".
 defaults:
   - _stable_ppo
   - override /world: racing
@@ -10,4 +15,7 @@ defaults:
   - _self_
 run_name: racing_teacher
 env: {cases: all}
+reward:
+  terms:
+    perception_aware: {params: {baseline: 1.0}}
 train: {max_iterations: 901}
