@@ -22,11 +22,12 @@ office:
                                             # assets/office_student_all is the one from office_teacher
   student_nonpa: assets/office_student_nopa_stable  # from office_nopa_stable (assets/office_student_nopa_all: from office_nopa)
 racing:
-  # k_pa = 0: trained on for minimum time as Columns (experiment=racing_nopa_fast); PA: trained from scratch with r_pa
+  # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
+  # annealing restarted; assets/racing_nopa_fast, without the last two: case 0 at 1.251 x); PA: trained from scratch with r_pa
   # in its penalty form (experiment=racing_teacher; the paper-form teacher trained on for minimum time,
   # assets/racing_teacher_fast, flies case 0 at 1.43 x its PMM bound). The k_pa = 0 student's teacher is
   # assets/racing_nopa
-  state_nonpa: assets/racing_nopa_fast
+  state_nonpa: assets/racing_nopa_restart
   teacher_pa: assets/racing_teacher_pa_penalty
   student_pa: assets/racing_student_pa_penalty  # as the Columns student, from racing_teacher_pa_penalty (the row above;
                                                 # assets/racing_student_all: from racing_teacher)

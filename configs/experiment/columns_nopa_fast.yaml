@@ -1,10 +1,13 @@
 # @package _global_
-# Table I's Columns k_pa = 0 teacher trained on for minimum time, as columns_teacher_fast (s(p) off; there is no
-# r_pa to change): from the shipped columns_nopa_all (model_350). pafl-table1 --train runs it as columns_nopa's last
-# stage. docs/results.md, "Flight time: a last stage that pays nothing for time spent".
-# The shipped assets/columns_nopa_fast is two runs: this file (350 iterations: assets/columns_nopa_fast/stage1),
-# then 200 more from its model_699.pt with a cost per second of flight, +reward.terms.time.weight=-1.5 (the PA
-# teachers' penalty-form r_pa costs about as much per step; pafl-table1 --train runs only this file).
+# Table I's Columns k_pa = 0 teacher trained on for minimum time, as racing_nopa_fast: from the shipped
+# columns_nopa_all (model_350), s(p) off, a cost per second of flight (the `time` term) and the annealing restarted
+# (train.anneal.restart). pafl-table1 --train runs it as columns_nopa's last stage. docs/results.md, "Flight time:
+# the annealing restarted".
+# One run of this file (assets/attempts/columns_nopa_fast_restart): 1.22/1.16/1.33/1.21 x the PMM bounds, case 2
+# over 1.25 x. Table I's row is the k_pa = 0 teacher trained from scratch with s(p) off and the time cost
+# (assets/columns_nopa_timecost, three runs, commands in its docs section), which takes a faster line on case 2.
+# Before the time cost and the restart, this file gave assets/columns_nopa_fast's stage1 (case 2 at 1.39 x after a
+# second run).
 defaults:
   - columns_nopa
   - _self_
@@ -13,6 +16,8 @@ train:
   resume: assets/columns_nopa_all/model_350.pt
   max_iterations: 350
   stop_when: null
+  anneal: {restart: true}
 reward:
   terms:
     reached_distance: {weight: 0.0}
+    time: {weight: -1.5}
