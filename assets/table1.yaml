@@ -2,16 +2,17 @@
 # repository root). Each run dir holds config.yaml and its checkpoint (the one selection.json names, else the
 # newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
 columns:
-  # the multi-case teachers (assets/columns_nopa_all, assets/columns_teacher_all: the students' teachers) trained on
-  # for minimum time, s(p) off and r_pa as a penalty (docs/results.md, "Flight time: a last stage that pays nothing
-  # for time spent"; experiment=columns_{nopa,teacher}_fast)
+  # PA: the multi-case teacher assets/columns_teacher_all trained on for minimum time, s(p) off and r_pa as a penalty
+  # (experiment=columns_teacher_fast); k_pa = 0 below. docs/results.md, "Flight time: a last stage that pays nothing
+  # for time spent" and "Flight time: the annealing restarted"
   state_nonpa: assets/columns_nopa_timecost  # k_pa = 0: trained from scratch for minimum time (s(p) off, a cost per
                                              # second of flight), then twice on with the annealing restarted
                                              # (assets/columns_nopa_fast: from columns_nopa_all, case 2 at 1.39 x)
   teacher_pa: assets/columns_teacher_fast  # one policy for all four cases (assets/columns_teacher: case 0 only)
   student_pa: assets/columns_student_fast  # depth + v, R, omega, last action, next waypoint; from columns_teacher_fast
                                            # (assets/columns_student_all: from columns_teacher_all)
-  student_nonpa: assets/columns_student_nopa_all  # the same student from columns_nopa_all
+  student_nonpa: assets/columns_student_nopa_timecost  # the same student from columns_nopa_timecost (the row above;
+                                                    # assets/columns_student_nopa_all: from columns_nopa_all)
 office:
   # assets/office_nopa (iteration 825) and assets/office_teacher (425) trained on with 100 validation flights per case
   # and the stopping rule at 97 % (docs/results.md, "Office teachers trained on with 100 validation flights per
@@ -25,13 +26,12 @@ racing:
   # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
   # annealing restarted; assets/racing_nopa_fast, without the last two: case 0 at 1.251 x); PA: trained from scratch with r_pa
   # in its penalty form (experiment=racing_teacher; the paper-form teacher trained on for minimum time,
-  # assets/racing_teacher_fast, flies case 0 at 1.43 x its PMM bound). The k_pa = 0 student's teacher is
-  # assets/racing_nopa
+  # assets/racing_teacher_fast, flies case 0 at 1.43 x its PMM bound)
   state_nonpa: assets/racing_nopa_restart
   teacher_pa: assets/racing_teacher_pa_penalty
   student_pa: assets/racing_student_pa_penalty  # as the Columns student, from racing_teacher_pa_penalty (the row above;
                                                 # assets/racing_student_all: from racing_teacher)
-  student_nonpa: assets/racing_student_nopa_all  # from racing_nopa
+  student_nonpa: assets/racing_student_nopa_restart  # from racing_nopa_restart (assets/racing_student_nopa_all: from racing_nopa)
 racing_mw:
   # the earlier session's teachers (assets/racing_mw_nopa, assets/racing_mw_teacher: the students' teachers) fine-tuned
   # with the stabilised PPO settings until the stopping rule held (docs/results.md, "Racing MW teachers that hold still")
