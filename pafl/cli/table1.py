@@ -11,6 +11,7 @@ checkpoint, and builds the table from the last runs.
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -78,36 +79,61 @@ def _later_stages(manifest: dict, out: Path) -> dict:
 TABLE_WORLDS = ("columns", "office", "racing", "racing_mw")
 
 
-def classical_rows(runs: int, plots: bool, safe: bool):
-    """``extra`` for :func:`pafl.eval.table1.build_table`: the classical policy on every case of a world (and, with
-    ``safe``, at its smallest time scale reaching 95 % per case)."""
+def _classical_case(world: str, case: int, runs: int, plots: bool, safe: bool, out: Path) -> list[dict]:
+    """The classical rows of one case of ``world`` (a job of :func:`classical_rows`' process pool)."""
     from pafl.classical import PlanError
     from pafl.classical.evaluation import evaluate_classical, safe_time_scale
     from pafl.cli.common import compose
     from pafl.eval.table1 import table_rows
+
+    modes = ["policy.planner.modes=[path]"] if world == "racing_mw" else []  # docs/classical.md: the gate track
+    cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
+                   f"eval.plots={str(plots).lower()}", f"eval.cases=[{case}]", "policy=classical", *modes])
+    rows: list[dict] = []
+    try:
+        rows += table_rows(world, "classical", evaluate_classical(cfg, out / f"case{case}"))
+        if safe:
+            found = safe_time_scale(cfg, out / f"case{case}_safe")
+            for r, f in zip(table_rows(world, "classical_safe", found), found):
+                r["time_scale"] = f.get("safe_time_scale")
+                rows.append(r)
+    except PlanError as e:  # no collision-free plan: the row says so instead of a number
+        print(f"pafl-table1: classical {world} case {case}: {e}", file=sys.stderr)
+        rows.append({"world": world, "case": case, "policy": "classical", "success_rate": 0.0, "runs": 0,
+                     "success_ci95": [0.0, 1.0], "time_mean_s": None, "time_std_s": None,
+                     "pmm_bound_s": None, "paper_success_pct": None, "paper_time_s": None,
+                     "plan_error": str(e)})
+    return rows
+
+
+def _one_thread() -> None:
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def classical_rows(runs: int, plots: bool, safe: bool, workers: int = 1):
+    """``extra`` for :func:`pafl.eval.table1.build_table`: the classical policy on every case of a world (and, with
+    ``safe``, at its smallest time scale reaching 95 % per case). With ``workers`` > 1 the cases are planned and
+    flown in that many processes at once (one torch thread each): the planner (IPOPT) runs on one core, and it is
+    most of ``make table1``'s time. Each case's flights draw from its own seed, so the rows do not depend on it."""
+    from pafl.cli.common import compose
     from pafl.experiment import build_world
 
     def extra(world: str, out: Path) -> list[dict]:
-        rows = []
-        modes = ["policy.planner.modes=[path]"] if world == "racing_mw" else []  # docs/classical.md: the gate track
-        modes = ["policy=classical", *modes]
-        for case in range(len(build_world(compose([f"world={world}"])).cases)):
-            cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
-                           f"eval.plots={str(plots).lower()}", f"eval.cases=[{case}]", *modes])
-            try:
-                rows += table_rows(world, "classical", evaluate_classical(cfg, out / f"case{case}"))
-                if safe:
-                    found = safe_time_scale(cfg, out / f"case{case}_safe")
-                    for r, f in zip(table_rows(world, "classical_safe", found), found):
-                        r["time_scale"] = f.get("safe_time_scale")
-                        rows.append(r)
-            except PlanError as e:  # no collision-free plan: the row says so instead of a number
-                print(f"pafl-table1: classical {world} case {case}: {e}", file=sys.stderr)
-                rows.append({"world": world, "case": case, "policy": "classical", "success_rate": 0.0, "runs": 0,
-                             "success_ci95": [0.0, 1.0], "time_mean_s": None, "time_std_s": None,
-                             "pmm_bound_s": None, "paper_success_pct": None, "paper_time_s": None,
-                             "plan_error": str(e)})
-        return rows
+        cases = list(range(len(build_world(compose([f"world={world}"])).cases)))
+        jobs = [(world, c, runs, plots, safe, out) for c in cases]
+        n = min(workers, len(cases))
+        if n <= 1:
+            parts = [_classical_case(*job) for job in jobs]
+        else:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            with ProcessPoolExecutor(n, mp_context=multiprocessing.get_context("spawn"),
+                                     initializer=_one_thread) as pool:
+                parts = list(pool.map(_classical_case, *zip(*jobs)))
+        return [r for part in parts for r in part]
 
     return extra
 
@@ -125,6 +151,9 @@ def main(argv: list[str] | None = None) -> None:
                     help="leave out the classical row (planner + tracking controller, policy=classical)")
     ap.add_argument("--classical-safe", action="store_true",
                     help="also the classical row at the smallest time scale reaching 95 %% success per case (slow)")
+    ap.add_argument("--workers", type=int, default=min(4, os.cpu_count() or 1),
+                    help="processes planning and flying the classical row's cases at once (default: the cores, "
+                         "at most 4)")
     ap.add_argument("--launcher", default=None, metavar="NAME",
                     help="with --train: Hydra launcher of the teachers' sweep (joblib, submitit_local, slurm; "
                          "docs/scaling.md); default one after the other")
@@ -138,6 +167,8 @@ def main(argv: list[str] | None = None) -> None:
 
         if args.runs < 1:
             raise ValueError(f"--runs={args.runs}: need at least 1 run per case")
+        if args.workers < 1:
+            raise ValueError(f"--workers={args.workers}: need at least 1 process")
         manifest = load_manifest(args.manifest)
         if args.worlds:
             unknown = set(args.worlds) - set(manifest)
@@ -153,7 +184,7 @@ def main(argv: list[str] | None = None) -> None:
         if not args.no_classical and (not args.policies or "classical" in args.policies):
             for w in args.worlds or TABLE_WORLDS:  # the classical row needs no checkpoint: every world
                 manifest.setdefault(w, {})
-            extra = classical_rows(args.runs, args.plots, args.classical_safe)
+            extra = classical_rows(args.runs, args.plots, args.classical_safe, args.workers)
         rows = build_table(manifest, out, runs=args.runs, plots=args.plots, extra=extra)
     except USER_ERRORS as e:
         raise report_error("pafl-table1", e) from None
