@@ -31,15 +31,17 @@ def test_anneal_is_geometric_in_kl_and_linear_in_entropy():
 
 
 def test_anneal_restart_counts_from_the_iteration_a_resumed_run_starts_at():
-    kept, again = (Anneal(iterations=100, desired_kl=0.002, entropy_coef=0.0, restart=r) for r in (False, True))
-    for a in (kept, again):
-        a.start_from(alg := _Alg())
+    def annealed(restart: bool) -> _Alg:
+        a, alg = Anneal(iterations=100, desired_kl=0.002, entropy_coef=0.0, restart=restart), _Alg()
+        a.start_from(alg)
         a.begin(700)  # resumed from a run of 700 iterations
         a.apply(alg, 750)
-        a.alg = alg
-    assert kept.alg.desired_kl == pytest.approx(0.002) and kept.alg.entropy_coef == 0.0  # long past the schedule
-    assert again.alg.desired_kl == pytest.approx(0.01 * math.sqrt(0.2))  # 50 of its own 100 iterations
-    assert again.alg.entropy_coef == pytest.approx(0.0025)
+        return alg
+
+    kept, again = annealed(False), annealed(True)
+    assert kept.desired_kl == pytest.approx(0.002) and kept.entropy_coef == 0.0  # long past the schedule
+    assert again.desired_kl == pytest.approx(0.01 * math.sqrt(0.2))  # 50 of its own 100 iterations
+    assert again.entropy_coef == pytest.approx(0.0025)
     cfg = composed("experiment=columns_teacher_fast", "+train.anneal.restart=true")
     assert make_anneal(cfg).restart
 
