@@ -6,7 +6,7 @@ columns:
   # (experiment=columns_teacher_fast); k_pa = 0 below. docs/results.md, "Flight time: a last stage that pays nothing
   # for time spent" and "Flight time: the annealing restarted"
   state_nonpa: assets/columns_nopa_timecost  # k_pa = 0: trained from scratch for minimum time (s(p) off, a cost per
-                                             # second of flight), then twice on with the annealing restarted
+                                             # second of flight), then on twice, the second time with the annealing restarted
                                              # (assets/columns_nopa_fast: from columns_nopa_all, case 2 at 1.39 x)
   teacher_pa: assets/columns_teacher_fast  # one policy for all four cases (assets/columns_teacher: case 0 only)
   student_pa: assets/columns_student_fast  # depth + v, R, omega, last action, next waypoint; from columns_teacher_fast
