@@ -7,3 +7,5 @@ min_fraction: 0.05
 success_to_advance: 0.7
 window: 2000
 max_progress: 0.9
+# path starts at hover (0), or moving along the path tangent at a speed drawn in [0, speed) m/s
+speed: 0.0

@@ -47,6 +47,12 @@ class Curriculum(NoState):
         path, and their path fraction ``(n,)`` in [0, 1)."""
         return torch.zeros(n, dtype=torch.bool, device=device), torch.zeros(n, device=device)
 
+    def along_path_speed(self, n: int, generator: torch.Generator, device: torch.device,
+                         slot: torch.Tensor | None = None) -> torch.Tensor | None:
+        """Speeds ``(n,)`` m/s along the path tangent for ``n`` resets that start along the path (case slots
+        ``slot``), or None: at hover (the default; nothing is drawn, so the env's random stream is unchanged)."""
+        return None
+
     def update(self, success: torch.Tensor, slot: torch.Tensor | None = None) -> None:
         """Outcomes ``(M,)`` bool of episodes that started at the case start and just ended (their case slots
         ``slot`` ``(M,)``)."""
@@ -59,7 +65,8 @@ class NoCurriculum(Curriculum):
 
 @CURRICULA.register("path_starts")
 class PathStarts(Curriculum):
-    """Start a share of episodes at random points along the guiding path, at hover, facing along it.
+    """Start a share of episodes at random points along the guiding path, facing along it: at hover, or
+    (``speed`` > 0) already flying along the path tangent.
 
     The share begins at ``fraction`` and is multiplied by ``decay`` each time the success rate of
     episodes from the case start, over the last ``window`` of them, reaches ``success_to_advance``;
@@ -73,14 +80,22 @@ class PathStarts(Curriculum):
         success_to_advance: success rate that triggers an advance.
         window: episodes from the case start per measurement.
         max_progress: starts are drawn in [0, max_progress) of the path length.
+        speed: a path start moves along the path tangent at a speed drawn uniformly in [0, speed) m/s (0: at
+            hover). Why: a policy that arrives at a turn fast from the case start meets states its hover starts
+            never showed it (the Office teachers that overshoot the door before case 1's goal); moving starts
+            put it there at every speed, so braking before the turn is learned where it is needed.
     """
 
     def __init__(self, fraction: float = 0.5, decay: float = 0.5, min_fraction: float = 0.05,
-                 success_to_advance: float = 0.7, window: int = 2000, max_progress: float = 0.9):
+                 success_to_advance: float = 0.7, window: int = 2000, max_progress: float = 0.9,
+                 speed: float = 0.0):
         if not 0.0 <= min_fraction <= fraction <= 1.0 or not 0.0 < decay <= 1.0:
             raise ValueError("path_starts: need 0 <= min_fraction <= fraction <= 1 and 0 < decay <= 1")
+        if not speed >= 0.0:
+            raise ValueError(f"path_starts: speed={speed} must be >= 0 m/s")
         self.fraction, self.decay, self.min_fraction = fraction, decay, min_fraction
         self.success_to_advance, self.window, self.max_progress = success_to_advance, window, max_progress
+        self.speed = float(speed)
         self.setup(1)
 
     def setup(self, num_cases: int) -> None:
@@ -97,6 +112,11 @@ class PathStarts(Curriculum):
         frac = torch.rand(n, generator=generator, device=device) * self.max_progress
         share = torch.tensor(self.fractions, device=device)[slot if slot is not None else 0]
         return u < share, frac
+
+    def along_path_speed(self, n, generator, device, slot=None):
+        if self.speed == 0.0:
+            return None
+        return torch.rand(n, generator=generator, device=device) * self.speed
 
     def update(self, success: torch.Tensor, slot: torch.Tensor | None = None) -> None:
         slots = slot.tolist() if slot is not None else [0] * int(success.numel())

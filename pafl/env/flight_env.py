@@ -302,6 +302,7 @@ class FlightEnv(VecEnv):
             self.curriculum.along_path(m, g, dev)
         length = self.path.length_of(case, m)
         s0 = torch.zeros(m, device=dev)
+        vel = None
         if along.any():
             s_along = frac[along] * length[along]
             c_along = case[along] if case is not None else None
@@ -309,8 +310,12 @@ class FlightEnv(VecEnv):
             tan = self.path.tangent_at(s_along, c_along)
             yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
             s0[along] = s_along
+            speed = self._along_path_speed(int(along.sum()), slot[along])
+            if speed is not None:
+                vel = torch.zeros(m, 3, device=dev)
+                vel[along] = tan * speed[:, None]
         s0, _ = self.path.project(pos, s0, case=case)
-        self.dyn.reset(ids, pos, quat_from_yaw(yaw))
+        self.dyn.reset(ids, pos, quat_from_yaw(yaw), vel)
         self._sdf_pos[ids] = self.world.geometry.sdf(pos)
         self.s[ids] = s0
         self.gamma_s[ids] = torch.minimum(s0 + self.cfg.gamma.start, length)
@@ -319,6 +324,14 @@ class FlightEnv(VecEnv):
         self.episode_length_buf[ids] = 0
         self.last_action[ids] = self.dyn.hover_action(m)
         self.from_case_start[ids] = ~along
+
+    def _along_path_speed(self, n: int, slot: torch.Tensor) -> torch.Tensor | None:
+        """The curriculum's speeds for ``n`` path starts, or None (at hover; also for a plugin curriculum
+        written before :meth:`~pafl.curricula.strategies.Curriculum.along_path_speed` existed)."""
+        fn = getattr(self.curriculum, "along_path_speed", None)
+        if fn is None:
+            return None
+        return fn(n, self.generator, self.device, slot) if self.multi_case else fn(n, self.generator, self.device)
 
     def _swept_contact(self, a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
         """Contact along the step's segment; exact tests only where the endpoint SDFs cannot rule it out.

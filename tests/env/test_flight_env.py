@@ -185,6 +185,29 @@ def test_path_starts_curriculum_starts_on_the_path():
     assert (env.target_idx == torch.searchsorted(env.target_s, env.s.contiguous(), right=True)).all()
 
 
+def test_path_starts_at_speed_fly_along_the_path_tangent():
+    hover = _env("curriculum=path_starts", "curriculum.fraction=1.0", seed=5)
+    assert (hover.dyn.state.vel == 0).all()
+    env = _env("curriculum=path_starts", "curriculum.fraction=1.0", "curriculum.speed=8.0", seed=5)
+    st = env.dyn.state
+    torch.testing.assert_close(st.pos, hover.dyn.state.pos)  # the same starts: the speeds are drawn after them
+    speed = st.vel.norm(dim=-1)
+    assert (speed < 8.0).all() and speed.max() > 4.0 and speed.min() < 4.0
+    tangent = env.path.tangent_at(env.s)
+    torch.testing.assert_close(st.vel, tangent * speed[:, None], atol=1e-5, rtol=0)
+    s0 = env.s.clone()
+    _, _, done, _ = env.step(_hover(env))  # one step: each start gains about its speed x dt of arc length
+    gained = env.s - s0
+    fast = (speed > 2.0) & (done == 0)
+    assert fast.sum() > N // 4
+    assert (gained[fast] > 0.5 * speed[fast] * env.dt).all()
+
+
+def test_path_starts_speed_must_not_be_negative():
+    with pytest.raises(ValueError, match="speed=-1.0 must be >= 0"):
+        _env("curriculum=path_starts", "curriculum.speed=-1.0")
+
+
 def test_same_seed_same_flight_other_seed_other_starts():
     a, b, c = _env(seed=3), _env(seed=3), _env(seed=4)
     oa, ob = a.get_observations()[OBS_GROUP], b.get_observations()[OBS_GROUP]
