@@ -90,6 +90,15 @@ def test_curriculum_keeps_a_share_per_case():
     assert "Curriculum/path_start_fraction_case1" in cur.state()
 
 
+def test_moving_path_starts_follow_each_envs_own_path():
+    e = _env("env.cases=[0,3]", "curriculum=path_starts", "curriculum.fraction=1.0", "curriculum.speed=6.0", n=32)
+    assert set(e.slot.tolist()) == {0, 1}
+    speed = e.dyn.state.vel.norm(dim=-1)
+    assert (speed < 6.0).all() and speed.max() > 1.0
+    tangent = e.path.tangent_at(e.s, e.slot)  # case 0 runs along +y, case 3 along the diagonal
+    torch.testing.assert_close(e.dyn.state.vel, tangent * speed[:, None], atol=1e-5, rtol=0)
+
+
 def test_balanced_sampler_draws_failing_cases_more():
     smp = BalancedCases(floor=0.1, ema=1.0)
     smp.setup(2, torch.device("cpu"))
