@@ -16,3 +16,4 @@ train:
   validate_runs: 100
   anneal: {iterations: 400}
   stop_when: {success: 0.97}
+curriculum: {speed: 0.0}  # as it was run: path starts at hover (office_teacher now starts them moving)
