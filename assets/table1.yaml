@@ -14,13 +14,16 @@ columns:
   student_nonpa: assets/columns_student_nopa_timecost  # the same student from columns_nopa_timecost (the row above;
                                                     # assets/columns_student_nopa_all: from columns_nopa_all)
 office:
-  # assets/office_nopa (iteration 825) and assets/office_teacher (425) trained on with 100 validation flights per case
-  # and the stopping rule at 97 % (docs/results.md, "Office teachers trained on with 100 validation flights per
-  # case"); the students are distilled from these
+  # PA: trained from scratch in one command with path starts already flying (experiment=office_teacher seed=2,
+  # curriculum.speed 12; docs/results.md, "Moving path starts"); assets/office_teacher_stable, the row before, is the
+  # hover-start teacher assets/office_teacher (425) trained on with 100 validation flights per case and the rule at
+  # 97 %. k_pa = 0: assets/office_nopa (825) trained on the same way; the moving-start k_pa = 0 teacher
+  # (assets/office_nopa_speed) reaches the success bar from scratch but flies slower. Each student is distilled from
+  # the teacher in its row
   state_nonpa: assets/office_nopa_stable
-  teacher_pa: assets/office_teacher_stable
-  student_pa: assets/office_student_stable  # as the Columns student, from office_teacher_stable (the row above);
-                                            # assets/office_student_all is the one from office_teacher
+  teacher_pa: assets/office_teacher_speed
+  student_pa: assets/office_student_speed  # from office_teacher_speed (the row above); assets/office_student_stable
+                                           # from office_teacher_stable, assets/office_student_all from office_teacher
   student_nonpa: assets/office_student_nopa_stable  # from office_nopa_stable (assets/office_student_nopa_all: from office_nopa)
 racing:
   # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
