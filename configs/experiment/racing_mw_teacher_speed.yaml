@@ -5,8 +5,9 @@
 # path at 0-15 m/s (curriculum.speed). The first run jumped from 0 to 100 % validation at iteration 750 and the rule
 # held at 850 (31.4 min, one thread beside other runs): assets/racing_mw_teacher_speed, docs/results.md, "Moving path
 # starts". From scratch on _stable_ppo (2048 envs, 3 epochs, the case frame) with hover starts Racing MW validated
-# 0 % at every checkpoint of 1500 iterations (assets/attempts/racing_mw_stable_ppo). The k_pa = 0 form is
-# racing_mw_nopa_speed.
+# 0 % at every checkpoint of 1500 iterations (assets/attempts/racing_mw_stable_ppo); this file with speed 0 flew 0 %
+# to iteration 999 (assets/attempts/racing_mw_hover_control). The k_pa = 0 form, racing_mw_nopa_speed, did not learn
+# the track by iteration 925 (assets/attempts/racing_mw_nopa_speed): one run in two, not yet a recipe that holds.
 defaults:
   - racing_mw_teacher
   - _stable_updates
