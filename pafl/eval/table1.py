@@ -115,19 +115,25 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
     cells: dict[tuple[str, int], dict[str, dict[str, Any]]] = {}
     for r in rows:
         cells.setdefault((r["world"], r["case"]), {})[r["policy"]] = r
-    head = "| World | Case | PMM bound [s] | " + " | ".join(policies) + " |"
+    plans = case_plan_times(rows)
+    head = "| World | Case | PMM bound [s] | " + ("PMM plan [s] | " if plans else "") + " | ".join(policies) + " |"
     lines = [f"Table I as flown by pafl: {runs} runs per case from uniform starts. Each cell: success % "
              "[95 % Wilson interval], flight time mean ± std (s) and its ratio to the case's PMM bound; below, "
-             "the paper's (success %, time s).", "",
-             head, "|" + "---|" * (3 + len(policies))]
+             "the paper's (success %, time s)."
+             + (" PMM plan: the classical row's collision-free point-mass plan from the case start (a feasible "
+                "point-mass time that sees the obstacles, where the bound does not)." if plans else ""), "",
+             head, "|" + "---|" * (3 + bool(plans) + len(policies))]
     for (world, case), by_policy in cells.items():
         bound = next((r["pmm_bound_s"] for r in by_policy.values() if r["pmm_bound_s"] is not None), None)
         row = [WORLD_TITLES.get(world, world), str(case), f"{bound:.2f}" if bound is not None else "–"]
+        if plans:
+            plan = plans.get((world, case))
+            row.append(f"{plan:.2f}" if plan is not None else "–")
         for p in policies:
             r = by_policy.get(p)
             row.append(_cell(r) if r else "–")
         lines.append("| " + " | ".join(row) + " |")
-    lines += ["", bar_summary(rows)]
+    lines += ["", bar_summary(rows, plans)]
     spreads = {(r["world"], r["policy"]): r.get("validation_spread_last5_pts") for r in rows}
     shown = [f"{WORLD_TITLES.get(w, w)} {p}: {v:.0f} points" for (w, p), v in spreads.items() if v is not None]
     if shown:
@@ -140,9 +146,17 @@ STATE_POLICIES = ("state_nonpa", "teacher_pa")
 BAR_SUCCESS, BAR_TIME_OVER_PMM = 0.95, 1.25  # Table I's bar for the state policies (issue 8)
 
 
-def bar_summary(rows: list[dict[str, Any]]) -> str:
+def case_plan_times(rows: list[dict[str, Any]]) -> dict[tuple[str, int], float]:
+    """(world, case) -> the classical row's nominal plan time (``plan_time_s``), where a classical row has one."""
+    return {(r["world"], r["case"]): float(r["plan_time_s"]) for r in rows
+            if r["policy"] == "classical" and r.get("plan_time_s") is not None}
+
+
+def bar_summary(rows: list[dict[str, Any]], plans: dict[tuple[str, int], float] | None = None) -> str:
     """One sentence: on how many (case, state policy) cells success >= 95 % and time <= 1.25 x the PMM bound,
-    naming the cells that miss either."""
+    naming the cells that miss either; a slow cell also gives its ratio to the case's PMM plan where ``plans``
+    (:func:`case_plan_times`) has one."""
+    plans = plans or {}
     cells = [r for r in rows if r["policy"] in STATE_POLICIES]
     if not cells:
         return "No state policy in this table: the bar (success >= 95 %, time <= 1.25 x PMM) is not read."
@@ -154,10 +168,15 @@ def bar_summary(rows: list[dict[str, Any]]) -> str:
 
     slow, weak = [r for r in cells if is_slow(r)], [r for r in cells if is_weak(r)]
 
+    def ratios(r: dict[str, Any]) -> str:
+        if not r.get("time_over_pmm"):
+            return ""
+        plan = plans.get((r["world"], r["case"]))
+        return f" ({r['time_over_pmm']:.2f}×" + (f"; {r['time_mean_s'] / plan:.2f}× plan)" if plan else ")")
+
     def names(rs: list[dict[str, Any]], ratio: bool) -> str:
         return ", ".join(f"{WORLD_TITLES.get(r['world'], r['world'])} {r['case']} {r['policy']}"
-                         + (f" ({r['time_over_pmm']:.2f}×)" if ratio and r.get("time_over_pmm") else "")
-                         for r in rs) or "none"
+                         + (ratios(r) if ratio else "") for r in rs) or "none"
 
     ok = sum(not (is_slow(r) or is_weak(r)) for r in cells)
     return (f"State policies at the bar (success ≥ {100 * BAR_SUCCESS:.0f} % and time ≤ {BAR_TIME_OVER_PMM} × "

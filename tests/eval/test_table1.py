@@ -29,3 +29,15 @@ def test_cells_show_the_ratio_and_the_bar_names_what_misses_it():
 
 def test_an_empty_table_says_so():
     assert "no rows" in markdown([], runs=20)
+
+
+def test_the_classical_plan_time_is_a_column_and_slow_cells_are_read_against_it():
+    classical = _row("office", 1, "classical", 0.0, None, 1.0) | {"plan_time_s": 2.0}
+    rows = [classical, _row("office", 1, "teacher_pa", 1.0, 2.6, 1.0), _row("office", 2, "teacher_pa", 1.0, 1.1, 1.0)]
+    md = markdown(rows, runs=20)
+    assert "| PMM bound [s] | PMM plan [s] |" in md
+    line = next(x for x in md.splitlines() if x.startswith("| Office | 1 |"))
+    assert line.split(" | ")[3] == "2.00"  # the plan column, before the policies
+    assert "| Office | 2 | 1.00 | – |" in md  # no classical row for case 2: no plan
+    assert "Office 1 teacher_pa (2.60×; 1.30× plan)" in bar_summary(rows, {("office", 1): 2.0})
+    assert "PMM plan" not in markdown(rows[1:], runs=20)  # without a classical row the column is left out
