@@ -164,6 +164,26 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     return run_dir / best["checkpoint"]
 
 
+def check_fresh_run_dir(run_dir: Path, resume_ckpt: Path | None) -> None:
+    """Refuse a run dir that already holds another run's checkpoints.
+
+    The kept checkpoint is the run dir's newest ``model_<it>.pt`` and validation records are appended to its
+    ``validation.json``, so an earlier run's files left there would be taken for this run's (an older run that
+    reached iteration 874 would outrank this one's 674). Continuing a run in place is allowed: resuming from a
+    checkpoint of this same dir (after a crash, the newest that loads).
+    """
+    from pafl.checkpoints import run_checkpoints
+
+    found = run_checkpoints(run_dir) if run_dir.is_dir() else []
+    if not found:
+        return
+    if resume_ckpt is not None and Path(resume_ckpt).resolve().parent == run_dir.resolve():
+        return
+    names = ", ".join(f.name for f in found[:3]) + (f" and {len(found) - 3} more" if len(found) > 3 else "")
+    raise ValueError(f"hydra.run.dir: {run_dir} already holds checkpoints of another run ({names}); train into a "
+                     f"fresh dir, remove them, or continue that run in place with train.resume={found[-1]}")
+
+
 def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     """Train a teacher; writes ``config.yaml`` and checkpoints to ``run_dir``; returns the last checkpoint, or
     with ``train.select_from`` the one :func:`select_checkpoint` chose. Under torchrun every process trains
@@ -185,6 +205,7 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
             print("pafl: warning: train.stop_when is ignored under torchrun (rank 0 alone validates, and cannot "
                   "stop the other ranks): training runs its train.max_iterations", file=sys.stderr)
         stop_when = None
+    check_fresh_run_dir(run_dir, resume_ckpt)
     run_dir.mkdir(parents=True, exist_ok=True)
     if world.is_main:  # rank 0 alone writes the run dir
         (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.trust.util import BIN, TINY, run, train, visible_lines
+from tests.trust.util import BIN, TINY, error_lines, run, train, visible_lines
 
 
 @pytest.mark.parametrize("override, key", [
@@ -77,3 +77,17 @@ def test_a_broken_plugin_is_one_line_naming_it(tmp_path):
     p = run([str(BIN / "pafl-train"), *TINY, f"hydra.run.dir={d}"], cwd=tmp_path, check=False, PYTHONPATH=path)
     lines = visible_lines(p.stderr)
     assert p.returncode == 2 and len(lines) == 1 and "plugin 'broken'" in lines[0] and not d.exists()
+
+
+def test_pafl_train_refuses_a_run_dir_holding_another_runs_checkpoints(tiny_run, tmp_path):
+    """The kept checkpoint is the dir's newest model_<it>.pt: an older run's files there would pass for this one's."""
+    d = tmp_path / "used"
+    d.mkdir()
+    (d / "model_874.pt").write_bytes((tiny_run / "model_0.pt").read_bytes())
+    p = train(tmp_path, d, check=False)
+    lines = error_lines(p.stderr)
+    assert p.returncode == 2 and len(lines) == 1, p.stderr[-2000:]
+    assert lines[0].startswith(f"pafl-train: error: hydra.run.dir: {d} already holds checkpoints") and "model_874.pt" in lines[0]
+    assert sorted(f.name for f in d.glob("model_*.pt")) == ["model_874.pt"] and not (d / "config.yaml").exists()
+    train(tmp_path, d, f"train.resume={d / 'model_874.pt'}", "train.max_iterations=1")  # continuing in place: allowed
+    assert (d / "model_874.pt").is_file() and (d / "config.yaml").is_file()
