@@ -4,7 +4,7 @@
 ``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
 <world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
 side or on a cluster), then, where an experiment has later stages (``<experiment>_stable``: Racing MW;
-``<experiment>_fast``: Columns, Racing k_pa = 0), trains each on in that order from the run before's kept
+``<experiment>_fast``: Columns, Office, Racing k_pa = 0), trains each on in that order from the run before's kept
 checkpoint, and builds the table from the last runs.
 """
 
