@@ -87,7 +87,8 @@ def test_pafl_train_refuses_a_run_dir_holding_another_runs_checkpoints(tiny_run,
     p = train(tmp_path, d, check=False)
     lines = error_lines(p.stderr)
     assert p.returncode == 2 and len(lines) == 1, p.stderr[-2000:]
-    assert lines[0].startswith(f"pafl-train: error: hydra.run.dir: {d} already holds checkpoints") and "model_874.pt" in lines[0]
+    assert lines[0].startswith(f"pafl-train: error: hydra.run.dir: {d} already holds checkpoints")
+    assert "model_874.pt" in lines[0]
     assert sorted(f.name for f in d.glob("model_*.pt")) == ["model_874.pt"] and not (d / "config.yaml").exists()
     train(tmp_path, d, f"train.resume={d / 'model_874.pt'}", "train.max_iterations=1")  # continuing in place: allowed
     assert (d / "model_874.pt").is_file() and (d / "config.yaml").is_file()
