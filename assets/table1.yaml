@@ -15,16 +15,17 @@ columns:
                                                     # assets/columns_student_nopa_all: from columns_nopa_all)
 office:
   # PA: trained from scratch in one command with path starts already flying (experiment=office_teacher seed=2,
-  # curriculum.speed 12; docs/results.md, "Moving path starts"); assets/office_teacher_stable, the row before, is the
-  # hover-start teacher assets/office_teacher (425) trained on with 100 validation flights per case and the rule at
-  # 97 %. k_pa = 0: assets/office_nopa (825) trained on the same way; the moving-start k_pa = 0 teacher
-  # (assets/office_nopa_speed) reaches the success bar from scratch but flies slower. Each student is distilled from
-  # the teacher in its row
-  state_nonpa: assets/office_nopa_stable
-  teacher_pa: assets/office_teacher_speed
-  student_pa: assets/office_student_speed  # from office_teacher_speed (the row above); assets/office_student_stable
-                                           # from office_teacher_stable, assets/office_student_all from office_teacher
-  student_nonpa: assets/office_student_nopa_stable  # from office_nopa_stable (assets/office_student_nopa_all: from office_nopa)
+  # curriculum.speed 12: assets/office_teacher_speed), then a last stage for minimum time (experiment=office_teacher_fast:
+  # s(p) off, a cost per second of flight, r_pa as a penalty, the annealing restarted; its checkpoint 600, chosen by the
+  # 100-run evaluations of the run's last four). k_pa = 0: the hover-start teacher assets/office_nopa (825) trained on
+  # with 100 validation flights per case (assets/office_nopa_stable), then the same last stage with moving starts
+  # (experiment=office_nopa_fast). docs/results.md, "Moving path starts" and "A minimum-time last stage on the
+  # moving-start teachers". Each student is distilled from the teacher in its row
+  state_nonpa: assets/office_nopa_fast
+  teacher_pa: assets/office_teacher_fast
+  student_pa: assets/office_student_fast  # from office_teacher_fast (the row above); assets/office_student_speed from
+                                          # office_teacher_speed, assets/office_student_stable from office_teacher_stable
+  student_nonpa: assets/office_student_nopa_fast  # from office_nopa_fast (assets/office_student_nopa_stable: from office_nopa_stable)
 racing:
   # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
   # annealing restarted; assets/racing_nopa_fast, without the last two: case 0 at 1.251 x); PA: trained from scratch with r_pa
