@@ -1,0 +1,15 @@
+# @package _global_
+# The second stage of columns_teacher_speed.yaml: columns_teacher_fast's minimum-time reward (s(p)'s
+# reached-distance term off, r_pa in its penalty form) with the moving starts kept, the annealing restarted, and
+# the stopping rule reading the time bar too. Default resume: the first stage shipped in
+# assets/columns_teacher_speed (pass train.resume=<run dir> to chain a fresh first stage).
+defaults:
+  - columns_teacher_fast
+  - _self_
+run_name: columns_teacher_speed_fast
+curriculum: {speed: 12.0}
+train:
+  resume: assets/columns_teacher_speed/model_200.pt
+  max_iterations: 500
+  anneal: {restart: true}
+  stop_when: {success: 0.95, checkpoints: 5, time_over_pmm: 1.25}
