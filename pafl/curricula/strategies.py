@@ -57,6 +57,11 @@ class Curriculum(NoState):
         """Outcomes ``(M,)`` bool of episodes that started at the case start and just ended (their case slots
         ``slot`` ``(M,)``)."""
 
+    def episode_ends(self, fraction: torch.Tensor, success: torch.Tensor, slot: torch.Tensor | None = None) -> None:
+        """Every episode that just ended, wherever it started: its progress fraction s(p) / path length ``(M,)``
+        at the end, its outcome ``(M,)`` bool and case slot ``(M,)``. The env calls it where a strategy has it
+        (a plugin written before it existed need not)."""
+
 
 @CURRICULA.register("none")
 class NoCurriculum(Curriculum):
@@ -84,15 +89,26 @@ class PathStarts(Curriculum):
             hover). Why: a policy that arrives at a turn fast from the case start meets states its hover starts
             never showed it (the Office teachers that overshoot the door before case 1's goal); moving starts
             put it there at every speed, so braking before the turn is learned where it is needed.
+        focus: share of path starts drawn just before where recent failed episodes ended (the rest uniformly
+            along the path). Why: on a long track one hard stretch holds learning back (Racing MW's split-S,
+            where flights from the case start left the arena or missed the gate below for 500 iterations)
+            while uniform starts put a few per cent of resets there; focused starts put many there, and
+            follow the failures as they move on. 0 (the default) draws nothing more.
+        focus_lead: a focused start lies a path fraction drawn in [0, focus_lead) before a failure's end.
+        focus_memory: failures remembered per case (the newest).
     """
 
     def __init__(self, fraction: float = 0.5, decay: float = 0.5, min_fraction: float = 0.05,
                  success_to_advance: float = 0.7, window: int = 2000, max_progress: float = 0.9,
-                 speed: float = 0.0):
+                 speed: float = 0.0, focus: float = 0.0, focus_lead: float = 0.05, focus_memory: int = 1000):
         if not 0.0 <= min_fraction <= fraction <= 1.0 or not 0.0 < decay <= 1.0:
             raise ValueError("path_starts: need 0 <= min_fraction <= fraction <= 1 and 0 < decay <= 1")
         if not speed >= 0.0:
             raise ValueError(f"path_starts: speed={speed} must be >= 0 m/s")
+        if not 0.0 <= focus <= 1.0 or not 0.0 <= focus_lead < 1.0 or not focus_memory >= 1:
+            raise ValueError(f"path_starts: need 0 <= focus={focus} <= 1, 0 <= focus_lead={focus_lead} < 1 and "
+                             f"focus_memory={focus_memory} >= 1")
+        self.focus, self.focus_lead, self.focus_memory = float(focus), float(focus_lead), int(focus_memory)
         self.fraction, self.decay, self.min_fraction = fraction, decay, min_fraction
         self.success_to_advance, self.window, self.max_progress = success_to_advance, window, max_progress
         self.speed = float(speed)
@@ -102,6 +118,7 @@ class PathStarts(Curriculum):
         super().setup(num_cases)
         self.fractions = [self.fraction] * num_cases
         self._seen, self._won, self._advances = [0] * num_cases, [0] * num_cases, [0] * num_cases
+        self._failures: list[list[float]] = [[] for _ in range(num_cases)]  # end fractions, oldest first
 
     @property
     def advances(self) -> int:
@@ -111,7 +128,27 @@ class PathStarts(Curriculum):
         u = torch.rand(n, generator=generator, device=device)
         frac = torch.rand(n, generator=generator, device=device) * self.max_progress
         share = torch.tensor(self.fractions, device=device)[slot if slot is not None else 0]
+        if self.focus > 0.0:  # drawn only when focused, so a run without it keeps its random stream
+            frac = self._focused(frac, generator, slot)
         return u < share, frac
+
+    def _focused(self, frac: torch.Tensor, generator: torch.Generator, slot: torch.Tensor | None) -> torch.Tensor:
+        """``frac`` with a ``focus`` share replaced by a remembered failure's end minus a lead (cases with no
+        failure remembered keep their uniform draws)."""
+        n, device = frac.numel(), frac.device
+        pick = torch.rand(n, generator=generator, device=device)
+        which = torch.rand(n, generator=generator, device=device)
+        lead = torch.rand(n, generator=generator, device=device) * self.focus_lead
+        slots = slot if slot is not None else torch.zeros(n, dtype=torch.long, device=device)
+        out = frac.clone()
+        for c, ends in enumerate(self._failures):
+            mine = (slots == c) & (pick < self.focus)
+            if not ends or not mine.any():
+                continue
+            table = torch.tensor(ends, device=device)
+            i = (which[mine] * len(ends)).long().clamp(max=len(ends) - 1)
+            out[mine] = (table[i] - lead[mine]).clamp(0.0, self.max_progress * (1 - 1e-6))
+        return out
 
     def along_path_speed(self, n, generator, device, slot=None):
         if self.speed == 0.0:
@@ -130,22 +167,39 @@ class PathStarts(Curriculum):
                     self._advances[c] += 1
                 self._seen[c], self._won[c] = 0, 0
 
+    def episode_ends(self, fraction, success, slot=None):
+        if self.focus == 0.0:
+            return
+        failed = ~success
+        ends = fraction[failed].tolist()
+        slots = slot[failed].tolist() if slot is not None else [0] * len(ends)
+        for f, c in zip(ends, slots):
+            self._failures[c].append(float(f))
+        for c in set(slots):
+            del self._failures[c][: max(0, len(self._failures[c]) - self.focus_memory)]
+
     def state_dict(self):
         return {"fractions": list(self.fractions), "seen": list(self._seen), "won": list(self._won),
-                "advances": list(self._advances)}
+                "advances": list(self._advances), "failures": [list(f) for f in self._failures]}
 
     def load_state_dict(self, state):
-        if sorted(state) != ["advances", "fractions", "seen", "won"] or any(len(v) != self.num_cases
-                                                                            for v in state.values()):
+        state = {"failures": [[] for _ in range(self.num_cases)], **state}  # saved before focus existed: none
+        if sorted(state) != ["advances", "failures", "fractions", "seen", "won"] or any(
+                len(v) != self.num_cases for v in state.values()):
             raise ValueError(f"path_starts: a saved state for {len(state.get('fractions', []))} case(s) and keys "
                              f"{sorted(state)} does not fit this env's {self.num_cases} case(s)")
         self.fractions = [float(f) for f in state["fractions"]]
         self._seen, self._won = [int(v) for v in state["seen"]], [int(v) for v in state["won"]]
         self._advances = [int(v) for v in state["advances"]]
+        self._failures = [[float(f) for f in ends][-self.focus_memory:] for ends in state["failures"]]
 
     def state(self):
         out = {"Curriculum/path_start_fraction": sum(self.fractions) / self.num_cases,
                "Curriculum/advances": float(self.advances)}
         if self.num_cases > 1:
             out.update({f"Curriculum/path_start_fraction_case{c}": f for c, f in enumerate(self.fractions)})
+        if self.focus > 0.0:  # where along the path the remembered failures ended (what focused starts aim at)
+            ends = sorted(f for case in self._failures for f in case)
+            if ends:
+                out["Curriculum/failure_fraction_median"] = ends[len(ends) // 2]
         return out

@@ -394,6 +394,11 @@ class FlightEnv(VecEnv):
         else:
             self.curriculum.update(success[ids][from_start])
         self.case_sampler.update(slot[from_start], success[ids][from_start])
+        ends = getattr(self.curriculum, "episode_ends", None)
+        if ends is not None:
+            length = self._path_length()
+            frac = self.s[ids] / (length[ids] if torch.is_tensor(length) else length)
+            ends(frac, success[ids], slot if self.multi_case else None)
         stats["Episode/success"] = success[ids].float()
         stats["Episode/crash"] = crashed[ids].float()
         stats["Episode/out_of_bounds"] = out[ids].float()

@@ -168,3 +168,34 @@ def test_case_frame_makes_straight_cases_alike():
     torch.testing.assert_close(obs[0][:, 6:15], torch.eye(3).reshape(1, 9), atol=1e-5, rtol=0)  # R: level, along x
     # p, v, R, omega, last action and the goal alike; γ and the path differ with each case's columns
     torch.testing.assert_close(obs[0][:, :25], obs[1][:, :25], atol=1e-4, rtol=0)
+
+
+def test_focused_path_starts_go_just_before_where_each_cases_failures_ended():
+    """Failed episodes that ended at 0.6 of case 3's path (and successes anywhere) steer case 3's focused starts
+    into [0.6 - lead, 0.6); case 0, with no failure remembered, keeps its uniform starts; and the env reports
+    every ended episode's progress fraction, so a crash at the start is remembered at about 0."""
+    e = _env("env.cases=[0,3]", "curriculum=path_starts", "curriculum.fraction=1.0", "curriculum.focus=1.0",
+             "curriculum.focus_lead=0.1", n=64)
+    cur = e.curriculum
+    cur.episode_ends(torch.tensor([0.6, 0.6, 0.2]), torch.tensor([False, False, True]), torch.tensor([1, 1, 1]))
+    assert cur._failures == [[], [pytest.approx(0.6)] * 2]  # the success is not a failure
+    slot = torch.tensor([0, 1] * 200)
+    along, frac = cur.along_path(400, torch.Generator().manual_seed(0), torch.device("cpu"), slot)
+    assert along.all()
+    f3, f0 = frac[slot == 1], frac[slot == 0]
+    assert ((f3 >= 0.5 - 1e-6) & (f3 < 0.6)).all()
+    assert f0.min() < 0.3 and f0.max() > 0.7  # uniform on [0, 0.9)
+    e.reset_envs(torch.arange(64))
+    on3 = e.slot == 1
+    frac_now = e.s / e.path.length_of(e.slot, 64)
+    assert ((frac_now[on3] > 0.5 - 0.02) & (frac_now[on3] < 0.6 + 0.02)).all()  # projected back onto the path
+    # the env feeds it: every env placed in an obstacle-free crash-free spot, then made to fail at once
+    e.dyn.state.pos[:] = torch.tensor([0.0, 0.0, -5.0])  # below the floor: out of bounds on the next step
+    e.step(e.dyn.hover_action(64))
+    assert len(cur._failures[0]) + len(cur._failures[1]) > 2
+    assert cur._failures[1][:2] == [pytest.approx(0.6)] * 2
+
+
+def test_focus_must_be_a_share():
+    with pytest.raises(ValueError, match="focus=1.5"):
+        _env("curriculum=path_starts", "curriculum.focus=1.5")

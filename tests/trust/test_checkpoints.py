@@ -90,13 +90,19 @@ def test_curricula_state_round_trips_and_rejects_another_shape():
     from pafl.curricula.cases import BalancedCases
     from pafl.curricula.strategies import NoCurriculum, PathStarts
 
-    a = PathStarts(fraction=0.5, decay=0.5, window=4)
+    a = PathStarts(fraction=0.5, decay=0.5, window=4, focus=0.5, focus_memory=2)
     a.setup(2)
     a.update(torch.tensor([True] * 4), torch.tensor([1, 1, 1, 1]))  # case 1 advances once
-    b = PathStarts(fraction=0.5, decay=0.5, window=4)
+    a.episode_ends(torch.tensor([0.25, 0.5, 0.75]), torch.tensor([False] * 3), torch.tensor([0, 0, 0]))
+    assert a._failures == [[0.5, 0.75], []]  # the newest focus_memory
+    b = PathStarts(fraction=0.5, decay=0.5, window=4, focus=0.5)
     b.setup(2)
     b.load_state_dict(load_state(a.state_dict()))
     assert b.fractions == [0.5, 0.25] and b.advances == 1 and b.state() == a.state()
+    assert b._failures == [[0.5, 0.75], []]
+    old = {k: v for k, v in a.state_dict().items() if k != "failures"}  # a checkpoint from before focus
+    b.load_state_dict(old)
+    assert b._failures == [[], []] and b.fractions == [0.5, 0.25]
     c = PathStarts()
     c.setup(3)
     with pytest.raises(ValueError, match="3 case"):
@@ -137,7 +143,8 @@ def test_a_resume_takes_back_the_curriculum_state(tmp_path, capfd):
     assert load_checkpoint(tmp_path / "model_3.pt")["infos"]["curriculum"]["state"]["fractions"] == [0.125]
     fresh = build_env(cfg, num_envs=4)
     PaflRunner(fresh, runner_config(cfg, "t"), log_dir=None).load(str(tmp_path / "model_3.pt"))
-    assert fresh.curriculum.state_dict() == {"fractions": [0.125], "seen": [17], "won": [11], "advances": [2]}
+    assert fresh.curriculum.state_dict() == {"fractions": [0.125], "seen": [17], "won": [11], "advances": [2],
+                                             "failures": [[]]}
     other = build_env(composed("logger=none", "algo.num_steps_per_env=4"), num_envs=4)  # curriculum none
     PaflRunner(other, runner_config(cfg, "t"), log_dir=None).load(str(tmp_path / "model_3.pt"))
     err = capfd.readouterr().err
