@@ -2,15 +2,16 @@
 # repository root). Each run dir holds config.yaml and its checkpoint (the one selection.json names, else the
 # newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
 columns:
-  # PA: the multi-case teacher assets/columns_teacher_all trained on for minimum time, s(p) off and r_pa as a penalty
-  # (experiment=columns_teacher_fast); k_pa = 0 below. docs/results.md, "Flight time: a last stage that pays nothing
-  # for time spent" and "Flight time: the annealing restarted"
+  # PA: trained from scratch in two stages with path starts already flying (experiment=columns_teacher_speed seed=1,
+  # then experiment=columns_teacher_speed_fast seed=1: s(p) off, r_pa as a penalty, the time bar in the stopping rule),
+  # 10 min 38 s alone on one thread to both bars (docs/results.md, "Columns with moving path starts"); before it,
+  # assets/columns_teacher_fast (the multi-case columns_teacher_all trained on for minimum time, 797). k_pa = 0 below
   state_nonpa: assets/columns_nopa_timecost  # k_pa = 0: trained from scratch for minimum time (s(p) off, a cost per
                                              # second of flight), then on twice, the second time with the annealing restarted
                                              # (assets/columns_nopa_fast: from columns_nopa_all, case 2 at 1.39 x)
-  teacher_pa: assets/columns_teacher_fast  # one policy for all four cases (assets/columns_teacher: case 0 only)
-  student_pa: assets/columns_student_fast  # depth + v, R, omega, last action, next waypoint; from columns_teacher_fast
-                                           # (assets/columns_student_all: from columns_teacher_all)
+  teacher_pa: assets/seeds/columns_teacher_speed_s1  # one policy for all four cases (assets/columns_teacher: case 0 only)
+  student_pa: assets/columns_student_speed_s1  # depth + v, R, omega, last action, next waypoint; from the row above
+                                               # (assets/columns_student_fast: from columns_teacher_fast)
   student_nonpa: assets/columns_student_nopa_timecost  # the same student from columns_nopa_timecost (the row above;
                                                     # assets/columns_student_nopa_all: from columns_nopa_all)
 office:
