@@ -6,4 +6,7 @@ defaults:
   - columns_teacher
   - _self_
 run_name: columns_teacher_speed
+# seed 1: the shipped row's chain (assets/seeds/columns_teacher_speed_s1: both bars in 10 min 38 s alone on one
+# thread); seed 0 is assets/columns_teacher_speed, seed 0 on two threads assets/attempts/columns_teacher_speed_quiet
+seed: 1
 curriculum: {speed: 12.0}

@@ -4,7 +4,8 @@
 ``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
 <world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
 side or on a cluster), then, where an experiment has later stages (``<experiment>_stable``: Racing MW;
-``<experiment>_fast``: Columns, Office, Racing k_pa = 0), trains each on in that order from the run before's kept
+``<experiment>_fast``: Columns, Office, Racing k_pa = 0; the Columns PA row is ``columns_teacher_speed`` then
+``columns_teacher_speed_fast``), trains each on in that order from the run before's kept
 checkpoint, and builds the table from the last runs.
 """
 
@@ -19,8 +20,9 @@ from pathlib import Path
 from pafl.cli.common import USER_ERRORS, report_error
 
 MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
-# which experiment retrains which manifest entry
+# which experiment retrains which manifest entry, and where a world's shipped row comes from another experiment
 EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
+WORLD_EXPERIMENTS = {("columns", "teacher_pa"): "columns_teacher_speed"}  # then columns_teacher_speed_fast
 # later stages where an experiment has them, in this order (racing_mw_teacher -> racing_mw_teacher_stable,
 # columns_teacher -> columns_teacher_fast): each trained on from the stage before's kept checkpoint; the table reads
 # the last
@@ -40,7 +42,7 @@ def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
             if policy not in EXPERIMENTS:
                 fresh.setdefault(world, {})[policy] = run  # students: pafl-vision, not retrained here
                 continue
-            exps.append(EXPERIMENTS[policy].format(world=world))
+            exps.append(WORLD_EXPERIMENTS.get((world, policy), EXPERIMENTS[policy]).format(world=world))
             fresh.setdefault(world, {})[policy] = out / "train" / exps[-1]
     if exps:
         cmd = [str(Path(sys.executable).with_name("pafl-train")), "-m", "experiment=" + ",".join(exps),

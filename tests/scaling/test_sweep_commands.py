@@ -40,21 +40,21 @@ def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_pa
     manifest = {"columns": {"teacher_pa": "assets/columns_teacher"},
                 "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "student_pa": "assets/x"}}
     train = tmp_path / "train"
-    _fake_run(train / "columns_teacher")
+    _fake_run(train / "columns_teacher_speed")
     _fake_run(train / "racing_mw_nopa", kept=25)
     fresh = table1.retrain(manifest, tmp_path, launcher="submitit_local")
     sweep, columns_stage, mw_stage = commands
-    assert "experiment=columns_teacher,racing_mw_nopa" in sweep and "hydra/launcher=submitit_local" in sweep
+    assert "experiment=columns_teacher_speed,racing_mw_nopa" in sweep and "hydra/launcher=submitit_local" in sweep
     assert f"hydra.sweep.dir={train}" in sweep and "hydra.sweep.subdir=${run_name}" in sweep
-    # Columns' later stage is columns_teacher_fast, from the newest checkpoint; Racing MW's is the _stable one,
-    # from the first run's kept (selected) checkpoint
-    assert columns_stage[1:] == ["experiment=columns_teacher_fast",
-                                 f"train.resume={train / 'columns_teacher' / 'model_50.pt'}",
-                                 f"hydra.run.dir={train / 'columns_teacher_fast'}"]
+    # Columns PA's row is the moving-start chain: its later stage columns_teacher_speed_fast, from the newest
+    # checkpoint; Racing MW's is the _stable one, from the first run's kept (selected) checkpoint
+    assert columns_stage[1:] == ["experiment=columns_teacher_speed_fast",
+                                 f"train.resume={train / 'columns_teacher_speed' / 'model_50.pt'}",
+                                 f"hydra.run.dir={train / 'columns_teacher_speed_fast'}"]
     assert mw_stage[1:] == ["experiment=racing_mw_nopa_stable",
                             f"train.resume={train / 'racing_mw_nopa' / 'model_25.pt'}",
                             f"hydra.run.dir={train / 'racing_mw_nopa_stable'}"]
-    assert fresh == {"columns": {"teacher_pa": train / "columns_teacher_fast"},
+    assert fresh == {"columns": {"teacher_pa": train / "columns_teacher_speed_fast"},
                      "racing_mw": {"state_nonpa": train / "racing_mw_nopa_stable", "student_pa": "assets/x"}}
 
 
