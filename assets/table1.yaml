@@ -38,9 +38,12 @@ racing:
                                                 # assets/racing_student_all: from racing_teacher)
   student_nonpa: assets/racing_student_nopa_restart  # from racing_nopa_restart (assets/racing_student_nopa_all: from racing_nopa)
 racing_mw:
-  # the earlier session's teachers (assets/racing_mw_nopa, assets/racing_mw_teacher: the students' teachers) fine-tuned
-  # with the stabilised PPO settings until the stopping rule held (docs/results.md, "Racing MW teachers that hold still")
+  # PA: trained from scratch in two stages with focused path starts (experiment=racing_mw_teacher_focus, then
+  # racing_mw_teacher_focus_fast; docs/results.md, "Focused path starts"); before it assets/racing_mw_teacher_stable
+  # (6.92 s, 1.17 x: the earlier session's 2650-iteration teacher fine-tuned with the stabilised settings).
+  # k_pa = 0: the earlier session's teacher (assets/racing_mw_nopa) fine-tuned with the stabilised PPO settings until the
+  # stopping rule held (docs/results.md, "Racing MW teachers that hold still")
   state_nonpa: assets/racing_mw_nopa_stable
-  teacher_pa: assets/racing_mw_teacher_stable
+  teacher_pa: assets/racing_mw_teacher_focus/fast
   student_pa: assets/racing_mw_student      # seed 2 of the Table III study: its smallest DAgger last-3 spread (5 points)
   student_nonpa: assets/table3/racing_mw/state_nonpa_s1  # seed 1 of the Table III study (best of 3 over 50 runs: 100 %), as student_pa

@@ -38,13 +38,16 @@ def _fake_run(run, iterations=(25, 50), kept=None):
 
 def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_path):
     manifest = {"columns": {"teacher_pa": "assets/columns_teacher"},
-                "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "student_pa": "assets/x"}}
+                "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "teacher_pa": "assets/y",
+                              "student_pa": "assets/x"}}
     train = tmp_path / "train"
     _fake_run(train / "columns_teacher_speed")
     _fake_run(train / "racing_mw_nopa", kept=25)
+    _fake_run(train / "racing_mw_teacher_focus")
     fresh = table1.retrain(manifest, tmp_path, launcher="submitit_local")
-    sweep, columns_stage, mw_stage = commands
-    assert "experiment=columns_teacher_speed,racing_mw_nopa" in sweep and "hydra/launcher=submitit_local" in sweep
+    sweep, columns_stage, mw_stage, mw_pa_stage = commands
+    assert "experiment=columns_teacher_speed,racing_mw_nopa,racing_mw_teacher_focus" in sweep
+    assert "hydra/launcher=submitit_local" in sweep
     assert f"hydra.sweep.dir={train}" in sweep and "hydra.sweep.subdir=${run_name}" in sweep
     # Columns PA's row is the moving-start chain: its later stage columns_teacher_speed_fast, from the newest
     # checkpoint; Racing MW's is the _stable one, from the first run's kept (selected) checkpoint
@@ -54,8 +57,12 @@ def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_pa
     assert mw_stage[1:] == ["experiment=racing_mw_nopa_stable",
                             f"train.resume={train / 'racing_mw_nopa' / 'model_25.pt'}",
                             f"hydra.run.dir={train / 'racing_mw_nopa_stable'}"]
+    assert mw_pa_stage[1:] == ["experiment=racing_mw_teacher_focus_fast",  # the focused-start chain: no _stable
+                               f"train.resume={train / 'racing_mw_teacher_focus' / 'model_50.pt'}",
+                               f"hydra.run.dir={train / 'racing_mw_teacher_focus_fast'}"]
     assert fresh == {"columns": {"teacher_pa": train / "columns_teacher_speed_fast"},
-                     "racing_mw": {"state_nonpa": train / "racing_mw_nopa_stable", "student_pa": "assets/x"}}
+                     "racing_mw": {"state_nonpa": train / "racing_mw_nopa_stable",
+                                   "teacher_pa": train / "racing_mw_teacher_focus_fast", "student_pa": "assets/x"}}
 
 
 def test_table1_later_stages_chain_stable_then_fast(commands, tmp_path, monkeypatch):
