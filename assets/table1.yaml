@@ -45,5 +45,6 @@ racing_mw:
   # stopping rule held (docs/results.md, "Racing MW teachers that hold still")
   state_nonpa: assets/racing_mw_nopa_stable
   teacher_pa: assets/racing_mw_teacher_focus/fast
-  student_pa: assets/racing_mw_student      # seed 2 of the Table III study: its smallest DAgger last-3 spread (5 points)
+  student_pa: assets/racing_mw_student_focus  # from the row above (assets/racing_mw_student: seed 2 of the Table III
+                                              # study from assets/racing_mw_teacher, its smallest DAgger last-3 spread)
   student_nonpa: assets/table3/racing_mw/state_nonpa_s1  # seed 1 of the Table III study (best of 3 over 50 runs: 100 %), as student_pa
