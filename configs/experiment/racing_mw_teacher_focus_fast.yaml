@@ -10,5 +10,4 @@ run_name: racing_mw_teacher_focus_fast
 curriculum: {focus: 0.5}
 train:
   resume: assets/racing_mw_teacher_focus/model_475.pt
-  max_iterations: 300
   stop_when: {success: 0.95, checkpoints: 5, time_over_pmm: 1.25}

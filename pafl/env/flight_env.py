@@ -396,9 +396,8 @@ class FlightEnv(VecEnv):
         self.case_sampler.update(slot[from_start], success[ids][from_start])
         ends = getattr(self.curriculum, "episode_ends", None)
         if ends is not None:
-            length = self._path_length()
-            frac = self.s[ids] / (length[ids] if torch.is_tensor(length) else length)
-            ends(frac, success[ids], slot if self.multi_case else None)
+            case = slot if self.multi_case else None
+            ends(self.s[ids] / self.path.length_of(case, len(ids)), success[ids], case)
         stats["Episode/success"] = success[ids].float()
         stats["Episode/crash"] = crashed[ids].float()
         stats["Episode/out_of_bounds"] = out[ids].float()

@@ -173,7 +173,7 @@ def test_case_frame_makes_straight_cases_alike():
 def test_focused_path_starts_go_just_before_where_each_cases_failures_ended():
     """Failed episodes that ended at 0.6 of case 3's path (and successes anywhere) steer case 3's focused starts
     into [0.6 - lead, 0.6); case 0, with no failure remembered, keeps its uniform starts; and the env reports
-    every ended episode's progress fraction, so a crash at the start is remembered at about 0."""
+    the episodes that end in failure."""
     e = _env("env.cases=[0,3]", "curriculum=path_starts", "curriculum.fraction=1.0", "curriculum.focus=1.0",
              "curriculum.focus_lead=0.1", n=64)
     cur = e.curriculum
@@ -189,7 +189,7 @@ def test_focused_path_starts_go_just_before_where_each_cases_failures_ended():
     on3 = e.slot == 1
     frac_now = e.s / e.path.length_of(e.slot, 64)
     assert ((frac_now[on3] > 0.5 - 0.02) & (frac_now[on3] < 0.6 + 0.02)).all()  # projected back onto the path
-    # the env feeds it: every env placed in an obstacle-free crash-free spot, then made to fail at once
+    # the env feeds it: every env put below the floor, so each episode ends out of bounds on the next step
     e.dyn.state.pos[:] = torch.tensor([0.0, 0.0, -5.0])  # below the floor: out of bounds on the next step
     e.step(e.dyn.hover_action(64))
     assert len(cur._failures[0]) + len(cur._failures[1]) > 2
