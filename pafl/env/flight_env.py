@@ -203,6 +203,7 @@ class FlightEnv(VecEnv):
         if engine_contact is not None:
             crashed |= engine_contact
         crashed &= ~success
+        missed &= ~crashed & ~success
         self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma, case=case)
         gamma = self.path.point_at(self.gamma_s, case)
         d = gamma - p
@@ -212,10 +213,10 @@ class FlightEnv(VecEnv):
                          success=success.float(),
                          omega=st.omega, yaw=yaw_of(st.quat), dir_yaw=torch.atan2(d[:, 1], d[:, 0]), dt=self.dt,
                          pos=p, vel=st.vel, quat=st.quat, action=actions, prev_action=prev_action,
-                         obstacle_dist=self._sdf_pos, step=self.episode_length_buf, case=self.case_index)
+                         obstacle_dist=self._sdf_pos, step=self.episode_length_buf, case=self.case_index,
+                         missed=missed.float())
         reward = self.rewards(rs)
         reward = torch.where(bad, torch.zeros_like(reward), reward)
-        missed &= ~crashed & ~success
         time_out = (self.episode_length_buf >= self.max_episode_length) & ~success & ~crashed & ~missed
         dones = success | crashed | missed | time_out | bad
         extras: dict = {"time_outs": time_out | bad}

@@ -45,6 +45,8 @@ class RewardState:
         obstacle_dist: ``(N,)`` m, distance from p_t to the nearest obstacle surface (signed: < 0 inside).
         step: ``(N,)`` control steps since the episode began (1 on its first step); :attr:`time_s` in seconds.
         case: ``(N,)`` the world case index each env flies.
+        missed: ``(N,)`` 1.0 on the step the episode ends on a missed waypoint (progress ``env.miss_margin`` m of
+            path past it, unreached), else 0.
 
     The vehicle fields are references to tensors the env holds anyway (computed once per step, whether a term
     reads them or not); the derived views (:attr:`rot`, :attr:`vel_body`, :attr:`time_s`) are computed on first
@@ -71,6 +73,7 @@ class RewardState:
     obstacle_dist: torch.Tensor | None = None
     step: torch.Tensor | None = None
     case: torch.Tensor | None = None
+    missed: torch.Tensor | None = None
 
     @cached_property
     def rot(self) -> torch.Tensor:

@@ -81,6 +81,17 @@ def obstacle(state: RewardState, penalty: float = 10.0) -> torch.Tensor:
     return penalty * state.collided
 
 
+@REWARDS.register("missed_waypoint")
+def missed_waypoint(state: RewardState) -> torch.Tensor:
+    """1 on the step the episode ends on a missed waypoint (a pafl addition, not in the paper; off in ``pa``).
+
+    Why: a miss ends the episode like a crash, but without this term it costs nothing on that step, while the
+    crash costs k_obs x penalty = 5 units; a policy can learn to fly past a hard gate rather than risk the
+    obstacles around it. A negative weight prices the miss (``-5.0``: as much as a crash).
+    """
+    return state.missed
+
+
 @REWARDS.register("body_rate")
 def body_rate(state: RewardState) -> torch.Tensor:
     """||omega||: norm of the body rates (rad/s)."""

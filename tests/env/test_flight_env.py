@@ -271,3 +271,32 @@ def test_progress_past_an_unreached_waypoint_ends_the_episode_as_missed(mw_env):
     assert float(done[1]) == 1.0 and not bool(extras["time_outs"][1])
     ep = extras["episode"]
     assert ep["Episode/missed_waypoint"].tolist() == [1.0] and ep["Episode/crash"].tolist() == [0.0]
+
+
+def test_a_priced_miss_costs_its_weight_on_the_step_it_ends_the_episode_and_nothing_before():
+    """reward.terms.missed_waypoint prices a miss: the same steps flown with the term at -5 and without it differ
+    by exactly -5 on the env that misses gate 1, on that step only, and by 0 on the envs that do not."""
+    rewards = []
+    for extra in ((), ("+reward.terms.missed_waypoint.weight=-5.0",)):
+        env = _env("experiment=racing_mw_nopa", *extra, n=4, seed=0)
+        env.reset()
+        env.target_idx[:] = 0
+        s_gate = float(env.target_s[0])
+        # env 1 sits 0.9 m of path past gate 1 (not yet missed: miss_margin 1.0 m), then moves on past 1.0 m
+        p = env.path.point_at(torch.tensor([s_gate + 0.9]))[0]
+        tangent = env.path.point_at(torch.tensor([s_gate + 1.4]))[0] - p
+        _place(env, 1, p.tolist(), vel=(tangent / tangent.norm() * (0.07 / env.dt)).tolist())  # ~0.07 m a step
+        for i in (0, 2, 3):  # the others hover 1-3 m along the path, short of gate 1
+            _place(env, i, env.path.point_at(torch.tensor([float(i)]))[0].tolist())
+        steps = []
+        for _ in range(2):
+            _, r, done, _ = env.step(_hover(env))
+            steps.append((r.clone(), done.clone()))
+        rewards.append(steps)
+    (r0_off, d0_off), (r1_off, d1_off) = rewards[0]
+    (r0_on, _), (r1_on, d1_on) = rewards[1]
+    assert float(d0_off[1]) == 0.0 and float(d1_off[1]) == 1.0 and float(d1_on[1]) == 1.0  # missed on step 2
+    assert torch.allclose(r0_on, r0_off)  # step 1: nobody missed, nothing paid
+    diff = r1_on - r1_off
+    assert float(diff[1]) == pytest.approx(-5.0, abs=1e-5)
+    assert torch.allclose(diff[[0, 2, 3]], torch.zeros(3), atol=1e-6)
