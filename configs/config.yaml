@@ -71,6 +71,8 @@ eval:
   plots: true
   paper: teacher_pa      # which policy of the paper's Tables I/III the table quotes: teacher_pa, state_nonpa,
                          # student_pa, student_nonpa (Racing MW only: Table III's non-PA vision row)
+  start: null            # null: from around the case start; {fraction: f, speed: v}: every flight from the point
+                         # f of the guiding path's length, facing along it, at v m/s along it (a diagnosis)
 
 hydra:
   run:

@@ -61,6 +61,7 @@ class EvalConfig:
     out_dir: str | None = None
     plots: bool = True
     paper: str = "teacher_pa"
+    start: Any = None
 
 
 def train_settings(cfg: Mapping[str, Any]) -> TrainConfig:

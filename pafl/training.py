@@ -43,6 +43,7 @@ def validation_envs(cfg: dict[str, Any], world=None) -> dict[int, Any]:
 
     vcfg = copy.deepcopy(cfg)
     vcfg["seed"] = int(cfg["seed"]) + VALIDATION_SEED_OFFSET
+    vcfg["eval"] = {**(cfg.get("eval") or {}), "start": None}  # validation always flies from the case starts
     world = world or build_world(cfg, str(cfg["device"]))
     runs = int(train_settings(cfg).validate_runs or eval_settings(cfg).runs_per_case)
     return {c: evaluation_env(vcfg, c, runs, world=world) for c in eval_cases(cfg, world)}

@@ -68,6 +68,30 @@ class NoCurriculum(Curriculum):
     """Every episode starts around the case start."""
 
 
+@CURRICULA.register("path_point")
+class PathPoint(Curriculum):
+    """Every episode starts at one point of the guiding path, ``fraction`` of its length along it, facing along
+    it and moving along its tangent at ``speed`` m/s (0: at hover).
+
+    Why: a diagnosis, not a training curriculum: where a policy fails from the case start, flights from a chosen
+    point show whether it fails on a stretch itself or only on how it arrives there (``eval.start``,
+    docs/configs.md). The start is exact (no spread), so a deterministic policy flies every run alike.
+    """
+
+    def __init__(self, fraction: float = 0.0, speed: float = 0.0):
+        if not 0.0 <= fraction < 1.0:
+            raise ValueError(f"path_point: fraction={fraction} must be in [0, 1) of the path length")
+        if not speed >= 0.0:
+            raise ValueError(f"path_point: speed={speed} must be >= 0 m/s")
+        self.fraction, self.speed = float(fraction), float(speed)
+
+    def along_path(self, n, generator, device, slot=None):
+        return torch.ones(n, dtype=torch.bool, device=device), torch.full((n,), self.fraction, device=device)
+
+    def along_path_speed(self, n, generator, device, slot=None):
+        return torch.full((n,), self.speed, device=device) if self.speed > 0.0 else None
+
+
 @CURRICULA.register("path_starts")
 class PathStarts(Curriculum):
     """Start a share of episodes at random points along the guiding path, facing along it: at hover, or

@@ -83,6 +83,7 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
                          guard=split_section(cfg.get("guard"), "guard")[0])
         s = res.summary()
         s["label"] = label
+        s["start"] = ev.start  # None: around the case start; else the point of the path every flight started at
         s.update(getattr(policy, "summary", dict)())  # a non-learned policy's own fields (plan_time_s, ...)
         s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
         s["path_length_m"] = env.path.length
@@ -122,6 +123,10 @@ def markdown_table(rows: list[dict[str, Any]]) -> str:
         lines.append(f"| {r['world']} | {r['case']} | {r.get('label', '')} | {100 * r['success_rate']:.0f} | {t} | "
                      f"{r['pmm_bound_s']:.2f} | {paper} |"
                      + (f" {r.get('interventions', 0)} / {r['runs']} |" if guarded else ""))
+    starts = {str(r["start"]) for r in rows if r.get("start")}
+    if starts:  # eval.start: the flights began part-way along the path, the bound and the paper fly the whole case
+        lines += ["", f"Every flight started on the guiding path at {', '.join(sorted(starts))} (eval.start): its "
+                  "time is from there; the PMM bound and the paper's figures are the whole case's."]
     return "\n".join(lines) + "\n"
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import copy
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -15,6 +15,7 @@ from pafl.env.flight_env import OBS_GROUP
 from pafl.experiment import build_env
 from pafl.guards import Guard
 from pafl.math3d import wrap_angle, yaw_of
+from pafl.registry import CURRICULA, check_keys
 from pafl.transfer import Perturbations, TransferConfig
 
 Policy = Callable[[Any], torch.Tensor]
@@ -181,11 +182,27 @@ def next_goal(env: FlightEnv) -> torch.Tensor:
     return torch.where(env.heading_to_goal()[:, None], goal, torch.full_like(goal, float("nan")))
 
 
+def start_curriculum(start: Any) -> dict[str, Any]:
+    """The curriculum section of an evaluation env for ``eval.start``: None, around the case start (no
+    curriculum); ``{fraction, speed}``, every flight from that point of the guiding path (``path_point``)."""
+    if start is None:
+        return {"name": "none"}
+    if not isinstance(start, Mapping):
+        raise ValueError(f"eval.start={start!r}: give null (the case start) or {{fraction: <0..1>, speed: <m/s>}}")
+    check_keys(start, ("fraction", "speed"), "eval.start")
+    try:
+        CURRICULA.build_section({"name": "path_point", **start}, "eval.start")
+    except (TypeError, ValueError) as e:
+        raise ValueError(f"eval.start: {e}") from None
+    return {"name": "path_point", **start}
+
+
 def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) -> FlightEnv:
-    """An env for evaluation: no curriculum, its own seed per case, ``runs`` vehicles; the flown vehicle
-    carries the ``transfer`` section's mass and thrust mismatch."""
+    """An env for evaluation: its own seed per case, ``runs`` vehicles, starts around the case start (no
+    curriculum) or, with ``eval.start``, at one point of the guiding path (:func:`start_curriculum`); the flown
+    vehicle carries the ``transfer`` section's mass and thrust mismatch."""
     cfg = copy.deepcopy(cfg)
-    cfg["curriculum"] = {"name": "none"}
+    cfg["curriculum"] = start_curriculum((cfg.get("eval") or {}).get("start"))
     quad = overrides.pop("quad", None) or QuadParams.from_dict(dict(cfg["quad"]))
     overrides["quad"] = TransferConfig.from_dict(cfg.get("transfer")).flown_quad(quad)
     return build_env(cfg, num_envs=runs, case=case, seed=int(cfg["seed"]) + 1000 + case, **overrides)
