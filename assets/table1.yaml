@@ -21,12 +21,15 @@ office:
   # 100-run evaluations of the run's last four). k_pa = 0: the hover-start teacher assets/office_nopa (825) trained on
   # with 100 validation flights per case (assets/office_nopa_stable), then the same last stage with moving starts
   # (experiment=office_nopa_fast). docs/results.md, "Moving path starts" and "A minimum-time last stage on the
-  # moving-start teachers". Each student is distilled from the teacher in its row
-  state_nonpa: assets/office_nopa_fast
-  teacher_pa: assets/office_teacher_fast
-  student_pa: assets/office_student_fast  # from office_teacher_fast (the row above); assets/office_student_speed from
-                                          # office_teacher_speed, assets/office_student_stable from office_teacher_stable
-  student_nonpa: assets/office_student_nopa_fast  # from office_nopa_fast (assets/office_student_nopa_stable: from office_nopa_stable)
+  # moving-start teachers". Since 2026-12-18 each row is that last stage trained on three times more
+  # (experiment=office_teacher_again / office_nopa_again, then twice more from the run dir; docs/results.md, "Office: the
+  # minimum-time stage trained on again"); the rows before are assets/office_teacher_fast, assets/office_nopa_fast.
+  # Each student is distilled from the teacher in its row
+  state_nonpa: assets/office_nopa_again
+  teacher_pa: assets/office_teacher_again
+  student_pa: assets/office_student_again  # from office_teacher_again (the row above); assets/office_student_fast from
+                                           # office_teacher_fast, assets/office_student_speed from office_teacher_speed
+  student_nonpa: assets/office_student_nopa_again  # from office_nopa_again (assets/office_student_nopa_fast: from office_nopa_fast)
 racing:
   # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
   # annealing restarted; assets/racing_nopa_fast, without the last two: case 0 at 1.251 x); PA: trained from scratch with r_pa
@@ -41,10 +44,13 @@ racing_mw:
   # PA: trained from scratch in two stages with focused path starts (experiment=racing_mw_teacher_focus, then
   # racing_mw_teacher_focus_fast; docs/results.md, "Focused path starts"); before it assets/racing_mw_teacher_stable
   # (6.92 s, 1.17 x: the earlier session's 2650-iteration teacher fine-tuned with the stabilised settings).
-  # k_pa = 0: the earlier session's teacher (assets/racing_mw_nopa) fine-tuned with the stabilised PPO settings until the
-  # stopping rule held (docs/results.md, "Racing MW teachers that hold still")
-  state_nonpa: assets/racing_mw_nopa_stable
+  # k_pa = 0: trained from scratch in three stages with a missed gate priced as a crash (experiment=racing_mw_nopa_miss,
+  # then racing_mw_nopa_miss_fast, then racing_mw_nopa_miss_again), both bars in 29 min 17 s alone on one thread, one
+  # seed of three (docs/results.md, "Racing MW k_pa = 0 from scratch"); before it assets/racing_mw_nopa_stable (6.91 s,
+  # the earlier session's teacher fine-tuned with the stabilised PPO settings, hours of training in all)
+  state_nonpa: assets/seeds/racing_mw_nopa_miss_s1/short
   teacher_pa: assets/racing_mw_teacher_focus/fast
   student_pa: assets/racing_mw_student_focus  # from the row above (assets/racing_mw_student: seed 2 of the Table III
                                               # study from assets/racing_mw_teacher, its smallest DAgger last-3 spread)
-  student_nonpa: assets/table3/racing_mw/state_nonpa_s1  # seed 1 of the Table III study (best of 3 over 50 runs: 100 %), as student_pa
+  student_nonpa: assets/racing_mw_student_nopa_miss  # from the row above (assets/table3/racing_mw/state_nonpa_s1: seed 1
+                                                  # of the Table III study, from assets/racing_mw_nopa)
