@@ -12,6 +12,7 @@ apply on top (OmegaConf dotlist), e.g. ``eval.runs_per_case=50 eval.cases=[0] wo
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 from omegaconf import OmegaConf
@@ -76,6 +77,7 @@ def main(argv: list[str] | None = None) -> None:
         cfg = OmegaConf.merge(OmegaConf.create(base), OmegaConf.from_dotlist(args.overrides))
         cfg = OmegaConf.to_container(cfg, resolve=True)
         check_values(cfg)  # every value checked before anything is flown
+        warn_path_changes(base, cfg, ckpt)
         if args.select_from is not None:
             if not Path(args.checkpoint).is_dir():
                 raise ValueError("--select-from needs a run dir, not a checkpoint file")
@@ -94,6 +96,27 @@ def main(argv: list[str] | None = None) -> None:
         if eval_id:
             print(f"pafl-eval: metrics, table, plots and flight GIFs in wandb run {eval_id} (job_type eval, grouped "
                   f"with its training run) under {run_dir}/wandb")
+
+
+def path_changes(trained: dict, flown: dict) -> list[str]:
+    """The ``path.*`` keys whose values differ between a run's config and the one it is flown with, as
+    ``key: old -> new``."""
+    old, new = trained.get("path") or {}, flown.get("path") or {}
+    return [f"path.{k}: {old.get(k)} -> {new.get(k)}" for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]
+
+
+def warn_path_changes(trained: dict, flown: dict, ckpt: Path) -> None:
+    """Warn (stderr) when a PPO teacher is flown on guiding paths planned with other ``path.*`` settings than it
+    trained on: a state teacher sees no obstacles, only its state and gamma(t) on the path, so it flies the line of
+    its own paths and crashes on others (docs/results.md, "Office's guiding paths"). Students see depth, not the
+    path: no warning for them."""
+    from pafl.vision.student import is_student_checkpoint
+
+    changed = path_changes(trained, flown)
+    if changed and not is_student_checkpoint(ckpt):
+        print(f"pafl-eval: warning: {'; '.join(changed)}: this teacher trained on the paths of the run's settings; "
+              "it sees no obstacles and follows its guiding path, so other paths may lead it into them",
+              file=sys.stderr)
 
 
 def _depth_strips(cfg: dict, ckpt: Path, out: Path, cases: list[int]) -> list[Path]:
