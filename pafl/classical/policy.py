@@ -26,7 +26,7 @@ from pafl.dynamics import QuadParams
 from pafl.math3d import yaw_of
 from pafl.registry import CONTROLLERS, POLICIES, RegistryError, from_section
 
-_PLANS: dict[tuple, Trajectory | None] = {}  # (world, case, start, settings) -> plan, shared by every time scale
+_PLANS: dict[tuple, Trajectory | None] = {}  # (world, map, path, case, start, settings) -> plan, every time scale
 _START_ROUNDS = 3  # via-ball rounds for a drawn start's plan (warm from the nominal route) before falling back
 
 
@@ -66,10 +66,12 @@ class ClassicalPolicy:
     def _plan(self, start: np.ndarray, guess: Trajectory | None) -> Trajectory | None:
         """The plan from ``start``: the case's (both modes) without ``guess``; else ``guess``'s route from
         ``start`` repaired in ``_START_ROUNDS`` rounds, or None where that fails. Cached, failures too."""
-        key = (self.env.world.name, self.env.case, tuple(np.round(start, 6)), self.planner_cfg, self.quad.a_max,
-               self.check.clearance)
+        path = self.env.path
+        # the map and the guiding path (the 'path' mode's via balls) belong to the key: a world edited in place or
+        # planned with other path.* settings must not reuse another's plan
+        key = (self.env.world.name, self.env.world.geometry.digest(), tuple(path.vertices.flatten().tolist()),
+               self.env.case, tuple(np.round(start, 6)), self.planner_cfg, self.quad.a_max, self.check.clearance)
         if key not in _PLANS:
-            path = self.env.path
             if guess is None:
                 _PLANS[key] = plan_case(self.planner, self.check, path, self.env.case, start, np.zeros(3), self.what)
             else:

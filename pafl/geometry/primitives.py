@@ -17,6 +17,7 @@ calls clear is clear.
 
 from __future__ import annotations
 
+import hashlib
 from dataclasses import dataclass
 
 import torch
@@ -44,6 +45,7 @@ class Geometry:
 
     def __post_init__(self) -> None:
         self._np_cache: tuple | None = None
+        self._digest: str | None = None
 
     @classmethod
     def empty(cls, device: str | torch.device = "cpu") -> Geometry:
@@ -59,6 +61,15 @@ class Geometry:
     @property
     def device(self) -> torch.device:
         return self.cylinders.device
+
+    def digest(self) -> str:
+        """SHA-256 (hex) of the obstacles' values: equal for equal geometry on any device (cache keys)."""
+        if self._digest is None:
+            h = hashlib.sha256()
+            for t in self._tensors():
+                h.update(t.detach().cpu().contiguous().numpy().tobytes())
+            self._digest = h.hexdigest()
+        return self._digest
 
     def _use_fast(self, x: torch.Tensor) -> bool:
         return self.fast and x.device.type == "cpu" and x.dtype == torch.float32

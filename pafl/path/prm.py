@@ -80,10 +80,7 @@ def plan_path(world: World, case: Case, cfg: PRMConfig = PRMConfig()) -> tuple[G
 def cached_path(world: World, case: Case, cfg: PRMConfig = PRMConfig(), cache_dir: str | None = None) -> GuidingPath:
     """:func:`plan_path` through an on-disk cache keyed by the world's geometry, the case and ``cfg``."""
     root = Path(cache_dir or os.environ.get("PAFL_CACHE", Path.home() / ".cache" / "pafl")) / "paths"
-    geo = world.geometry.to("cpu")
-    h = hashlib.sha256()
-    for t in geo._tensors():
-        h.update(t.numpy().tobytes())
+    h = hashlib.sha256(world.geometry.digest().encode())
     h.update(json.dumps([CACHE_VERSION, asdict(case), asdict(cfg), world.bounds_min, world.bounds_max],
                         default=str).encode())
     f = root / f"{world.name}-{case.name}-{h.hexdigest()[:16]}.pt"

@@ -78,3 +78,20 @@ def test_classical_config_fills_the_section_and_the_paper_column():
     cfg = classical_config(composed(), time_scale=1.2)
     assert cfg["policy"]["name"] == "classical" and cfg["policy"]["time_scale"] == 1.2
     assert cfg["eval"]["paper"] == "classical" and label_for(1.0) == "classical"
+
+
+def test_plans_are_cached_per_guiding_path():
+    """Two evaluation envs of one case that differ only in their guiding path (path.seed) get a plan each: the
+    'path' mode puts its via balls on the path, so a plan cached for one path is not the other's."""
+    from pafl.classical.policy import _PLANS
+
+    cfgs = [_cfg(), _cfg("path.seed=1")]
+    envs = [evaluation_env(c, 0, 1) for c in cfgs]
+    assert not envs[0].path.vertices.equal(envs[1].path.vertices)
+    before = len(_PLANS)
+    policy_loader(cfgs[0], None, envs[0])
+    after_first = len(_PLANS)
+    policy_loader(cfgs[0], None, evaluation_env(cfgs[0], 0, 1))  # the same path again: served from the cache
+    assert len(_PLANS) == after_first
+    policy_loader(cfgs[1], None, envs[1])
+    assert len(_PLANS) == after_first + 1 and after_first >= before

@@ -237,3 +237,12 @@ def test_numba_matches_torch_for_arbitrary_yaws(seed):
         d = boxes.sdf(pts)
         # inflated boxes are conservative: blocked wherever the point is within the clearance
         assert not boxes.segment_clear(pts, pts, 0.1)[d < 0.1 - 1e-4].any()
+
+
+def test_digest_names_the_values_not_the_object():
+    a = geometry_from_lists([[1.0, 2.0, 0.1, 0.0, 3.0]], [], [])
+    same = geometry_from_lists([[1.0, 2.0, 0.1, 0.0, 3.0]], [], [])
+    moved = geometry_from_lists([[1.0, 2.05, 0.1, 0.0, 3.0]], [], [])
+    assert a.digest() == same.digest() == a.to("cpu").digest()
+    assert moved.digest() != a.digest()
+    assert shipped_world("columns").geometry.digest() != shipped_world("office").geometry.digest()
