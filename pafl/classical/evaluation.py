@@ -35,6 +35,12 @@ def classical_config(cfg: Mapping[str, Any], time_scale: float | None = None) ->
     return out
 
 
+def classical_overrides(world: str) -> list[str]:
+    """Hydra overrides that select the classical policy as Table I's classical row flies it in ``world``: on the
+    gate track (Racing MW) only via balls on the guiding path (docs/classical.md)."""
+    return ["policy=classical", *(["policy.planner.modes=[path]"] if world == "racing_mw" else [])]
+
+
 def label_for(time_scale: float) -> str:
     """Row label: ``classical``, or ``classical-x<λ>`` when slowed down."""
     return "classical" if float(time_scale) == 1.0 else f"classical-x{float(time_scale):g}"

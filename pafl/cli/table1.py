@@ -87,13 +87,12 @@ TABLE_WORLDS = ("columns", "office", "racing", "racing_mw")
 def _classical_case(world: str, case: int, runs: int, plots: bool, safe: bool, out: Path) -> list[dict]:
     """The classical rows of one case of ``world`` (a job of :func:`classical_rows`' process pool)."""
     from pafl.classical import PlanError
-    from pafl.classical.evaluation import evaluate_classical, safe_time_scale
+    from pafl.classical.evaluation import classical_overrides, evaluate_classical, safe_time_scale
     from pafl.cli.common import compose
     from pafl.eval.table1 import table_rows
 
-    modes = ["policy.planner.modes=[path]"] if world == "racing_mw" else []  # docs/classical.md: the gate track
     cfg = compose([f"world={world}", "quad=planner", "logger=none", f"eval.runs_per_case={runs}",
-                   f"eval.plots={str(plots).lower()}", f"eval.cases=[{case}]", "policy=classical", *modes])
+                   f"eval.plots={str(plots).lower()}", f"eval.cases=[{case}]", *classical_overrides(world)])
     rows: list[dict] = []
     try:
         rows += table_rows(world, "classical", evaluate_classical(cfg, out / f"case{case}"))
