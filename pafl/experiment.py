@@ -16,7 +16,7 @@ from pafl.dynamics import QuadParams
 from pafl.env import EnvConfig, FlightEnv
 from pafl.path import GuidingPath, PathError
 from pafl.path.guide import GammaConfig
-from pafl.path.prm import PRMConfig, cached_path
+from pafl.path.prm import PER_CASE_KEY, PRMConfig, cached_path, case_config, per_case_settings
 from pafl.registry import (
     CASE_SAMPLERS,
     CURRICULA,
@@ -80,7 +80,8 @@ def check_root(cfg: Mapping[str, Any]) -> None:
     check_keys(cfg, _ROOT_KEYS, "config")
     check_keys(cfg.get("train"), field_names(TrainConfig), "train")
     check_keys(cfg.get("eval"), field_names(EvalConfig), "eval")
-    check_keys(cfg.get("path"), field_names(PRMConfig), "path")
+    check_keys(cfg.get("path"), field_names(PRMConfig) | {PER_CASE_KEY}, "path")
+    per_case_settings((cfg.get("path") or {}).get(PER_CASE_KEY))  # its indices and fields (the world's cases later)
     check_keys((cfg.get("env") or {}).get("gamma"), field_names(GammaConfig), "env.gamma")
     check_values(cfg)  # every numeric and enumerated value: type, sign, range (pafl.validation)
     if "logger" in cfg:  # built only when training starts: its keys are checked here, before anything runs
@@ -140,9 +141,9 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
     quad = quad or QuadParams.from_dict(dict(cfg["quad"]))
     dyn = {**cfg["dynamics"], "name": dynamics_name} if dynamics_name else cfg["dynamics"]
     dynamics = DYNAMICS.build_section(dyn, "dynamics", quad=quad, num_envs=n, device=device)
-    prm = from_section(PRMConfig, cfg.get("path"), "path")
     paths = []
     for c in cases:
+        prm = case_config(cfg.get("path"), c, world)  # the section, with path.per_case[c] over it
         try:
             paths.append(cached_path(world, world.case(c), prm))
         except PathError as e:

@@ -160,7 +160,7 @@ def check_values(cfg: Mapping[str, Any]) -> None:
         v = get(cfg, key)
         if v is not _MISSING and not (isinstance(v, (list, tuple)) and len(v) == 3 and all(map(rule.accepts, v))):
             errors.append(f"{key}={v!r}: three numbers, each {rule.describe()}")
-    errors += _reward_weights(cfg) + _logger(cfg) + _registry_types(cfg) + _batch(cfg)
+    errors += _reward_weights(cfg) + _logger(cfg) + _registry_types(cfg) + _batch(cfg) + _path_per_case(cfg)
     if errors:
         raise ConfigValueError("config: " + "; ".join(errors))
 
@@ -181,6 +181,21 @@ def _reward_weights(cfg: Mapping[str, Any]) -> list[str]:
         if isinstance(params, Mapping):
             fn = term.get("func", name)
             out += _typed_params(f"reward.terms.{name}.params", "REWARDS", fn, params)
+    return out
+
+
+def _path_per_case(cfg: Mapping[str, Any]) -> list[str]:
+    """``path.per_case.<case>.<field>`` values against the rule of ``path.<field>`` (the keys are checked by
+    :func:`pafl.path.prm.per_case_settings`)."""
+    per = get(cfg, "path.per_case")
+    if not isinstance(per, Mapping):
+        return []
+    out = []
+    for case, fields in per.items():
+        for k, v in (fields.items() if isinstance(fields, Mapping) else ()):
+            rule = RULES.get(f"path.{k}")
+            if rule is not None and not rule.accepts(v):
+                out.append(_problem(f"path.per_case.{case}.{k}", v, rule))
     return out
 
 

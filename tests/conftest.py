@@ -40,6 +40,6 @@ def guide(path_cache):
     @functools.cache
     def get(name: str, case: int = 0):
         w = shipped_world(name)
-        return cached_path(w, w.case(case), prm_config(name), cache_dir=str(path_cache))
+        return cached_path(w, w.case(case), prm_config(name, case), cache_dir=str(path_cache))
 
     return get

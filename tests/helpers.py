@@ -35,8 +35,9 @@ def composed(*overrides: str) -> dict:
     return compose(list(overrides))
 
 
-def prm_config(world_name: str):
-    """The planner settings the configs give a shipped world (``configs/world/<name>.yaml`` may tune them)."""
-    from pafl.path.prm import PRMConfig
+def prm_config(world_name: str, case: int = 0):
+    """The planner settings the configs give a case of a shipped world (``configs/world/<name>.yaml`` may tune
+    them, ``path.per_case`` per case)."""
+    from pafl.path.prm import case_config
 
-    return PRMConfig(**composed(f"world={world_name}")["path"])
+    return case_config(composed(f"world={world_name}")["path"], case)

@@ -15,8 +15,7 @@ from pafl.dynamics import QuadParams
 from pafl.eval.flights import CaseResult, evaluation_env, fly_case
 from pafl.experiment import build_world, eval_cases, eval_settings
 from pafl.guards import build_guard
-from pafl.path.prm import PRMConfig, cached_path
-from pafl.registry import from_section, split_section
+from pafl.registry import split_section
 from pafl.transfer import perturbations_for
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
@@ -93,7 +92,7 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
         s["paper_time_s"] = ref.get(f"{col}_time_s") if ref else None
         s["paper_success_pct"] = ref.get(f"{col}_success_pct") if ref else None
         if ev.plots:
-            path = cached_path(world, world.case(c), from_section(PRMConfig, cfg.get("path"), "path"))
+            path = env.path  # this case's guiding path (path.per_case included), as flown
             trajs = [{"pos": f.pos.numpy(), "vel": f.vel.numpy(), "success": f.success} for f in res.flights]
             s["plots"] = [str(p) for p in plot_trajectories(
                 world, trajs, path=path.vertices.cpu().numpy(),

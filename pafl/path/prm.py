@@ -16,13 +16,16 @@ import heapq
 import json
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import asdict, dataclass
 from pathlib import Path
+from typing import Any
 
 import torch
 
 from pafl.geometry import Geometry
 from pafl.path.guide import GuidingPath
+from pafl.registry import RegistryError, check_keys, field_names
 from pafl.worlds.world import Case, World
 
 CACHE_VERSION = 1
@@ -47,6 +50,48 @@ class PRMConfig:
     shorten_spacing: float = 0.2  # m, subdivision before each line-of-sight shortening round
     shorten_rounds: int = 3
     seed: int = 0
+
+
+PER_CASE_KEY = "per_case"
+"""``path.per_case: {<case index>: {<PRMConfig field>: value}}``: fields that replace the section's for one case."""
+
+
+def case_config(section: Mapping[str, Any] | None, case: int, world: World | None = None) -> PRMConfig:
+    """The planner settings of ``case``: the ``path`` section's fields with ``path.per_case[case]``'s over them.
+
+    Raises :class:`RegistryError` naming the key for a ``per_case`` entry that is not a mapping of PRM fields, and,
+    given ``world``, for an index the world lacks."""
+    sec = dict(section or {})
+    per = per_case_settings(sec.pop(PER_CASE_KEY, None), world)
+    over = per.get(int(case), {})
+    check_keys(sec, field_names(PRMConfig), "path")
+    return PRMConfig(**{**sec, **over})
+
+
+def per_case_settings(per: Any, world: World | None = None) -> dict[int, dict[str, Any]]:
+    """``path.per_case`` checked: case index (an int, or its string from a YAML key) -> a mapping of PRM fields."""
+    if per is None:
+        return {}
+    if not isinstance(per, Mapping):
+        raise RegistryError(f"path.{PER_CASE_KEY}={per!r}: give a mapping of case index -> path fields, "
+                            f"e.g. {{2: {{samples: 1200}}}}")
+    out = {}
+    for k, v in per.items():
+        where = f"path.{PER_CASE_KEY}.{k}"
+        try:
+            c = int(k)
+        except (TypeError, ValueError):
+            c = None
+        if isinstance(k, bool) or c is None or c < 0 or str(c) != str(k).strip():
+            raise RegistryError(f"{where}: '{k}' is not a case index (0, 1, ...)")
+        if world is not None and c >= len(world.cases):
+            raise RegistryError(f"{where}: case {c} does not exist in world '{world.name}' "
+                                f"(it has {len(world.cases)}: 0..{len(world.cases) - 1})")
+        if not isinstance(v, Mapping):
+            raise RegistryError(f"{where}={v!r}: give a mapping of path fields, e.g. {{samples: 1200}}")
+        check_keys(v, field_names(PRMConfig), where)
+        out[c] = dict(v)
+    return out
 
 
 def plan_path(world: World, case: Case, cfg: PRMConfig = PRMConfig()) -> tuple[GuidingPath, list[torch.Tensor]]:

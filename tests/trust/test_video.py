@@ -8,7 +8,6 @@ from PIL import Image
 
 from pafl.eval.evaluate import _flight_video, eval_metrics
 from pafl.eval.flights import CaseResult, fly_case
-from pafl.path.prm import PRMConfig, cached_path
 from tests.helpers import composed
 
 
@@ -25,7 +24,7 @@ def _gif(tmp_path, camera: bool):
     climb = env.dyn.hover_action(2) + torch.tensor([0.3, 0.0, 0.2, 0.2])  # climbs, pitches: every frame differs
     res = CaseResult(env.world.name, 0, env.world.case(0).name, fly_case(env, lambda obs: climb))
     assert res.flights[0].quat.shape == res.flights[0].pos.shape[:1] + (4,)
-    path = cached_path(env.world, env.world.case(0), PRMConfig(**cfg["path"]))
+    path = env.path
     return Image.open(_flight_video(env, 0, res, path, tmp_path / f"f{camera}.gif", "test"))
 
 
