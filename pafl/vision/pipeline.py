@@ -134,8 +134,8 @@ def check_camera(cfg: dict[str, Any]) -> None:
 
 
 def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
-    """The experiment's config with the teacher run's ``algo`` and ``eval.paper`` (from ``config.yaml`` beside
-    the checkpoint); fails where the teacher flew another world, drone or dynamics."""
+    """The experiment's config with the teacher run's ``algo``, ``eval.paper`` and ``path`` (from ``config.yaml``
+    beside the checkpoint); fails where the teacher flew another world, drone or dynamics."""
     f = checkpoint.parent / "config.yaml"
     if not f.is_file():
         raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
@@ -158,6 +158,10 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     out = copy.deepcopy(cfg)
     out["algo"] = copy.deepcopy(run["algo"])
     out["eval"]["paper"] = (run.get("eval") or {}).get("paper", "teacher_pa")
+    # a state teacher follows the guiding paths it trained on (it sees no obstacles): it labels, and its row is
+    # flown, on the paths of its run's path.* settings (path.per_case included), whatever this experiment's are
+    if run.get("path") is not None:
+        out["path"] = copy.deepcopy(run["path"])
     return out
 
 
@@ -191,14 +195,15 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
 
     t0 = time.time()
     check_vision_config(cfg)
+    st = cfg["student"]
+    ckpt = resolve_path(st["teacher"])
+    tcfg = teacher_config(cfg, ckpt)
+    cfg = {**cfg, "path": tcfg["path"]}  # every env of the run on the teacher's guiding paths (teacher_config)
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
     seed = int(cfg["seed"])
     seed_everything(seed)
-    st = cfg["student"]
-    ckpt = resolve_path(st["teacher"])
-    tcfg = teacher_config(cfg, ckpt)
     world = build_world(cfg, str(cfg["device"]))
     camera = build_camera(cfg, world)
     h, w, max_range = int(camera.cam.height), int(camera.cam.width), float(camera.cam.max_range)

@@ -140,6 +140,21 @@ def test_teacher_of_another_observation_frame_fails_before_running(tmp_path):
     assert not (tmp_path / "f").exists()
 
 
+def test_the_teacher_is_flown_on_its_own_guiding_paths(tmp_path):
+    """A state teacher follows the paths it trained on: the run's path section (path.per_case included) replaces
+    the experiment's, so its labels and its row come from its own paths."""
+    from pafl.vision.pipeline import teacher_config
+
+    run = yaml.safe_load((CONFIGS.parent / "assets" / "columns_teacher_all" / "config.yaml").read_text())
+    run["path"] = {**run["path"], "per_case": {2: {"samples": 1200}}}
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
+    cfg = vision_cfg()
+    cfg["env"]["obs_frame"] = run["env"]["obs_frame"]
+    assert cfg["path"].get("per_case") is None
+    out = teacher_config(cfg, tmp_path / "model_1.pt")
+    assert out["path"] == run["path"] and cfg["path"].get("per_case") is None  # the caller's config untouched
+
+
 @pytest.mark.parametrize("fov", [0.0, 180.0, -10.0, 200.0])
 def test_camera_field_of_view_outside_0_180_fails_before_running(fov, tmp_path):
     from pafl.vision.pipeline import run_pipeline
