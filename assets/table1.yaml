@@ -2,18 +2,18 @@
 # repository root). Each run dir holds config.yaml and its checkpoint (the one selection.json names, else the
 # newest model_<it>.pt). Policy names are the paper's: state_nonpa (k_pa = 0), teacher_pa, student_pa.
 columns:
-  # PA: trained from scratch in two stages with path starts already flying (experiment=columns_teacher_speed seed=1,
-  # then experiment=columns_teacher_speed_fast seed=1: s(p) off, r_pa as a penalty, the time bar in the stopping rule),
-  # 10 min 38 s alone on one thread to both bars (docs/results.md, "Columns with moving path starts"); before it,
-  # assets/columns_teacher_fast (the multi-case columns_teacher_all trained on for minimum time, 797). k_pa = 0 below
-  state_nonpa: assets/columns_nopa_timecost  # k_pa = 0: trained from scratch for minimum time (s(p) off, a cost per
-                                             # second of flight), then on twice, the second time with the annealing restarted
-                                             # (assets/columns_nopa_fast: from columns_nopa_all, case 2 at 1.39 x)
-  teacher_pa: assets/seeds/columns_teacher_speed_s1  # one policy for all four cases (assets/columns_teacher: case 0 only)
-  student_pa: assets/columns_student_speed_s1  # depth + v, R, omega, last action, next waypoint; from the row above
-                                               # (assets/columns_student_fast: from columns_teacher_fast)
-  student_nonpa: assets/columns_student_nopa_timecost  # the same student from columns_nopa_timecost (the row above;
-                                                    # assets/columns_student_nopa_all: from columns_nopa_all)
+  # Since 2026-12-18 (later): both rows in one stage each on guiding paths chosen per case by their collision-free
+  # plan time (experiment=columns_teacher_paths / columns_nopa_paths, seed 1: path.per_case gives cases 2 and 3
+  # 1200 PRM samples; moving path starts; the stopping rule reads both bars), the PA row to both bars in 7 min 42 s
+  # alone (docs/results.md, "Guiding paths chosen by their plan time"). The rows before: PA
+  # assets/seeds/columns_teacher_speed_s1 (two stages, experiment=columns_teacher_speed then _fast, 10 min 38 s alone),
+  # k_pa = 0 assets/columns_nopa_timecost (from scratch for minimum time, then on twice, 44 min); their students
+  # assets/columns_student_speed_s1, assets/columns_student_nopa_timecost. Each student is distilled from the
+  # teacher in its row
+  state_nonpa: assets/seeds/columns_nopa_paths_s1
+  teacher_pa: assets/seeds/columns_teacher_paths_s1  # one policy for all four cases (assets/columns_teacher: case 0 only)
+  student_pa: assets/columns_student_paths_s1  # depth + v, R, omega, last action, next waypoint; from the row above
+  student_nonpa: assets/columns_student_nopa_paths_s1  # the same student from columns_nopa_paths_s1
 office:
   # PA: trained from scratch in one command with path starts already flying (experiment=office_teacher seed=2,
   # curriculum.speed 12: assets/office_teacher_speed), then a last stage for minimum time (experiment=office_teacher_fast:

@@ -6,7 +6,8 @@
 #   whatever the speed;
 # - r_pa in its penalty form (r_pa - 1 <= 0, same k_pa and the same gradient in yaw; docs/rewards.md).
 # The stopping rule is off (the teacher already flies every case; this stage is about its time): a fixed number of
-# iterations, validated every 25 as before. pafl-table1 --train runs it as columns_teacher's last stage.
+# iterations, validated every 25 as before. pafl-table1 --train ran it as columns_teacher's last stage until the
+# Columns PA row became columns_teacher_speed's chain, then columns_teacher_paths.
 # The shipped assets/columns_teacher_fast is three runs of this file: 150 iterations (stage1/model_499), 200 more from
 # there (train.resume=<run>/model_499.pt train.max_iterations=200: stage2/model_698), and 100 more (model_797).
 defaults:

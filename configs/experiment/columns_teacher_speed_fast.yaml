@@ -3,7 +3,8 @@
 # reached-distance term off, r_pa in its penalty form) with the moving starts kept, the annealing restarted, and
 # the stopping rule reading the time bar too. Default resume: the shipped row's first stage (seed 1,
 # assets/seeds/columns_teacher_speed_s1/stage1; seed 0's is assets/columns_teacher_speed/model_200.pt); pass
-# train.resume=<run dir> to chain a fresh first stage. Table I's Columns PA row is this stage (seed 1, 300).
+# train.resume=<run dir> to chain a fresh first stage. Table I's Columns PA row was this stage (seed 1, 300)
+# until 2026-12-18; it is now columns_teacher_paths.yaml (one stage, per-case guiding paths).
 defaults:
   - columns_teacher_fast
   - _self_

@@ -4,8 +4,9 @@
 ``--train`` first retrains every listed teacher from its experiment (``pafl-train -m experiment=<world>_teacher,
 <world>_nopa,...``: one after the other, hours on a laptop; ``--launcher joblib|submitit_local|slurm`` side by
 side or on a cluster), then, where an experiment has later stages (``<experiment>_stable``, ``<experiment>_fast``,
-``<experiment>_again``: Columns, Office, Racing k_pa = 0 have a ``_fast``, Office an ``_again`` too; the Columns PA
-row is ``columns_teacher_speed`` then ``columns_teacher_speed_fast``, the Racing MW PA row ``racing_mw_teacher_focus``
+``<experiment>_again``: Office and Racing k_pa = 0 have a ``_fast``, Office an ``_again`` too; the Columns rows are
+one stage each on per-case guiding paths, ``columns_teacher_paths`` and ``columns_nopa_paths``, the Racing MW PA row
+``racing_mw_teacher_focus``
 then its ``_fast``, the Racing MW k_pa = 0 row ``racing_mw_nopa_miss``, its ``_fast``, its ``_again``), trains each
 on in that order from the run before's kept checkpoint, and builds the table from the last runs.
 """
@@ -23,11 +24,12 @@ from pafl.cli.common import USER_ERRORS, report_error
 MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
 # which experiment retrains which manifest entry, and where a world's shipped row comes from another experiment
 EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
-WORLD_EXPERIMENTS = {("columns", "teacher_pa"): "columns_teacher_speed",  # then columns_teacher_speed_fast
+WORLD_EXPERIMENTS = {("columns", "teacher_pa"): "columns_teacher_paths",  # one stage: both bars
+                     ("columns", "state_nonpa"): "columns_nopa_paths",  # the same, k_pa = 0
                      ("racing_mw", "teacher_pa"): "racing_mw_teacher_focus",  # then racing_mw_teacher_focus_fast
                      ("racing_mw", "state_nonpa"): "racing_mw_nopa_miss"}  # then its _fast, then its _again
 # later stages where an experiment has them, in this order (racing_mw_teacher -> racing_mw_teacher_stable,
-# columns_teacher -> columns_teacher_fast, racing_mw_nopa_miss -> _fast -> _again): each trained on from the stage
+# office_teacher -> _fast -> _again, racing_mw_nopa_miss -> _fast -> _again): each trained on from the stage
 # before's kept checkpoint; the table reads the last
 LATER_STAGES = ("{experiment}_stable", "{experiment}_fast", "{experiment}_again")
 

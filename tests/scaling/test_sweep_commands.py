@@ -37,25 +37,22 @@ def _fake_run(run, iterations=(25, 50), kept=None):
 
 
 def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_path):
-    manifest = {"columns": {"teacher_pa": "assets/columns_teacher"},
+    manifest = {"columns": {"teacher_pa": "assets/columns_teacher", "state_nonpa": "assets/columns_nopa"},
                 "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "teacher_pa": "assets/y",
                               "student_pa": "assets/x"}}
     train = tmp_path / "train"
-    _fake_run(train / "columns_teacher_speed")
+    _fake_run(train / "columns_teacher_paths")
+    _fake_run(train / "columns_nopa_paths")
     _fake_run(train / "racing_mw_nopa_miss", kept=25)
     _fake_run(train / "racing_mw_nopa_miss_fast", iterations=(75, 100))  # what the mocked second stage would write
     _fake_run(train / "racing_mw_teacher_focus")
     fresh = table1.retrain(manifest, tmp_path, launcher="submitit_local")
-    sweep, columns_stage, mw_stage, mw_again, mw_pa_stage = commands
-    assert "experiment=columns_teacher_speed,racing_mw_nopa_miss,racing_mw_teacher_focus" in sweep
+    sweep, mw_stage, mw_again, mw_pa_stage = commands
+    assert "experiment=columns_teacher_paths,columns_nopa_paths,racing_mw_nopa_miss,racing_mw_teacher_focus" in sweep
     assert "hydra/launcher=submitit_local" in sweep
     assert f"hydra.sweep.dir={train}" in sweep and "hydra.sweep.subdir=${run_name}" in sweep
-    # Columns PA's row is the moving-start chain: its later stage columns_teacher_speed_fast, from the newest
-    # checkpoint; Racing MW k_pa = 0's is the priced-miss chain: _fast from the first run's kept (selected)
-    # checkpoint, then _again from the second's newest
-    assert columns_stage[1:] == ["experiment=columns_teacher_speed_fast",
-                                 f"train.resume={train / 'columns_teacher_speed' / 'model_50.pt'}",
-                                 f"hydra.run.dir={train / 'columns_teacher_speed_fast'}"]
+    # the Columns rows are one stage each (no later stage); Racing MW k_pa = 0's is the priced-miss chain: _fast
+    # from the first run's kept (selected) checkpoint, then _again from the second's newest
     assert mw_stage[1:] == ["experiment=racing_mw_nopa_miss_fast",
                             f"train.resume={train / 'racing_mw_nopa_miss' / 'model_25.pt'}",
                             f"hydra.run.dir={train / 'racing_mw_nopa_miss_fast'}"]
@@ -65,7 +62,8 @@ def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_pa
     assert mw_pa_stage[1:] == ["experiment=racing_mw_teacher_focus_fast",  # the focused-start chain: no _stable
                                f"train.resume={train / 'racing_mw_teacher_focus' / 'model_50.pt'}",
                                f"hydra.run.dir={train / 'racing_mw_teacher_focus_fast'}"]
-    assert fresh == {"columns": {"teacher_pa": train / "columns_teacher_speed_fast"},
+    assert fresh == {"columns": {"teacher_pa": train / "columns_teacher_paths",
+                                 "state_nonpa": train / "columns_nopa_paths"},
                      "racing_mw": {"state_nonpa": train / "racing_mw_nopa_miss_again",
                                    "teacher_pa": train / "racing_mw_teacher_focus_fast", "student_pa": "assets/x"}}
 
