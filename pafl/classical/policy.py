@@ -54,6 +54,10 @@ class ClassicalPolicy:
         self.check = CollisionCheck(env.world, env.cfg.clearance + self.planner_cfg.margin,
                                     self.planner_cfg.samples_per_segment)
         self.what = f"{env.world.name}/{env.case.name}"
+        # the map and the guiding path (the 'path' mode's via balls) belong to every plan's key: a world edited in
+        # place or planned with other path.* settings must not reuse another's plan
+        self._key = (env.world.name, env.world.geometry.digest(), tuple(env.path.vertices.flatten().tolist()),
+                     env.case)
         self.nominal = self._plan(np.asarray(env.case.start, dtype=float), None)
         n = env.num_envs
         self._start = torch.full((n, 3), float("nan"), device=env.device)
@@ -67,10 +71,7 @@ class ClassicalPolicy:
         """The plan from ``start``: the case's (both modes) without ``guess``; else ``guess``'s route from
         ``start`` repaired in ``_START_ROUNDS`` rounds, or None where that fails. Cached, failures too."""
         path = self.env.path
-        # the map and the guiding path (the 'path' mode's via balls) belong to the key: a world edited in place or
-        # planned with other path.* settings must not reuse another's plan
-        key = (self.env.world.name, self.env.world.geometry.digest(), tuple(path.vertices.flatten().tolist()),
-               self.env.case, tuple(np.round(start, 6)), self.planner_cfg, self.quad.a_max, self.check.clearance)
+        key = (*self._key, tuple(np.round(start, 6)), self.planner_cfg, self.quad.a_max, self.check.clearance)
         if key not in _PLANS:
             if guess is None:
                 _PLANS[key] = plan_case(self.planner, self.check, path, self.env.case, start, np.zeros(3), self.what)

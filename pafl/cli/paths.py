@@ -40,7 +40,7 @@ def path_rows(overrides: Sequence[str], settings: Sequence[str], cases: Sequence
 
     from pafl.classical import PlanError
     from pafl.classical.evaluation import classical_config, classical_overrides
-    from pafl.classical.policy import ClassicalPolicy
+    from pafl.classical.policy import policy_loader
     from pafl.cli.common import compose
     from pafl.dynamics import QuadParams
     from pafl.eval.flights import evaluation_env
@@ -64,7 +64,7 @@ def path_rows(overrides: Sequence[str], settings: Sequence[str], cases: Sequence
                "vertices": len(env.path.vertices), "pmm_bound_s": round(bound, 4)}
         if plan:
             try:
-                pol = ClassicalPolicy(env, quad, planner=cfg["policy"].get("planner"))
+                pol = policy_loader(cfg, None, env)
                 row |= {"plan_time_s": round(pol.nominal.duration, 4), "plan_mode": pol.nominal.route.mode}
             except PlanError as e:
                 row |= {"plan_time_s": None, "plan_error": str(e)}

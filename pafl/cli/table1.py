@@ -6,8 +6,8 @@
 side or on a cluster), then, where an experiment has later stages (``<experiment>_stable``, ``<experiment>_fast``,
 ``<experiment>_again``: Office and Racing k_pa = 0 have a ``_fast``, Office an ``_again`` too; the Columns rows are
 one stage each on per-case guiding paths, ``columns_teacher_paths`` and ``columns_nopa_paths``, the Racing MW PA row
-``racing_mw_teacher_focus``
-then its ``_fast``, the Racing MW k_pa = 0 row ``racing_mw_nopa_miss``, its ``_fast``, its ``_again``), trains each
+``racing_mw_teacher_focus`` then its ``_fast``, the Racing MW k_pa = 0 row ``racing_mw_nopa_miss``, its ``_fast``,
+its ``_again``), trains each
 on in that order from the run before's kept checkpoint, and builds the table from the last runs.
 """
 
