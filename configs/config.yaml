@@ -47,6 +47,8 @@ env:
 train:
   max_iterations: 1500   # PPO iterations (each num_envs x algo.num_steps_per_env env steps)
   resume: null           # path of a checkpoint (model_<it>.pt) or run dir to continue from
+  resume_state: true     # the resumed checkpoint's curriculum and case-sampler state too; false: they start fresh
+                         # (training a policy on with new guiding paths: path starts at the curriculum's first share)
   init_at_random_ep_len: false
   select_from: null      # iteration: after training, fly every saved checkpoint from it on (and the newest) on
                          # validation starts (seed + 5000, eval.runs_per_case per case) and keep the best

@@ -43,6 +43,7 @@ class TrainConfig:
 
     max_iterations: int = 1500
     resume: str | None = None
+    resume_state: bool = True
     init_at_random_ep_len: bool = False
     select_from: int | None = None
     validate_runs: int | None = 20

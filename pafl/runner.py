@@ -178,13 +178,16 @@ class PaflRunner(SafeOnPolicyRunner):
             None validates nothing.
         anneal: PPO step-size schedule (:class:`Anneal`); None keeps the algorithm's settings.
         stop_when: stopping rule on the validation history (:class:`StopWhen`); None trains every iteration.
+        resume_state: a loaded checkpoint gives the curriculum and case sampler their saved state; False: they
+            start fresh (a policy trained on with new guiding paths meets them with a fresh share of path starts).
         Others as :class:`rsl_rl.runners.OnPolicyRunner`.
     """
 
     def __init__(self, env, train_cfg: dict, log_dir: str | None = None, device: str = "cpu",
                  validator: Validator | None = None, anneal: Anneal | None = None,
-                 stop_when: StopWhen | None = None) -> None:
+                 stop_when: StopWhen | None = None, resume_state: bool = True) -> None:
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
+        self.resume_state = resume_state
         self.validator = validator
         if stop_when is not None and validator is None:
             raise ValueError("train.stop_when needs validation: set train.validate_runs > 0")
@@ -304,7 +307,10 @@ class PaflRunner(SafeOnPolicyRunner):
 
     def restore_infos(self, infos: dict[str, Any]) -> None:
         """Give the env's curriculum and case sampler their saved state; a different strategy than the one
-        saved (a resume that changes the curriculum) starts fresh, with a warning."""
+        saved (a resume that changes the curriculum) starts fresh, with a warning; with ``resume_state`` False
+        both start fresh."""
+        if not self.resume_state:
+            return
         for name in ("curriculum", "case_sampler"):
             obj, saved = getattr(self.env, name, None), infos.get(name)
             if obj is None or not isinstance(saved, dict):

@@ -215,7 +215,7 @@ def train(cfg: dict[str, Any], run_dir: str | Path) -> Path | None:
     starts = env.dyn.state.pos[:2].clone()
     runner = PaflRunner(env, runner_config(cfg, str(cfg["run_name"])), log_dir=str(run_dir),
                         device=str(local["device"]), validator=make_validator(cfg) if world.is_main else None,
-                        anneal=make_anneal(cfg), stop_when=stop_when)
+                        anneal=make_anneal(cfg), stop_when=stop_when, resume_state=bool(settings.resume_state))
     if resume_ckpt is not None:
         runner.load(str(resume_ckpt))
     runner.learn(int(settings.max_iterations), init_at_random_ep_len=bool(settings.init_at_random_ep_len))

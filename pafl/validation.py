@@ -31,8 +31,8 @@ class Rule:
     """What one key takes.
 
     Args:
-        kind: ``"int"``, ``"num"`` (int or float, finite), ``"bool"``, ``"str"``, ``"enum"`` or ``"ints"``
-            (a non-empty list of integers).
+        kind: ``"int"``, ``"num"`` (int or float, finite), ``"bool"``, ``"str"``, ``"enum"``, ``"ints"``
+            (a non-empty list of integers) or ``"points"`` (a list, maybe empty, of [x, y, z] finite numbers).
         lo, hi: inclusive bounds (numbers only); ``lo_open``: the lower bound itself is excluded.
         null: None is allowed.
         choices: the allowed values of an ``"enum"``; ``pattern``: a regex a ``"str"`` must match whole.
@@ -53,7 +53,7 @@ class Rule:
             what = f"a string matching {self.pattern}" if self.pattern else "a string"
         else:
             what = {"int": "an integer", "num": "a finite number", "bool": "true or false",
-                    "ints": "a non-empty list of integers"}[self.kind]
+                    "ints": "a non-empty list of integers", "points": "a list of [x, y, z] points"}[self.kind]
             if self.lo is not None and self.hi is not None:
                 what += f" in {'(' if self.lo_open else '['}{_fmt(self.lo)}, {_fmt(self.hi)}]"
             elif self.lo is not None:
@@ -71,6 +71,9 @@ class Rule:
             return isinstance(v, str) and (self.pattern is None or re.fullmatch(self.pattern, v) is not None)
         if self.kind == "ints":
             return isinstance(v, (list, tuple)) and len(v) > 0 and all(self._number(x, True) for x in v)
+        if self.kind == "points":
+            return isinstance(v, (list, tuple)) and all(
+                isinstance(p, (list, tuple)) and len(p) == 3 and all(self._number(x, False) for x in p) for p in v)
         return self._number(v, self.kind == "int")
 
     def _number(self, v: Any, integer: bool) -> bool:
@@ -105,7 +108,8 @@ RULES: dict[str, Rule] = {
     "env.action_repeat_prob": UNIT, "env.miss_margin": _optional(NONNEG),
     "env.gamma.clearance": NONNEG, "env.gamma.start": NUM, "env.gamma.step": POS, "env.gamma.max_dist": POS,
     # train / eval
-    "train.max_iterations": COUNT, "train.init_at_random_ep_len": BOOL, "train.select_from": _optional(INDEX),
+    "train.max_iterations": COUNT, "train.init_at_random_ep_len": BOOL, "train.resume_state": BOOL,
+    "train.select_from": _optional(INDEX),
     "train.validate_runs": _optional(INDEX), "train.evaluate": BOOL, "train.label": _optional(Rule("str")),
     "train.anneal.iterations": _optional(COUNT), "train.anneal.desired_kl": _optional(POS),
     "train.anneal.entropy_coef": _optional(NONNEG), "train.anneal.restart": BOOL,
@@ -130,7 +134,7 @@ RULES: dict[str, Rule] = {
     "path.clearance": NONNEG, "path.samples": COUNT, "path.neighbours": COUNT,
     "path.ellipse_ratio": Rule("num", lo=1, lo_open=True), "path.max_ratio": Rule("num", lo=1),
     "path.alternatives": COUNT, "path.attempts": COUNT, "path.minor_margin": NONNEG, "path.shorten_spacing": POS,
-    "path.shorten_rounds": INDEX, "path.seed": INT,
+    "path.shorten_rounds": INDEX, "path.seed": INT, "path.via": Rule("points"),
     # the vision pipeline's own keys
     "student.collect.num_envs": COUNT, "student.collect.steps": COUNT, "student.threads": COUNT,
 }

@@ -10,6 +10,7 @@ minor_margin: 1.0         # m added to the sampling ellipsoid's semi-minor axes
 shorten_spacing: 0.2      # m, subdivision before each line-of-sight shortening round
 shorten_rounds: 3
 seed: 0
+via: []                   # [[x, y, z], ...]: points the guide passes, in order, before the first waypoint or the goal
 # fields that replace the ones above for one case: {<case index>: {<field>: value}}, e.g. {2: {samples: 1200}}
 # (pafl-paths compares settings per case; a state teacher flies only the paths it trained on)
 per_case: null

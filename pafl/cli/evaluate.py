@@ -101,8 +101,8 @@ def main(argv: list[str] | None = None) -> None:
 def path_changes(trained: dict, flown: dict) -> list[str]:
     """The ``path.*`` keys whose values differ between a run's config and the one it is flown with, as
     ``key: old -> new``."""
-    old, new = ({k: v for k, v in (c.get("path") or {}).items() if not (k == "per_case" and not v)}
-                for c in (trained, flown))  # an empty per_case is the same as none (runs before it existed)
+    old, new = ({k: v for k, v in (c.get("path") or {}).items() if not (k in ("per_case", "via") and not v)}
+                for c in (trained, flown))  # an empty per_case or via is the same as none (runs before they existed)
     return [f"path.{k}: {old.get(k)} -> {new.get(k)}" for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]
 
 

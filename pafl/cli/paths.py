@@ -21,9 +21,18 @@ from typing import Any
 
 
 def setting_overrides(setting: str) -> list[str]:
-    """``"samples=1200,seed=1"`` -> ``["path.samples=1200", "path.seed=1"]`` (``""``: none)."""
+    """``"samples=1200,seed=1"`` -> ``["path.samples=1200", "path.seed=1"]`` (``""``: none); commas inside
+    brackets or braces stay with their field (``"via=[[-3, 4.7, 1.3]],seed=1"``)."""
+    parts, depth, cur = [], 0, ""
+    for ch in setting:
+        depth += (ch in "[{") - (ch in "]}")
+        if ch == "," and depth == 0:
+            parts.append(cur)
+            cur = ""
+        else:
+            cur += ch
     out = []
-    for part in (p.strip() for p in setting.split(",")):
+    for part in (p.strip() for p in [*parts, cur]):
         if not part:
             continue
         if "=" not in part:

@@ -1,12 +1,14 @@
 """Topological PRM (after Penicka & Scaramuzza): the guiding path of a world and case.
 
-Per leg (start -> waypoint 1 -> ... -> goal): collision-free samples (clearance >= ``clearance``)
+Per leg (start -> via points -> waypoint 1 -> ... -> goal): collision-free samples (clearance >= ``clearance``)
 in a prolate ellipsoid around the two ends, ``neighbours`` nearest neighbours joined by straight
 edges tested with :meth:`Geometry.segment_clear`, Dijkstra; distinct paths by removing the
 lowest-clearance node of the last path and searching again; greedy line-of-sight shortening; paths
 no longer than ``max_ratio`` x the shortest are kept as the leg's topological alternatives, the
 shortest is the guide. Where no path is found the ellipsoid grows and the samples double, a few
-times, before :class:`PathError`. Deterministic for a seed; cached on disk (:func:`cached_path`).
+times, before :class:`PathError`. ``via`` points (none by default) make the guide pass given points, in order,
+between the start and the first waypoint (or the goal): a route through chosen doors, say, where the sampled
+roadmap's shortest path takes another. Deterministic for a seed; cached on disk (:func:`cached_path`).
 """
 
 from __future__ import annotations
@@ -50,6 +52,10 @@ class PRMConfig:
     shorten_spacing: float = 0.2  # m, subdivision before each line-of-sight shortening round
     shorten_rounds: int = 3
     seed: int = 0
+    via: tuple[tuple[float, float, float], ...] = ()  # points passed in order before the first target
+
+    def __post_init__(self):
+        object.__setattr__(self, "via", tuple(tuple(float(x) for x in p) for p in self.via))  # YAML lists -> hashable
 
 
 PER_CASE_KEY = "per_case"
@@ -103,12 +109,18 @@ def plan_path(world: World, case: Case, cfg: PRMConfig = PRMConfig()) -> tuple[G
     geo = world.geometry.to("cpu")
     g = torch.Generator().manual_seed(cfg.seed)
     lo, hi = torch.tensor(world.bounds_min), torch.tensor(world.bounds_max)
-    points = [torch.tensor(case.start), *(torch.tensor(w) for w in case.waypoints), torch.tensor(case.goal)]
-    for i, p in enumerate(points):
+    via = [torch.tensor(v) for v in cfg.via]
+    points = [torch.tensor(case.start), *via, *(torch.tensor(w) for w in case.waypoints), torch.tensor(case.goal)]
+    names = ["start", *(f"via point {j}" for j in range(len(via))),
+             *(f"waypoint {j + 1}" for j in range(len(case.waypoints))), "goal"]
+    for p, what in zip(points, names):
+        at = [round(x, 4) for x in p.tolist()]
+        if bool(((p < lo) | (p > hi)).any()):
+            raise PathError(f"{world.name}/{case.name}: the {what} {at} lies outside the world's bounds "
+                            f"{lo.tolist()} .. {hi.tolist()}")
         d = float(geo.sdf(p[None])[0])
         if d < cfg.clearance:
-            what = "start" if i == 0 else "goal" if i == len(points) - 1 else f"waypoint {i}"
-            raise PathError(f"{world.name}/{case.name}: the {what} {p.tolist()} is {d:.3f} m from an obstacle, "
+            raise PathError(f"{world.name}/{case.name}: the {what} {at} is {d:.3f} m from an obstacle, "
                             f"less than the planning clearance {cfg.clearance} m")
     verts, legs, target_s, total = [points[0]], [], [], 0.0
     for i, (a, b) in enumerate(zip(points, points[1:])):
@@ -117,7 +129,8 @@ def plan_path(world: World, case: Case, cfg: PRMConfig = PRMConfig()) -> tuple[G
         best = alts[0]
         verts += list(best[1:])
         total += float((best[1:] - best[:-1]).norm(dim=-1).sum())
-        target_s.append(total)
+        if i >= len(via):  # a via point is passed, not a target: target_s holds the waypoints and the goal
+            target_s.append(total)
     path = GuidingPath(torch.stack(verts).float(), torch.tensor(target_s))
     return path.to(world.geometry.device), legs
 
@@ -126,7 +139,8 @@ def cached_path(world: World, case: Case, cfg: PRMConfig = PRMConfig(), cache_di
     """:func:`plan_path` through an on-disk cache keyed by the world's geometry, the case and ``cfg``."""
     root = Path(cache_dir or os.environ.get("PAFL_CACHE", Path.home() / ".cache" / "pafl")) / "paths"
     h = hashlib.sha256(world.geometry.digest().encode())
-    h.update(json.dumps([CACHE_VERSION, asdict(case), asdict(cfg), world.bounds_min, world.bounds_max],
+    fields = {k: v for k, v in asdict(cfg).items() if not (k == "via" and not v)}  # keys from before via stay valid
+    h.update(json.dumps([CACHE_VERSION, asdict(case), fields, world.bounds_min, world.bounds_max],
                         default=str).encode())
     f = root / f"{world.name}-{case.name}-{h.hexdigest()[:16]}.pt"
     if f.is_file():

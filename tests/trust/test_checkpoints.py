@@ -142,6 +142,7 @@ def test_a_resume_takes_back_the_curriculum_state(tmp_path, capfd):
     runner.save(str(tmp_path / "model_3.pt"))
     assert load_checkpoint(tmp_path / "model_3.pt")["infos"]["curriculum"]["state"]["fractions"] == [0.125]
     fresh = build_env(cfg, num_envs=4)
+    fresh_state = fresh.curriculum.state_dict()
     PaflRunner(fresh, runner_config(cfg, "t"), log_dir=None).load(str(tmp_path / "model_3.pt"))
     assert fresh.curriculum.state_dict() == {"fractions": [0.125], "seen": [17], "won": [11], "advances": [2],
                                              "failures": [[]]}
@@ -149,3 +150,8 @@ def test_a_resume_takes_back_the_curriculum_state(tmp_path, capfd):
     PaflRunner(other, runner_config(cfg, "t"), log_dir=None).load(str(tmp_path / "model_3.pt"))
     err = capfd.readouterr().err
     assert "the checkpoint's curriculum is PathStarts, this run's NoCurriculum: it starts fresh" in err
+    weights_only = build_env(cfg, num_envs=4)  # train.resume_state: false (new guiding paths, fresh path starts)
+    loaded = PaflRunner(weights_only, runner_config(cfg, "t"), log_dir=None, resume_state=False)
+    loaded.load(str(tmp_path / "model_3.pt"))
+    assert weights_only.curriculum.state_dict() == fresh_state
+    assert weights_only.curriculum.fractions == [0.5]  # the config's first share, not the saved 0.125
