@@ -24,12 +24,15 @@ office:
   # moving-start teachers". Since 2026-12-18 each row is that last stage trained on three times more
   # (experiment=office_teacher_again / office_nopa_again, then twice more from the run dir; docs/results.md, "Office: the
   # minimum-time stage trained on again"); the rows before are assets/office_teacher_fast, assets/office_nopa_fast.
+  # Since 2026-12-18 (afternoon) both rows are that chain from scratch with cases 0 and 3 on door routes named by
+  # path.per_case.<c>.via (experiment=office_teacher_doors seed=2 / office_nopa_doors, then _fast, then _again twice;
+  # docs/results.md, "Office along chosen doors"); the rows before: assets/office_teacher_again, assets/office_nopa_again.
   # Each student is distilled from the teacher in its row
-  state_nonpa: assets/office_nopa_again
-  teacher_pa: assets/office_teacher_again
-  student_pa: assets/office_student_again  # from office_teacher_again (the row above); assets/office_student_fast from
-                                           # office_teacher_fast, assets/office_student_speed from office_teacher_speed
-  student_nonpa: assets/office_student_nopa_again  # from office_nopa_again (assets/office_student_nopa_fast: from office_nopa_fast)
+  state_nonpa: assets/office_nopa_doors
+  teacher_pa: assets/office_teacher_doors
+  student_pa: assets/office_student_doors  # from office_teacher_doors (the row above); assets/office_student_again from
+                                           # office_teacher_again, assets/office_student_fast from office_teacher_fast
+  student_nonpa: assets/office_student_nopa_doors  # from office_nopa_doors (assets/office_student_nopa_again: from office_nopa_again)
 racing:
   # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
   # annealing restarted; assets/racing_nopa_fast, without the last two: case 0 at 1.251 x); PA: trained from scratch with r_pa

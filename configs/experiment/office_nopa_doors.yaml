@@ -5,6 +5,7 @@ defaults:
   - office_teacher_doors
   - _self_
 run_name: office_nopa_doors
+seed: 0  # Table I's row (the PA file's seed 2 is its own)
 eval: {paper: state_nonpa}
 reward:
   terms:

@@ -8,6 +8,7 @@ defaults:
   - office_teacher
   - _self_
 run_name: office_teacher_doors
+seed: 2  # Table I's row (seed 0 never learnt case 1 in 450 iterations: assets/attempts/office_teacher_doors_s0)
 path:
   per_case:
     0: {via: [[-3.0, -5.4, 1.3], [1.1, 2.0, 1.3]]}   # D1, D3

@@ -7,6 +7,7 @@ defaults:
   - office_teacher_doors
   - _self_
 run_name: office_teacher_doors_fast
+seed: 0  # as Table I's row ran its later stages (the first stage's seed 2 is office_teacher_doors.yaml's)
 train:
   resume: assets/office_teacher_doors/stage1
   max_iterations: 300
