@@ -113,8 +113,9 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-paths", description=__doc__.splitlines()[0])
     ap.add_argument("overrides", nargs="*", help="Hydra overrides, e.g. world=office (quad=planner is the default)")
     ap.add_argument("--set", dest="settings", action="append", default=None, metavar="FIELDS",
-                    help='path.* fields for one candidate, comma-separated ("samples=1200,seed=1"); repeat for more; '
-                         '"" is the config\'s own (default: only that)')
+                    help='path.* fields for one candidate, comma-separated ("samples=1200,seed=1"; a bracketed '
+                         'value stays whole: "via=[[-3.0, -5.4, 1.3]]"); repeat for more; "" is the config\'s own '
+                         '(default: only that)')
     ap.add_argument("--cases", type=int, nargs="*", default=None, help="case indices (default: eval.cases, else all)")
     ap.add_argument("--no-plan", action="store_true", help="path lengths only, no classical plan (fast)")
     ap.add_argument("--out", default=None, help="also write the JSON lines to this file")

@@ -55,7 +55,10 @@ class PRMConfig:
     via: tuple[tuple[float, float, float], ...] = ()  # points passed in order before the first target
 
     def __post_init__(self):
-        object.__setattr__(self, "via", tuple(tuple(float(x) for x in p) for p in self.via))  # YAML lists -> hashable
+        via = tuple(tuple(float(x) for x in p) for p in self.via)  # YAML lists -> hashable tuples
+        if any(len(p) != 3 for p in via):
+            raise ValueError(f"path.via={self.via!r}: give [x, y, z] points")
+        object.__setattr__(self, "via", via)
 
 
 PER_CASE_KEY = "per_case"

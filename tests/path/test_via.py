@@ -63,6 +63,8 @@ def test_via_points_change_the_cache_key_and_none_keeps_the_old_one(office, tmp_
     h.update(json.dumps(key, default=str).encode())
     assert (tmp_path / "paths" / f"office-case3-{h.hexdigest()[:16]}.pt").is_file()  # caches from before stay valid
     assert PRMConfig(via=[[-3, -5.4, 1.3]]).via == ((-3.0, -5.4, 1.3),)  # YAML lists become hashable tuples
+    with pytest.raises(ValueError, match=r"path\.via=\[\[1, 2\]\]: give \[x, y, z\] points"):
+        PRMConfig(via=[[1, 2]])
 
 
 @pytest.mark.parametrize(("via", "match"), [
