@@ -9,6 +9,13 @@ and modes as Table I's classical row), and prints one JSON line: ``world``, ``se
 bold. Why: the PRM's route depends on sampling luck, a state teacher is bound to the path it trained on, and a route
 whose collision-free plan is slower caps the teacher's flight time (docs/results.md, "Guiding paths chosen by
 their plan time"); this is how to choose ``path.*`` for a world before training on it.
+
+``pafl-paths world=office --doorways``: instead, the PMM bound that sees the walls
+(:func:`pafl.eval.pmm.pmm_bound_through_doorways`), one JSON line per case and room route: ``world``, ``case``,
+``route`` (the doorways in order), ``bound_s``, ``crossings`` (where the bound crosses each doorway),
+``straight_bound_s``; then a Markdown table, the fastest route of each case in bold. Needs a map with ``rooms``
+and ``doorways``; the margin is ``env.clearance`` (the contact distance), and the goal counts within the world's
+``waypoint_radius`` (so the bound may sit a little under the straight-line one, which takes the goal exactly).
 """
 
 from __future__ import annotations
@@ -81,6 +88,47 @@ def path_rows(overrides: Sequence[str], settings: Sequence[str], cases: Sequence
     return rows
 
 
+def doorway_rows(overrides: Sequence[str], cases: Sequence[int] | None = None,
+                 progress: bool = True) -> list[dict[str, Any]]:
+    """One row per (case, room route): the PMM bound through that route's doorways (see the module docstring)."""
+    from tqdm import tqdm
+
+    from pafl.cli.common import compose
+    from pafl.dynamics import QuadParams
+    from pafl.eval.pmm import pmm_bound_for_case, pmm_bound_through_doorways
+    from pafl.experiment import build_world, eval_cases
+
+    cfg = compose(list(overrides))
+    if cases is not None:
+        cfg["eval"]["cases"] = list(cases)
+    world = build_world(cfg)
+    if not world.doorways:
+        raise ValueError(f"pafl-paths --doorways: world '{world.name}' names no rooms and doorways in its map file "
+                         "(docs/worlds.md, 'Rooms and doorways')")
+    quad, margin = QuadParams.from_dict(dict(cfg["quad"])), float(cfg["env"]["clearance"])
+    rows = []
+    todo = eval_cases(cfg, world)
+    with tqdm(desc="pafl-paths --doorways (routes)", disable=not progress, file=sys.stderr) as bar:
+        for c in todo:
+            case = world.case(c)
+            straight = pmm_bound_for_case(world, case, quad)
+            for r in pmm_bound_through_doorways(world, case, quad, margin, world.waypoint_radius, progress=bar.update):
+                rows.append({"world": world.name, "case": c, "route": list(r.doorways), "bound_s": round(r.time, 4),
+                             "crossings": r.points.round(3).tolist(), "straight_bound_s": round(straight, 4)})
+    return rows
+
+
+def doorway_table(rows: Sequence[dict[str, Any]]) -> str:
+    """Cases by routes: each route's bound, the fastest of each case in bold, beside the straight-line bound."""
+    lines = ["| case | straight-line bound [s] | bound through the doorways, per route [s] |", "|---|---|---|"]
+    for c in sorted({r["case"] for r in rows}):
+        mine = sorted((r for r in rows if r["case"] == c), key=lambda r: r["bound_s"])
+        cells = [(f"**{'-'.join(r['route']) or 'none'} {r['bound_s']:.3f}**" if i == 0 else
+                  f"{'-'.join(r['route']) or 'none'} {r['bound_s']:.3f}") for i, r in enumerate(mine)]
+        lines.append(f"| {c} | {mine[0]['straight_bound_s']:.3f} | " + ", ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def markdown_table(rows: Sequence[dict[str, Any]]) -> str:
     """Settings by cases; each cell ``<length> m, <plan> s``; the fastest plan of each case in bold."""
     settings = list(dict.fromkeys(r["setting"] for r in rows))
@@ -118,6 +166,8 @@ def main(argv: list[str] | None = None) -> None:
                          '(default: only that)')
     ap.add_argument("--cases", type=int, nargs="*", default=None, help="case indices (default: eval.cases, else all)")
     ap.add_argument("--no-plan", action="store_true", help="path lengths only, no classical plan (fast)")
+    ap.add_argument("--doorways", action="store_true",
+                    help="the PMM bound through each room route's doorways instead (walled maps: Office)")
     ap.add_argument("--out", default=None, help="also write the JSON lines to this file")
     args = ap.parse_args(argv)
     from hydra.errors import HydraException
@@ -128,8 +178,11 @@ def main(argv: list[str] | None = None) -> None:
     if not any(o.startswith("quad=") for o in overrides):
         overrides.append("quad=planner")
     try:
-        rows = path_rows(overrides, args.settings if args.settings is not None else [""], args.cases,
-                         plan=not args.no_plan)
+        if args.doorways:
+            rows = doorway_rows(overrides, args.cases)
+        else:
+            rows = path_rows(overrides, args.settings if args.settings is not None else [""], args.cases,
+                             plan=not args.no_plan)
     except (*USER_ERRORS, HydraException) as e:  # a path field that does not exist fails in the composition
         raise report_error("pafl-paths", e) from None
     lines = [json.dumps(r) for r in rows]
@@ -137,7 +190,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.out:
         with open(args.out, "w") as f:
             f.write("\n".join(lines) + "\n")
-    print(markdown_table(rows))
+    print(doorway_table(rows) if args.doorways else markdown_table(rows))
 
 
 if __name__ == "__main__":

@@ -44,12 +44,18 @@ feasibility check (outside this module) take 6.45 s: the PMM optimum lies in bet
 bound leaves out: a flight counts a waypoint within ``waypoint_radius`` (it may cut up to that much
 per point, where the bound passes each point exactly), the evaluation may start away from the
 nominal start, and obstacles are ignored (which only lowers the bound).
+
+Walls. In a walled world the straight line may pass through a wall, and the bound says nothing of the doors a
+flight must take. :func:`pmm_bound_through_doorways` bounds the same point mass through the doorways of every
+room route the map names (``rooms``, ``doorways`` in the map file), with the crossing points free inside the
+doorways: still a lower bound of every collision-free flight, and a much closer one on Office.
 """
 
 from __future__ import annotations
 
+import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -102,6 +108,103 @@ def pmm_bound_for_case(world: World, case: Case, quad: QuadParams) -> float:
     if quad.a_max <= GRAVITY:
         raise ValueError(f"{world.name}/{case.name}: quad '{quad.name}' cannot hover (a_max {quad.a_max:.2f} m/s^2)")
     return pmm_min_time(points, quad.a_max)
+
+
+@dataclass(frozen=True)
+class RouteBound:
+    """The PMM bound along one room route: ``doorways`` crossed in order, at ``points`` ``(n, 3)`` m."""
+
+    doorways: tuple[str, ...]
+    time: float
+    points: np.ndarray
+
+
+def pmm_bound_through_doorways(world: World, case: Case, quad: QuadParams, margin: float, target_radius: float = 0.0,
+                               progress: Callable[[], None] | None = None) -> list[RouteBound]:
+    """The PMM bound of ``case`` that sees the walls: per simple room route, fastest first.
+
+    In a world with ``rooms`` and ``doorways`` (Office) every collision-free flight crosses, between each pair of
+    consecutive targets, the doorways of one simple room route in order (:meth:`World.routes`), each at a point
+    where its centre keeps ``margin`` (the contact distance) from the jambs, sill and lintel
+    (:meth:`Doorway.region`). So its time is at least the PMM optimum through those crossing points, which is at
+    least :func:`pmm_min_time` of them; the minimum of that over the crossing points and the routes bounds the
+    flight from below, where the straight-line :func:`pmm_bound_for_case` ignores the walls. A target without a
+    gate (the goal, a sphere waypoint) counts as reached within ``target_radius`` (the world's
+    ``waypoint_radius``), so its point is free in the cube of that half-size around it (a gate's waypoint stays
+    a point, as in :func:`pmm_bound_for_case`). The minimum over the free points is found by a pattern search
+    (each coordinate of each point in its region, from three starting fractions of the regions, the step halved
+    to 1/256 of the region), so it is a local minimum: it may sit a little above the global one. Each route's time
+    is at least the bound with no doorways (both bound its flights: the relaxation through an extra point on the
+    line may come out a little below it). Furniture is ignored (which only lowers it). Without rooms: one route
+    with no doorways.
+
+    Args:
+        progress: called once per route searched (a progress bar's update).
+    """
+    if quad.a_max <= GRAVITY:
+        raise ValueError(f"{world.name}/{case.name}: quad '{quad.name}' cannot hover (a_max {quad.a_max:.2f} m/s^2)")
+    stops = [case.start, *case.targets]
+    cube = lambda p, r: np.array([np.subtract(p, r), np.add(p, r)], dtype=float)  # noqa: E731
+    boxes = [cube(case.start, 0.0), *(cube(p, 0.0 if g is not None else target_radius)
+                                      for p, g in zip(case.targets, case.target_gates))]
+    if not world.rooms:
+        legs = [[()] for _ in stops[1:]]
+    else:
+        rooms = [world.room_of(p) for p in stops]
+        if any(r is None for r in rooms):
+            raise ValueError(f"{world.name}/{case.name}: a start, waypoint or goal lies in no room")
+        legs = [world.routes(a.name, b.name) for a, b in zip(rooms, rooms[1:])]
+    a_max = float(quad.a_max)
+    no_doors = _search_regions(np.stack(boxes), a_max)[0] if world.rooms else None
+    out = []
+    for combo in itertools.product(*legs):
+        regions, doors, is_door = [boxes[0]], [], [False]
+        for k, route in enumerate(combo):
+            for d in route:
+                regions.append(np.array(d.region(margin), dtype=float))
+                doors.append(d.name)
+                is_door.append(True)
+            regions.append(boxes[k + 1])
+            is_door.append(False)
+        t, pts = _search_regions(np.stack(regions), a_max)
+        out.append(RouteBound(tuple(doors), t if no_doors is None else max(t, no_doors),
+                              pts[np.array(is_door)].reshape(-1, 3)))
+        if progress is not None:
+            progress()
+    return sorted(out, key=lambda r: r.time)
+
+
+def _search_regions(regions: np.ndarray, a_max: float) -> tuple[float, np.ndarray]:
+    """Pattern search of :func:`pmm_min_time` over one point per ``(K, 2, 3)`` box (lo, hi; a point where equal)."""
+    lo, span = regions[:, 0], regions[:, 1] - regions[:, 0]
+    free = np.argwhere(span > 0)  # (n, 2): (box, axis) pairs searched
+    if len(free) == 0:
+        return pmm_min_time(lo, a_max), lo.copy()
+
+    def f(u: np.ndarray) -> float:
+        p = lo.copy()
+        p[free[:, 0], free[:, 1]] += u * span[free[:, 0], free[:, 1]]
+        return pmm_min_time(p, a_max)
+
+    best_t, best_u = math.inf, None
+    for u0 in (0.25, 0.5, 0.75):
+        u = np.full(len(free), u0)
+        t, step = f(u), 0.25
+        while step >= 1 / 256:
+            improved = False
+            for i in range(len(u)):
+                for sign in (1.0, -1.0):
+                    v = u.copy()
+                    v[i] = min(1.0, max(0.0, v[i] + sign * step))
+                    if v[i] != u[i] and (tv := f(v)) < t - 1e-9:
+                        u, t, improved = v, tv, True
+            if not improved:
+                step /= 2
+        if t < best_t:
+            best_t, best_u = t, u
+    p = lo.copy()
+    p[free[:, 0], free[:, 1]] += best_u * span[free[:, 0], free[:, 1]]
+    return best_t, p
 
 
 def pmm_solve(points: Sequence, a_max: float, v0: Sequence[float] = (0.0, 0.0, 0.0),

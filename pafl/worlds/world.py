@@ -21,7 +21,8 @@ from pafl.registry import WORLDS, check_keys
 from pafl.worlds.gates import GateOpening
 
 MAPS_DIR = Path(__file__).parent / "maps"
-_TOP_KEYS = {"name", "description", "bounds", "waypoint_radius", "episode_time_s", "obstacles", "cases"}
+_TOP_KEYS = {"name", "description", "bounds", "waypoint_radius", "episode_time_s", "obstacles", "cases", "rooms",
+             "doorways"}
 _GROUPS = ("cylinders", "boxes", "slabs", "rect_gates", "circle_gates")
 
 
@@ -52,6 +53,35 @@ class Case:
         return [*self.waypoints, self.goal]
 
 
+@dataclass(frozen=True)
+class Room:
+    """An axis-aligned box of the flight volume that free space leaves only through :class:`Doorway` s."""
+
+    name: str
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def contains(self, p: Any) -> bool:
+        return all(a <= float(v) <= b for a, v, b in zip(self.lo, p, self.hi))
+
+
+@dataclass(frozen=True)
+class Doorway:
+    """The free opening (an axis-aligned box through a wall) by which free space passes between two rooms."""
+
+    name: str
+    rooms: tuple[str, str]
+    lo: tuple[float, float, float]
+    hi: tuple[float, float, float]
+
+    def region(self, margin: float) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The box shrunk by ``margin`` on every axis (to its mid-plane on an axis thinner than ``2 margin``):
+        where the vehicle's centre can cross it while keeping ``margin`` from its jambs, sill and lintel."""
+        mid = [(a + b) / 2 for a, b in zip(self.lo, self.hi)]
+        return (tuple(min(a + margin, m) for a, m in zip(self.lo, mid)),
+                tuple(max(b - margin, m) for b, m in zip(self.hi, mid)))
+
+
 @dataclass
 class World:
     """A world: obstacles, flight volume and its cases.
@@ -60,6 +90,9 @@ class World:
         bounds_min, bounds_max: corners of the flight volume, metres; leaving it ends an episode.
         waypoint_radius: metres within which a waypoint or the goal counts as reached.
         episode_time_s: time limit of an episode, seconds.
+        rooms, doorways: optional, for walled worlds (Office): the map's claim that free space passes between
+            its rooms only through these doorways; the point-mass bound through doorways
+            (:func:`pafl.eval.pmm.pmm_bound_through_doorways`) rests on it.
     """
 
     name: str
@@ -72,6 +105,8 @@ class World:
     description: str = ""
     source_file: str = ""
     spec: dict[str, Any] = field(default_factory=dict, repr=False)
+    rooms: tuple[Room, ...] = ()
+    doorways: tuple[Doorway, ...] = ()
     _bounds_cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def case(self, index: int) -> Case:
@@ -79,6 +114,29 @@ class World:
             raise WorldError(f"{self.source_file or self.name}: case {index} does not exist "
                              f"(the world has {len(self.cases)}: 0..{len(self.cases) - 1})")
         return self.cases[index]
+
+    def room_of(self, p: Any) -> Room | None:
+        """The first room containing point ``p`` (None: none, or the world has no rooms)."""
+        return next((r for r in self.rooms if r.contains(p)), None)
+
+    def routes(self, a: str, b: str) -> list[tuple[Doorway, ...]]:
+        """Every simple route (no room twice) from room ``a`` to room ``b``, as its doorways in order; ``[()]``
+        when ``a == b``. Any free path between the rooms crosses the doorways of one of these routes in order
+        (erasing its loops leaves a simple route), which is what makes a bound over them a bound."""
+        out: list[tuple[Doorway, ...]] = []
+
+        def walk(room: str, seen: tuple[str, ...], doors: tuple[Doorway, ...]) -> None:
+            if room == b:
+                out.append(doors)
+                return
+            for d in self.doorways:
+                if room in d.rooms:
+                    nxt = d.rooms[1] if d.rooms[0] == room else d.rooms[0]
+                    if nxt not in seen:
+                        walk(nxt, (*seen, nxt), (*doors, d))
+
+        walk(a, (a,), ())
+        return out
 
     def inside_bounds(self, p: torch.Tensor) -> torch.Tensor:
         """``(..., 3)`` -> ``(...)`` bool, True inside the flight volume."""
@@ -132,8 +190,10 @@ def world_from_spec(spec: Any, where: str, device: str = "cpu") -> World:
     if not isinstance(cases_raw, list) or not cases_raw:
         raise WorldError(f"{where}: cases must be a non-empty list")
     cases = [_case(c, f"{where}: cases[{i}]", lo, hi, openings) for i, c in enumerate(cases_raw)]
+    rooms, doorways = _rooms(spec.get("rooms"), spec.get("doorways"), cases, geometry, where)
     return World(
         name=str(spec["name"]), geometry=geometry, bounds_min=lo, bounds_max=hi, cases=cases,
+        rooms=rooms, doorways=doorways,
         waypoint_radius=_positive(spec.get("waypoint_radius", 0.3), f"{where}: waypoint_radius"),
         episode_time_s=_positive(spec.get("episode_time_s", 4.0), f"{where}: episode_time_s"),
         description=str(spec.get("description", "")).strip(), source_file=where, spec=spec,
@@ -259,6 +319,55 @@ def _case(c: Any, where: str, lo: tuple, hi: tuple, openings: dict[str, GateOpen
     return Case(name=str(c.get("name", where)), start=start, goal=goal, waypoints=wps, gates=gates,
                 start_yaw=math.radians(_number(c.get("start_yaw_deg", 0.0), f"{where}.start_yaw_deg")),
                 source=str(c.get("source", "")))
+
+
+def _box(e: dict, where: str) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    for key in ("min", "max"):
+        if key not in e:
+            raise WorldError(f"{where}: missing key '{key}'")
+    lo, hi = _vec(e["min"], 3, f"{where}.min"), _vec(e["max"], 3, f"{where}.max")
+    if any(a >= b for a, b in zip(lo, hi)):
+        raise WorldError(f"{where}: min {list(lo)} must be below max {list(hi)} on every axis")
+    return lo, hi
+
+
+def _rooms(rooms_raw: Any, doors_raw: Any, cases: list[Case], geometry: Geometry,
+           where: str) -> tuple[tuple[Room, ...], tuple[Doorway, ...]]:
+    rooms = []
+    for i, r in enumerate(_list(rooms_raw, f"{where}: rooms")):
+        r = _mapping(r, f"{where}: rooms[{i}]", {"name", "min", "max"})
+        if "name" not in r:
+            raise WorldError(f"{where}: rooms[{i}]: missing key 'name'")
+        rooms.append(Room(str(r["name"]), *_box(r, f"{where}: rooms[{i}]")))
+    names = [r.name for r in rooms]
+    if len(set(names)) != len(names):
+        raise WorldError(f"{where}: rooms: names must be unique, got {names}")
+    doors_raw = _list(doors_raw, f"{where}: doorways")
+    if doors_raw and not rooms:
+        raise WorldError(f"{where}: doorways need rooms (the rooms they join)")
+    doors = []
+    for i, d in enumerate(doors_raw):
+        at = f"{where}: doorways[{i}]"
+        d = _mapping(d, at, {"name", "rooms", "min", "max"})
+        for key in ("name", "rooms"):
+            if key not in d:
+                raise WorldError(f"{at}: missing key '{key}'")
+        pair = _list(d["rooms"], f"{at}.rooms")
+        if len(pair) != 2 or pair[0] == pair[1] or any(str(n) not in names for n in pair):
+            raise WorldError(f"{at}.rooms must name two different rooms of 'rooms' ({names}), got {pair!r}")
+        lo, hi = _box(d, at)
+        mid = torch.tensor([[(a + b) / 2 for a, b in zip(lo, hi)]], dtype=torch.float32, device=geometry.device)
+        if float(geometry.sdf(mid)[0]) <= 0:
+            raise WorldError(f"{at} ({d['name']}): its centre {mid[0].tolist()} lies inside an obstacle")
+        doors.append(Doorway(str(d["name"]), (str(pair[0]), str(pair[1])), lo, hi))
+    if len({d.name for d in doors}) != len(doors):
+        raise WorldError(f"{where}: doorways: names must be unique, got {[d.name for d in doors]}")
+    for case in cases if rooms else ():
+        for label, p in [("start", case.start), *((f"waypoints[{j}]", w) for j, w in enumerate(case.waypoints)),
+                         ("goal", case.goal)]:
+            if not any(r.contains(p) for r in rooms):
+                raise WorldError(f"{where}: case '{case.name}': its {label} {list(p)} lies in no room of 'rooms'")
+    return tuple(rooms), tuple(doors)
 
 
 def _mapping(v: Any, where: str, allowed: set[str]) -> dict:

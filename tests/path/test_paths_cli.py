@@ -44,3 +44,30 @@ def test_a_bad_setting_is_one_line_on_stderr(capsys):
     assert e.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "samplez" in err[0]
+
+
+def test_doorways_mode_rows_and_table(tmp_path, capsys):
+    """--doorways on a one-door map: one row per route with the bound and where it crosses the doorway, above the
+    straight-line bound; the table marks the fastest route."""
+    import yaml
+
+    from tests.worlds.test_rooms import _corridor
+
+    spec = _corridor()
+    spec["rooms"].append({"name": "n", "min": [-10, 9, 0], "max": [10, 10, 3]})  # a room no route reaches
+    f = tmp_path / "corridor.yaml"
+    f.write_text(yaml.safe_dump(spec))
+    out = tmp_path / "bounds.jsonl"
+    main(["world=office", f"world.file={f}", "--doorways", "--out", str(out)])
+    (row,) = [json.loads(line) for line in out.read_text().splitlines()]
+    assert row["route"] == ["door"] and row["case"] == 0 and row["bound_s"] > row["straight_bound_s"]
+    assert row["crossings"] == [[0.0, 2.15, 1.0]]
+    assert f"| 0 | {row['straight_bound_s']:.3f} | **door {row['bound_s']:.3f}** |" in capsys.readouterr().out
+
+
+def test_doorways_mode_on_a_world_without_rooms_is_one_line(capsys):
+    with pytest.raises(SystemExit) as e:
+        main(["world=columns", "--doorways"])
+    assert e.value.code == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "no rooms and doorways" in err[0]

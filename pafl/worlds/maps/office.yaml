@@ -52,6 +52,17 @@ obstacles:
   slabs: []  # horizontal plates with rectangular holes (axis-aligned)
   rect_gates: []  # two square posts + top bar, open bottom; center = mid-height between the posts (the clear opening is post/2 lower, under the top bar); yaw_deg = traversal direction
   circle_gates: []  # flat annulus, normal along the traversal direction yaw_deg
+rooms:  # the four rooms the interior walls make; free space passes between them only through the doorways below
+  - {name: west, min: [-10.0, -10.0, 0.0], max: [-3.0, 10.0, 3.0]}
+  - {name: south, min: [-3.0, -10.0, 0.0], max: [4.0, 2.0, 3.0]}
+  - {name: storage, min: [4.0, -10.0, 0.0], max: [10.0, 2.0, 3.0]}
+  - {name: meeting, min: [-3.0, 2.0, 0.0], max: [10.0, 10.0, 3.0]}
+doorways:  # each door's free opening through its wall: jamb to jamb, floor top (0.1 m) to lintel (2.1 m)
+  - {name: D1, rooms: [west, south], min: [-3.075, -6.0, 0.1], max: [-2.925, -4.8, 2.1]}
+  - {name: D2, rooms: [west, meeting], min: [-3.075, 4.0, 0.1], max: [-2.925, 5.4, 2.1]}
+  - {name: D3, rooms: [south, meeting], min: [0.5, 1.925, 0.1], max: [1.7, 2.075, 2.1]}
+  - {name: D4, rooms: [meeting, storage], min: [6.0, 1.925, 0.1], max: [7.0, 2.075, 2.1]}
+  - {name: D5, rooms: [south, storage], min: [3.925, -3.5, 0.1], max: [4.075, -2.2, 2.1]}
 cases:
   - {name: case0, start: [-7.5, -7.0, 1.3], goal: [6.5, 7.5, 1.3], waypoints: [], start_yaw_deg: 46.0, source: chosen by pafl (20.2 m from the west open-plan room to the north-east meeting room)}
   - {name: case1, start: [-7.5, 7.0, 1.3], goal: [7.0, -6.5, 1.3], waypoints: [], start_yaw_deg: -43.0, source: chosen by pafl (19.8 m from the west room to the south-east storage room)}
