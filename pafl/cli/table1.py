@@ -34,6 +34,10 @@ WORLD_EXPERIMENTS = {("columns", "teacher_pa"): "columns_teacher_paths",  # one 
 # office_teacher -> _fast -> _again, racing_mw_nopa_miss -> _fast -> _again): each trained on from the stage
 # before's kept checkpoint; the table reads the last
 LATER_STAGES = ("{experiment}_stable", "{experiment}_fast", "{experiment}_again")
+# stages the shipped chain ran more than once, each run from the one before (the Office door-route chains ran their
+# _again stage twice); every other stage runs once
+STAGE_RUNS = {"office_teacher_doors_again": 2, "office_nopa_doors_again": 2,
+              "office_teacher_routes_again": 2, "office_nopa_routes_again": 2}
 
 
 def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
@@ -62,7 +66,8 @@ def retrain(manifest: dict, out: Path, launcher: str | None = None) -> dict:
 
 def _later_stages(manifest: dict, out: Path) -> dict:
     """Train on each fresh run whose experiment has later stages (:data:`LATER_STAGES`), one after the other (each
-    resumes the kept checkpoint of the run before it); returns the manifest pointing at the last stages' runs."""
+    resumes the kept checkpoint of the run before it; a stage of :data:`STAGE_RUNS` runs that many times, into
+    ``<stage>1``, ``<stage>2``, ...); returns the manifest pointing at the last stages' runs."""
     from pafl.checkpoints import run_checkpoint
     from pafl.cli.common import config_dir
 
@@ -76,11 +81,14 @@ def _later_stages(manifest: dict, out: Path) -> dict:
             for stage in (s.format(experiment=experiment) for s in LATER_STAGES):
                 if not (Path(config_dir()) / "experiment" / f"{stage}.yaml").is_file():
                     continue
-                cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={stage}",
-                       f"train.resume={run_checkpoint(run)}", f"hydra.run.dir={train_dir / stage}"]
-                print("pafl-table1:", " ".join(cmd), flush=True)
-                subprocess.run(cmd, check=True)
-                run = train_dir / stage
+                times = STAGE_RUNS.get(stage, 1)
+                for k in range(times):
+                    run_dir = train_dir / (stage if times == 1 else f"{stage}{k + 1}")
+                    cmd = [str(Path(sys.executable).with_name("pafl-train")), f"experiment={stage}",
+                           f"train.resume={run_checkpoint(run)}", f"hydra.run.dir={run_dir}"]
+                    print("pafl-table1:", " ".join(cmd), flush=True)
+                    subprocess.run(cmd, check=True)
+                    run = run_dir
             policies[policy] = run
     return manifest
 

@@ -96,3 +96,29 @@ def test_ablation_with_a_missing_launcher_stops_before_training(commands, monkey
                                          r"hydra-joblib-launcher is not installed"):
         ablation.main(["--profile", "smoke", "--launcher", "joblib"])
     assert commands == []  # nothing was started
+
+
+def test_table1_later_stages_run_a_repeated_stage_each_from_the_one_before(commands, tmp_path, monkeypatch):
+    """The Office door-route chains ran their _again stage twice: --train does too, each from the run before."""
+    from pafl.cli import common
+
+    configs = tmp_path / "configs"
+    (configs / "experiment").mkdir(parents=True)
+    for name in ("office_teacher_doors_fast", "office_teacher_doors_again"):
+        (configs / "experiment" / f"{name}.yaml").write_text("")
+    monkeypatch.setattr(common, "config_dir", lambda: str(configs))
+    train = tmp_path / "train"
+    _fake_run(train / "office_teacher_doors", iterations=(375,))
+    _fake_run(train / "office_teacher_doors_fast", iterations=(674,))
+    _fake_run(train / "office_teacher_doors_again1", iterations=(973,))
+    out = table1._later_stages({"office": {"teacher_pa": train / "office_teacher_doors"}}, tmp_path)
+    assert [c[1:] for c in commands] == [
+        ["experiment=office_teacher_doors_fast", f"train.resume={train / 'office_teacher_doors' / 'model_375.pt'}",
+         f"hydra.run.dir={train / 'office_teacher_doors_fast'}"],
+        ["experiment=office_teacher_doors_again",
+         f"train.resume={train / 'office_teacher_doors_fast' / 'model_674.pt'}",
+         f"hydra.run.dir={train / 'office_teacher_doors_again1'}"],
+        ["experiment=office_teacher_doors_again",
+         f"train.resume={train / 'office_teacher_doors_again1' / 'model_973.pt'}",
+         f"hydra.run.dir={train / 'office_teacher_doors_again2'}"]]
+    assert out == {"office": {"teacher_pa": train / "office_teacher_doors_again2"}}
