@@ -27,12 +27,17 @@ office:
   # Since 2026-12-18 (afternoon) both rows are that chain from scratch with cases 0 and 3 on door routes named by
   # path.per_case.<c>.via (experiment=office_teacher_doors seed=2 / office_nopa_doors, then _fast, then _again twice;
   # docs/results.md, "Office along chosen doors"); the rows before: assets/office_teacher_again, assets/office_nopa_again.
+  # Since 2026-12-18 (evening) the k_pa = 0 row is that chain with case 1 on a door route too (D2, D3, D5:
+  # experiment=office_nopa_routes, then _fast, then _again twice; docs/results.md, "Office case 1 through three
+  # doors"); the row before: assets/office_nopa_doors. The PA chain on the same routes (seed 2) flew cases 1 and 2
+  # slower than the PA row here (assets/attempts/office_teacher_routes_s2).
   # Each student is distilled from the teacher in its row
-  state_nonpa: assets/office_nopa_doors
+  state_nonpa: assets/office_nopa_routes
   teacher_pa: assets/office_teacher_doors
   student_pa: assets/office_student_doors  # from office_teacher_doors (the row above); assets/office_student_again from
                                            # office_teacher_again, assets/office_student_fast from office_teacher_fast
-  student_nonpa: assets/office_student_nopa_doors  # from office_nopa_doors (assets/office_student_nopa_again: from office_nopa_again)
+  student_nonpa: assets/office_student_nopa_routes  # from office_nopa_routes (the row above; assets/office_student_nopa_doors:
+                                                   # from office_nopa_doors, assets/office_student_nopa_again: from office_nopa_again)
 racing:
   # k_pa = 0: trained on for minimum time (experiment=racing_nopa_fast: s(p) off, a cost per second of flight, the
   # annealing restarted; assets/racing_nopa_fast, without the last two: case 0 at 1.251 x); PA: trained from scratch with r_pa
