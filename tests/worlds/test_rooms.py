@@ -32,45 +32,58 @@ def _corridor(door_y=(2.0, 4.0), door_z=(0.9, 1.1)) -> dict:
 
 def test_office_rooms_and_routes():
     w = load_world("office")
-    assert [r.name for r in w.rooms] == ["west", "south", "storage", "meeting"]
-    assert [d.name for d in w.doorways] == ["D1", "D2", "D3", "D4", "D5"]
+    assert [r.name for r in w.rooms] == ["west", "south", "storage", "storage_aisle", "meeting"]
+    assert [d.name for d in w.doorways] == ["D1", "D2", "D3", "D4", "D5", "R1w", "R1o", "R1e"]
     c = w.case(1)
-    assert (w.room_of(c.start).name, w.room_of(c.goal).name) == ("west", "storage")
+    assert (w.room_of(c.start).name, w.room_of(c.goal).name) == ("west", "storage_aisle")
     routes = {tuple(d.name for d in r) for r in w.routes("west", "storage")}
     assert routes == {("D1", "D5"), ("D2", "D4"), ("D1", "D3", "D4"), ("D2", "D3", "D5")}
+    into_aisle = {tuple(d.name for d in r) for r in w.routes("west", "storage_aisle")}
+    assert into_aisle == {(*r, past) for r in routes for past in ("R1w", "R1o", "R1e")}
     assert w.routes("south", "south") == [()]
 
 
 def test_office_free_space_changes_room_only_through_a_doorway():
     """The map's claim the bound rests on, checked on a 0.1 m grid: every cell the vehicle's centre may occupy
-    (0.15 m from every obstacle) lies in a room or doorway, and a step between neighbouring free cells leaves
-    a room only into one of that room's doorways."""
+    (0.15 m from every obstacle) lies in a room or doorway; a step between neighbouring free cells leaves a room
+    only into one of that room's doorways (or from a doorway into one sharing a room with it); and every free
+    cell in a doorway lies in the region the bound searches (some doorway of the same rooms, shrunk by 0.15 m)."""
     w = load_world("office")
     xs = torch.arange(-9.95, 10.0, 0.1)
-    zs = torch.arange(0.25, 2.9, 0.2)
+    zs = torch.arange(0.25, 2.9, 0.1)
     grid = torch.stack(torch.meshgrid(xs, xs, zs, indexing="ij"), -1)  # (X, Y, Z, 3)
     free = (w.geometry.sdf(grid.reshape(-1, 3)) > 0.15).reshape(grid.shape[:3])
+    inside = lambda lo, hi: ((grid >= torch.tensor(lo)) & (grid <= torch.tensor(hi))).all(-1)  # noqa: E731
     label = torch.full(grid.shape[:3], -1, dtype=torch.long)
     names = [r.name for r in w.rooms]
     for i, r in enumerate(w.rooms):
-        inside = ((grid >= torch.tensor(r.lo)) & (grid <= torch.tensor(r.hi))).all(-1)
-        label[inside & (label < 0)] = i
+        label[inside(r.lo, r.hi) & (label < 0)] = i
     for j, d in enumerate(w.doorways):  # doorway cells override their rooms
-        inside = ((grid >= torch.tensor(d.lo)) & (grid <= torch.tensor(d.hi))).all(-1)
-        label[inside] = len(names) + j
+        label[inside(d.lo, d.hi)] = len(names) + j
     assert bool((label[free] >= 0).all())
-    allowed = {(i, i) for i in range(len(names) + len(w.doorways))}
-    for j, d in enumerate(w.doorways):
+    doors = {len(names) + j: d for j, d in enumerate(w.doorways)}
+    allowed = {(i, i) for i in range(len(names) + len(doors))}
+    for k, d in doors.items():
         for room in d.rooms:
-            allowed |= {(names.index(room), len(names) + j), (len(names) + j, names.index(room))}
+            allowed |= {(names.index(room), k), (k, names.index(room))}
+        allowed |= {(k, m) for m, e in doors.items() if set(d.rooms) & set(e.rooms)}
     crossings = 0
     for axis in range(3):
         a, b = label.narrow(axis, 0, label.shape[axis] - 1), label.narrow(axis, 1, label.shape[axis] - 1)
         both = free.narrow(axis, 0, free.shape[axis] - 1) & free.narrow(axis, 1, free.shape[axis] - 1)
         pairs = set(zip(a[both].tolist(), b[both].tolist()))
         assert pairs <= allowed, sorted(pairs - allowed)
-        crossings += sum(1 for p, q in pairs if p != q)
-    assert crossings >= 10  # every doorway is entered from both sides (5 doorways x 2 rooms)
+        crossings += sum(1 for p, q in pairs if p != q and (p < len(names) or q < len(names)))
+    assert crossings >= 2 * len(doors)  # every doorway is entered from both sides
+    for d in w.doorways:
+        cells = grid[free & inside(d.lo, d.hi)]
+        covered = torch.zeros(len(cells), dtype=torch.bool)
+        for e in w.doorways:
+            if set(e.rooms) == set(d.rooms):
+                lo, hi = (torch.tensor(v) for v in e.region(0.15))
+                thin = hi - lo <= 0  # the axis the region collapses to its mid-plane: any value across the wall
+                covered |= (((cells >= lo - 1e-4) & (cells <= hi + 1e-4)) | thin).all(-1)
+        assert bool(covered.all()), (d.name, cells[~covered][:5].tolist())
 
 
 def test_bound_through_a_doorway_off_the_line():

@@ -52,10 +52,12 @@ obstacles:
   slabs: []  # horizontal plates with rectangular holes (axis-aligned)
   rect_gates: []  # two square posts + top bar, open bottom; center = mid-height between the posts (the clear opening is post/2 lower, under the top bar); yaw_deg = traversal direction
   circle_gates: []  # flat annulus, normal along the traversal direction yaw_deg
-rooms:  # the four rooms the interior walls make; free space passes between them only through the doorways below
+rooms:  # the rooms the interior walls make (the storage room split at rack_se1); free space passes between them
+        # only through the doorways below
   - {name: west, min: [-10.0, -10.0, 0.0], max: [-3.0, 10.0, 3.0]}
   - {name: south, min: [-3.0, -10.0, 0.0], max: [4.0, 2.0, 3.0]}
-  - {name: storage, min: [4.0, -10.0, 0.0], max: [10.0, 2.0, 3.0]}
+  - {name: storage, min: [4.0, -5.0, 0.0], max: [10.0, 2.0, 3.0]}         # north of rack_se1
+  - {name: storage_aisle, min: [4.0, -10.0, 0.0], max: [10.0, -5.0, 3.0]}  # south of it (the racks' aisle)
   - {name: meeting, min: [-3.0, 2.0, 0.0], max: [10.0, 10.0, 3.0]}
 doorways:  # each door's free opening through its wall: jamb to jamb, floor top (0.1 m) to lintel (2.1 m)
   - {name: D1, rooms: [west, south], min: [-3.075, -6.0, 0.1], max: [-2.925, -4.8, 2.1]}
@@ -63,6 +65,12 @@ doorways:  # each door's free opening through its wall: jamb to jamb, floor top 
   - {name: D3, rooms: [south, meeting], min: [0.5, 1.925, 0.1], max: [1.7, 2.075, 2.1]}
   - {name: D4, rooms: [meeting, storage], min: [6.0, 1.925, 0.1], max: [7.0, 2.075, 2.1]}
   - {name: D5, rooms: [south, storage], min: [3.925, -3.5, 0.1], max: [4.075, -2.2, 2.1]}
+  # across rack_se1's mid-plane (y -5; the rack: x 5-8, 2.0 m high): west of it, over it, east of it. Each reaches 0.15 m
+  # (the contact distance) past the rack's edge, so that once shrunk by it the three still cover every free point
+  # round the rack's convex edges
+  - {name: R1w, rooms: [storage, storage_aisle], min: [4.075, -5.075, 0.1], max: [5.15, -4.925, 2.9]}
+  - {name: R1o, rooms: [storage, storage_aisle], min: [4.85, -5.075, 1.85], max: [8.15, -4.925, 2.9]}
+  - {name: R1e, rooms: [storage, storage_aisle], min: [7.85, -5.075, 0.1], max: [9.8, -4.925, 2.9]}
 cases:
   - {name: case0, start: [-7.5, -7.0, 1.3], goal: [6.5, 7.5, 1.3], waypoints: [], start_yaw_deg: 46.0, source: chosen by pafl (20.2 m from the west open-plan room to the north-east meeting room)}
   - {name: case1, start: [-7.5, 7.0, 1.3], goal: [7.0, -6.5, 1.3], waypoints: [], start_yaw_deg: -43.0, source: chosen by pafl (19.8 m from the west room to the south-east storage room)}
