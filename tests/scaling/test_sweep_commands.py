@@ -36,6 +36,17 @@ def _fake_run(run, iterations=(25, 50), kept=None):
         (run / "selection.json").write_text(f'{{"checkpoint": "model_{kept}.pt"}}')
 
 
+def _experiment_files(tmp_path, monkeypatch, *names):
+    """A config dir holding (empty) experiment files of these names, as pafl's own."""
+    from pafl.cli import common
+
+    configs = tmp_path / "configs"
+    (configs / "experiment").mkdir(parents=True)
+    for name in names:
+        (configs / "experiment" / f"{name}.yaml").write_text("")
+    monkeypatch.setattr(common, "config_dir", lambda: str(configs))
+
+
 def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_path):
     manifest = {"columns": {"teacher_pa": "assets/columns_teacher", "state_nonpa": "assets/columns_nopa"},
                 "racing_mw": {"state_nonpa": "assets/racing_mw_nopa", "teacher_pa": "assets/y",
@@ -69,13 +80,7 @@ def test_table1_retrain_is_one_sweep_whose_runs_the_table_reads(commands, tmp_pa
 
 
 def test_table1_later_stages_chain_stable_then_fast(commands, tmp_path, monkeypatch):
-    from pafl.cli import common
-
-    configs = tmp_path / "configs"
-    (configs / "experiment").mkdir(parents=True)
-    for name in ("w_teacher_fast", "w_teacher_stable"):
-        (configs / "experiment" / f"{name}.yaml").write_text("")
-    monkeypatch.setattr(common, "config_dir", lambda: str(configs))
+    _experiment_files(tmp_path, monkeypatch, "w_teacher_fast", "w_teacher_stable")
     train = tmp_path / "train"
     _fake_run(train / "w_teacher", kept=25)
     _fake_run(train / "w_teacher_stable", iterations=(75,))  # what the mocked second stage would have written
@@ -100,13 +105,7 @@ def test_ablation_with_a_missing_launcher_stops_before_training(commands, monkey
 
 def test_table1_later_stages_run_a_repeated_stage_each_from_the_one_before(commands, tmp_path, monkeypatch):
     """The Office door-route chains ran their _again stage twice: --train does too, each from the run before."""
-    from pafl.cli import common
-
-    configs = tmp_path / "configs"
-    (configs / "experiment").mkdir(parents=True)
-    for name in ("office_teacher_doors_fast", "office_teacher_doors_again"):
-        (configs / "experiment" / f"{name}.yaml").write_text("")
-    monkeypatch.setattr(common, "config_dir", lambda: str(configs))
+    _experiment_files(tmp_path, monkeypatch, "office_teacher_doors_fast", "office_teacher_doors_again")
     train = tmp_path / "train"
     _fake_run(train / "office_teacher_doors", iterations=(375,))
     _fake_run(train / "office_teacher_doors_fast", iterations=(674,))
