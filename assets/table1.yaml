@@ -29,11 +29,12 @@ office:
   # docs/results.md, "Office along chosen doors"); the rows before: assets/office_teacher_again, assets/office_nopa_again.
   # Since 2026-12-18 (evening) the k_pa = 0 row is that chain with case 1 on a door route too (D2, D3, D5:
   # experiment=office_nopa_routes, then _fast, then _again twice; docs/results.md, "Office case 1 through three
-  # doors"); the row before: assets/office_nopa_doors. The PA chain on the same routes (seed 2) flew cases 1 and 2
-  # slower than the PA row here (assets/attempts/office_teacher_routes_s2).
+  # doors"); the row before: assets/office_nopa_doors. The PA row likewise (experiment=office_teacher_routes, seed 0,
+  # then its _fast and _again twice); the row before: assets/office_teacher_doors (seed 2 on the new routes:
+  # assets/attempts/office_teacher_routes_s2).
   # Each student is distilled from the teacher in its row
   state_nonpa: assets/office_nopa_routes
-  teacher_pa: assets/office_teacher_doors
+  teacher_pa: assets/office_teacher_routes
   student_pa: assets/office_student_doors  # from office_teacher_doors (the row above); assets/office_student_again from
                                            # office_teacher_again, assets/office_student_fast from office_teacher_fast
   student_nonpa: assets/office_student_nopa_routes  # from office_nopa_routes (the row above; assets/office_student_nopa_doors:

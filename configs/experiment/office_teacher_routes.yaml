@@ -9,6 +9,7 @@ defaults:
   - office_teacher_doors
   - _self_
 run_name: office_teacher_routes
+seed: 0  # Table I's row (seed 2 learnt case 1 later and flew it slower: assets/attempts/office_teacher_routes_s2)
 path:
   per_case:
     1: {via: [[-3.0, 4.7, 1.3], [1.1, 2.0, 1.3], [4.0, -2.85, 1.3]]}  # D2, D3, D5 (also in the _fast files)

@@ -26,7 +26,7 @@ MANIFEST = Path(__file__).resolve().parents[2] / "assets" / "table1.yaml"
 EXPERIMENTS = {"teacher_pa": "{world}_teacher", "state_nonpa": "{world}_nopa"}
 WORLD_EXPERIMENTS = {("columns", "teacher_pa"): "columns_teacher_paths",  # one stage: both bars
                      ("columns", "state_nonpa"): "columns_nopa_paths",  # the same, k_pa = 0
-                     ("office", "teacher_pa"): "office_teacher_doors",  # seed 2 in Table I; then _fast, _again
+                     ("office", "teacher_pa"): "office_teacher_routes",  # door routes; then _fast, _again twice
                      ("office", "state_nonpa"): "office_nopa_routes",  # k_pa = 0, case 1 on a door route too
                      ("racing_mw", "teacher_pa"): "racing_mw_teacher_focus",  # then racing_mw_teacher_focus_fast
                      ("racing_mw", "state_nonpa"): "racing_mw_nopa_miss"}  # then its _fast, then its _again
