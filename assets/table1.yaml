@@ -36,8 +36,8 @@ office:
   state_nonpa: assets/office_nopa_routes
   teacher_pa: assets/office_teacher_routes
   student_pa: assets/office_student_routes  # from office_teacher_routes (the row above); assets/office_student_doors from
-                                            # office_teacher_doors, assets/office_student_again from
-                                           # office_teacher_again, assets/office_student_fast from office_teacher_fast
+                                            # office_teacher_doors, assets/office_student_again from office_teacher_again,
+                                            # assets/office_student_fast from office_teacher_fast
   student_nonpa: assets/office_student_nopa_routes  # from office_nopa_routes (the row above; assets/office_student_nopa_doors:
                                                    # from office_nopa_doors, assets/office_student_nopa_again: from office_nopa_again)
 racing:
