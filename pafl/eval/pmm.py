@@ -105,9 +105,13 @@ def pmm_bound_for_case(world: World, case: Case, quad: QuadParams) -> float:
     """The bound for start -> waypoints -> goal at the quad's ``a_max``, from rest (``world`` is unused
     beyond naming errors: the bound ignores obstacles and takes the straight polyline)."""
     points = [case.start, *case.waypoints, case.goal]
+    _check_hover(world, case, quad)
+    return pmm_min_time(points, quad.a_max)
+
+
+def _check_hover(world: World, case: Case, quad: QuadParams) -> None:
     if quad.a_max <= GRAVITY:
         raise ValueError(f"{world.name}/{case.name}: quad '{quad.name}' cannot hover (a_max {quad.a_max:.2f} m/s^2)")
-    return pmm_min_time(points, quad.a_max)
 
 
 @dataclass(frozen=True)
@@ -141,8 +145,7 @@ def pmm_bound_through_doorways(world: World, case: Case, quad: QuadParams, margi
     Args:
         progress: called once per route searched (a progress bar's update).
     """
-    if quad.a_max <= GRAVITY:
-        raise ValueError(f"{world.name}/{case.name}: quad '{quad.name}' cannot hover (a_max {quad.a_max:.2f} m/s^2)")
+    _check_hover(world, case, quad)
     stops = [case.start, *case.targets]
     cube = lambda p, r: np.array([np.subtract(p, r), np.add(p, r)], dtype=float)  # noqa: E731
     boxes = [cube(case.start, 0.0), *(cube(p, 0.0 if g is not None else target_radius)

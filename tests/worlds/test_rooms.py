@@ -8,13 +8,11 @@ import torch
 
 from pafl.dynamics.base import GRAVITY
 from pafl.eval.pmm import pmm_bound_through_doorways, pmm_min_time
-from pafl.worlds.world import WorldError, load_world, world_from_spec
+from pafl.worlds.world import WorldError, world_from_spec
+from tests.helpers import quad_params, shipped_world
 
-A_MAX = 32.9  # the planner quad's
-
-
-class _Quad:  # what the bound reads of QuadParams
-    name, a_max = "test", A_MAX
+QUAD = quad_params("planner")
+A_MAX = QUAD.a_max
 
 
 def _corridor(door_y=(2.0, 4.0), door_z=(0.9, 1.1)) -> dict:
@@ -31,7 +29,7 @@ def _corridor(door_y=(2.0, 4.0), door_z=(0.9, 1.1)) -> dict:
 
 
 def test_office_rooms_and_routes():
-    w = load_world("office")
+    w = shipped_world("office")
     assert [r.name for r in w.rooms] == ["west", "south", "storage", "storage_aisle", "meeting"]
     assert [d.name for d in w.doorways] == ["D1", "D2", "D3", "D4", "D5", "R1w", "R1o", "R1e"]
     c = w.case(1)
@@ -48,7 +46,7 @@ def test_office_free_space_changes_room_only_through_a_doorway():
     (0.15 m from every obstacle) lies in a room or doorway; a step between neighbouring free cells leaves a room
     only into one of that room's doorways (or from a doorway into one sharing a room with it); and every free
     cell in a doorway lies in the region the bound searches (some doorway of the same rooms, shrunk by 0.15 m)."""
-    w = load_world("office")
+    w = shipped_world("office")
     xs = torch.arange(-9.95, 10.0, 0.1)
     zs = torch.arange(0.25, 2.9, 0.1)
     grid = torch.stack(torch.meshgrid(xs, xs, zs, indexing="ij"), -1)  # (X, Y, Z, 3)
@@ -90,7 +88,7 @@ def test_bound_through_a_doorway_off_the_line():
     """Start and goal 10 m apart on y = 0, the only doorway at y 2..4 (z fixed at 1 m: the doorway is thinner
     than twice the margin there): by symmetry the bound crosses at the doorway's near edge, (0, 2.15, 1)."""
     w = world_from_spec(_corridor(), "corridor")
-    (r,) = pmm_bound_through_doorways(w, w.case(0), _Quad(), margin=0.15)
+    (r,) = pmm_bound_through_doorways(w, w.case(0), QUAD, margin=0.15)
     assert r.doorways == ("door",)
     np.testing.assert_allclose(r.points, [[0.0, 2.15, 1.0]], atol=0.01)
     assert r.time == pytest.approx(pmm_min_time([(-5, 0, 1), tuple(r.points[0]), (5, 0, 1)], A_MAX), rel=1e-9)
@@ -99,19 +97,19 @@ def test_bound_through_a_doorway_off_the_line():
     centre = pmm_min_time([(-5, 0, 1), (0, 3, 1), (5, 0, 1)], A_MAX)
     assert straight < r.time < centre
     far = world_from_spec(_corridor(door_y=(4.0, 6.0)), "corridor")
-    assert pmm_bound_through_doorways(far, far.case(0), _Quad(), 0.15)[0].time > r.time  # farther door, slower
+    assert pmm_bound_through_doorways(far, far.case(0), QUAD, 0.15)[0].time > r.time  # farther door, slower
 
 
 def test_bound_is_the_straight_line_where_the_doorway_spans_it():
     w = world_from_spec(_corridor(door_y=(-2.0, 2.0)), "corridor")
-    (r,) = pmm_bound_through_doorways(w, w.case(0), _Quad(), margin=0.15)
+    (r,) = pmm_bound_through_doorways(w, w.case(0), QUAD, margin=0.15)
     assert r.time == pytest.approx(pmm_min_time([(-5, 0, 1), (5, 0, 1)], A_MAX), rel=1e-9)
 
 
 def test_world_without_rooms_gives_the_straight_bound():
-    w = load_world("columns")
+    w = shipped_world("columns")
     case = w.case(0)
-    (r,) = pmm_bound_through_doorways(w, case, _Quad(), margin=0.15)
+    (r,) = pmm_bound_through_doorways(w, case, QUAD, margin=0.15)
     assert r.doorways == () and r.points.shape == (0, 3)
     assert r.time == pytest.approx(pmm_min_time([case.start, case.goal], A_MAX), rel=1e-12)
 
@@ -138,7 +136,7 @@ def test_the_goal_counts_within_the_target_radius():
     """The goal is reached within waypoint_radius: with the doorway spanning the line, the bound is the time to
     the nearest face of the goal's cube, under the straight-line time to the goal itself."""
     w = world_from_spec(_corridor(door_y=(-2.0, 2.0)), "corridor")
-    exact = pmm_bound_through_doorways(w, w.case(0), _Quad(), 0.15)[0].time
-    near = pmm_bound_through_doorways(w, w.case(0), _Quad(), 0.15, target_radius=0.3)[0].time
+    exact = pmm_bound_through_doorways(w, w.case(0), QUAD, 0.15)[0].time
+    near = pmm_bound_through_doorways(w, w.case(0), QUAD, 0.15, target_radius=0.3)[0].time
     horizontal = np.sqrt(2 * (10 - 0.3) / np.sqrt(A_MAX**2 - GRAVITY**2))  # to the cube's near face at z = 1
     assert np.sqrt(2 * (10 - 0.3 * np.sqrt(3)) / (A_MAX + GRAVITY)) < near <= horizontal + 1e-9 < exact
