@@ -127,13 +127,30 @@ def ppo_iteration_times(runner, env, steps: int, repeats: int, sync: Callable[[]
     return statistics.median(t[0] for t in times), statistics.median(t[1] for t in times)
 
 
+def env_only_seconds(env, steps: int, generator: torch.Generator) -> float:
+    """Seconds of ``steps`` env steps alone (hover actions plus noise), under inference mode as in collection."""
+    n = env.num_envs
+    actions = env.dyn.hover_action(n) + 0.2 * torch.randn(n, 4, generator=generator).to(env.device)
+    t0 = time.perf_counter()
+    with torch.inference_mode():
+        for _ in range(steps):
+            env.step(actions)
+    return time.perf_counter() - t0
+
+
 @BENCHMARKS.register("train")
 def bench_train(args: BenchArgs) -> None:
     """One PPO iteration at an experiment's settings (``--experiment``, default columns_teacher; its
     num_envs and algo), split as rsl-rl's runner splits it: collection (policy act + env step + storage)
-    and update (returns + PPO epochs). Median over ``repeats`` iterations after one warm-up."""
+    and update (returns + PPO epochs). Median over ``repeats`` iterations after one warm-up.
+
+    Then ``train_iteration_breakdown``: ``repeats`` iterations of the runner's own loop (``runner.learn(1)``)
+    profiled part by part (:mod:`pafl.train_profile`), each beside a block of as many env steps alone at the same
+    num_envs (interleaved, so that load on a shared machine hits both alike): per-part medians in seconds, the
+    update's share, and collection env-steps/s over env-only env-steps/s."""
     from pafl.experiment import build_env
     from pafl.runner import PaflRunner, runner_config
+    from pafl.train_profile import COLLECTION_PARTS, UPDATE_PARTS, median_parts, profile_iterations
 
     exp = args.experiment or "columns_teacher"
     cfg = args.config([f"experiment={exp}", "logger=none", *args.overrides])
@@ -151,3 +168,18 @@ def bench_train(args: BenchArgs) -> None:
          seconds=round(update, 3), **same)
     emit("train_seconds_per_iteration", collect + update, "s", update_share=round(update / (collect + update), 3),
          **same)
+    g = torch.Generator().manual_seed(0)
+    runs, env_only = [], []
+    for _ in range(max(1, args.repeats)):
+        runs += profile_iterations(runner, 1)
+        env_only.append(env_only_seconds(env, steps, g))
+    parts = median_parts(runs)
+    env_s = statistics.median(env_only)
+    ms = lambda keys: {k: round(1e3 * parts[k], 1) for k in keys}  # noqa: E731
+    emit("train_iteration_breakdown", parts["iteration"], "s", **same,
+         update_share=round(parts["update"] / parts["iteration"], 3),
+         collection_ms=round(1e3 * parts["collection"], 1), update_ms=round(1e3 * parts["update"], 1),
+         collection_parts_ms=ms(COLLECTION_PARTS), obs_normalisers_ms=round(1e3 * parts["obs_normalisers"], 1),
+         update_parts_ms=ms(UPDATE_PARTS), env_only_ms=round(1e3 * env_s, 1),
+         collection_over_env_only=round(env_s / parts["collection"], 3),
+         runs_s=[round(r["iteration"], 3) for r in runs])
