@@ -15,16 +15,37 @@ class AnalyticDynamics(Dynamics):
     """Rigid body with gravity and linear drag, integrated exactly for constant acceleration per
     substep (so free fall is exact), motors as exact first-order lags, attitude by the exponential
     map of the body rate. No Python loop over envs.
+
+    Args:
+        kernel: ``torch`` (the reference, any device) or ``numba`` (CPU only, :mod:`pafl.dynamics.fast`: one
+            compiled loop instead of ~40 small torch ops per substep; the same physics to float32 rounding, not
+            bit-identical to the torch kernel). Others as :class:`~pafl.dynamics.base.Dynamics`.
     """
 
+    KERNELS = ("torch", "numba")
+
     def __init__(self, quad: QuadParams, num_envs: int, dt: float = 0.02, substeps: int = 4,
-                 device: str | torch.device = "cpu"):
+                 device: str | torch.device = "cpu", kernel: str = "torch"):
         super().__init__(quad, num_envs, dt, substeps, device)
+        if kernel not in self.KERNELS:
+            raise ValueError(f"dynamics.kernel={kernel!r}: choose one of {', '.join(self.KERNELS)}")
+        if kernel == "numba" and self.device.type != "cpu":
+            raise ValueError(f"dynamics.kernel=numba runs on the CPU only, not on {self.device}: use kernel=torch")
         self._h = dt / substeps
         self._rotors = RotorController(quad, self._h, self.device)
         self._gravity = torch.tensor([0.0, 0.0, -GRAVITY], device=self.device)
+        self.kernel = kernel
+        self._numba = None
+        if kernel == "numba":
+            from pafl.dynamics.fast import NumbaStep
+
+            r = self._rotors
+            self._numba = NumbaStep(quad, self._h, substeps, r.alloc_t, r.alloc_inv_t, r.motor_keep)
 
     def step(self, thrust: torch.Tensor, rates: torch.Tensor) -> None:
+        if self._numba is not None:
+            self._numba(self.state, thrust, rates)
+            return
         s, q, h = self.state, self.quad, self._h
         J = self._rotors.inertia
         for _ in range(self.substeps):

@@ -152,3 +152,29 @@ def test_bad_construction():
         AnalyticDynamics(quad_params(), 2, substeps=0)
     with pytest.raises(ValueError, match="unknown key"):
         quad_params(masss=1.0)
+
+
+def test_numba_kernel_matches_the_torch_kernel():
+    """kernel=numba is the torch step in one compiled loop: over 1 s of random commands (drag on, gyroscopic terms
+    in play) the two agree to float32 rounding carried through 50 steps (measured: 1e-5 m, 3e-5 rad/s)."""
+    n = 64
+    ref, fast = _dyn(n, quad_params(drag=0.1)), _dyn(n, quad_params(drag=0.1), kernel="numba")
+    g = torch.Generator().manual_seed(0)
+    for _ in range(50):
+        a = ref.hover_action(n) + 0.4 * (torch.rand(n, 4, generator=g) * 2 - 1)
+        for d in (ref, fast):
+            d.step(*d.action_to_ctbr(a))
+    tol = {"pos": 1e-4, "vel": 2e-4, "quat": 2e-5, "omega": 5e-4, "motor": 1e-4}
+    for k, t in ref.state.tensors().items():
+        torch.testing.assert_close(fast.state.tensors()[k], t, atol=tol[k], rtol=0, msg=k)
+    assert (ref.state.pos[:, 2] - 5.0).abs().max() > 0.05  # the commands do move the vehicles
+    before = fast.state.pos
+    fast.step(*fast.action_to_ctbr(fast.hover_action(n)))
+    assert fast.state.pos is not before  # a fresh tensor per step, as the torch kernel gives: callers may keep it
+
+
+def test_numba_kernel_refuses_other_devices_and_unknown_kernels():
+    with pytest.raises(ValueError, match="choose one of torch, numba"):
+        AnalyticDynamics(quad_params(), 2, kernel="warp")
+    with pytest.raises(ValueError, match="CPU only"):
+        AnalyticDynamics(quad_params(), 2, device="meta", kernel="numba")

@@ -19,6 +19,7 @@ from pafl.registry import DYNAMICS
 from tests.helpers import quad_params
 
 BACKENDS = [pytest.param(n, marks=pytest.mark.pybullet) if n == "pybullet" else n for n in DYNAMICS.names()]
+BACKENDS.append("analytic[numba]")  # the analytic backend's numba kernel (dynamics.kernel=numba) keeps the contract too
 SHAPES = {"pos": (3,), "vel": (3,), "quat": (4,), "omega": (3,), "motor": (4,)}
 N = 6
 Z0 = torch.tensor([0.0, 0.0, 5.0])
@@ -27,7 +28,8 @@ Z0 = torch.tensor([0.0, 0.0, 5.0])
 def build(name: str, n: int = N, **quad_overrides) -> Dynamics:
     if name == "pybullet":
         pytest.importorskip("pybullet")
-    return DYNAMICS.build(name, quad=quad_params(**quad_overrides), num_envs=n, device="cpu")
+    kw = {"kernel": "numba"} if name == "analytic[numba]" else {}
+    return DYNAMICS.build(name.split("[")[0], quad=quad_params(**quad_overrides), num_envs=n, device="cpu", **kw)
 
 
 def level(dyn: Dynamics, ids: torch.Tensor | None = None) -> None:
