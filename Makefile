@@ -4,7 +4,7 @@ VENV      := .venv
 BIN       := $(VENV)/bin
 STAMP     := $(VENV)/.installed
 PROFILE   ?= full
-# Hydra launcher of the sweeps (ablation, ablation-train, camera-study, train-table1): basic (one job after another), joblib, submitit_local, slurm
+# Hydra launcher of the sweeps (ablation, ablation-train, camera-study): basic (one job after another), joblib, submitit_local, slurm
 LAUNCHER  ?= basic
 export WANDB_MODE ?= offline
 # pytest workers of the test targets (pytest-xdist; one torch thread each, tests/conftest.py): one per core here
@@ -49,9 +49,10 @@ train: $(STAMP)
 table1: $(STAMP)
 	$(BIN)/pafl-table1 --out runs/table1
 
-# Retrain every Table I teacher (PA and k_pa = 0 per world, one Hydra sweep on LAUNCHER: hours), then the table.
+# Retrain every Table I teacher from its recipe (configs/recipe/<world>/<policy>.yaml, one row after the other:
+# hours), then the table. A row's finished stages are kept: run it again to go on where it stopped.
 train-table1: $(STAMP)
-	$(BIN)/pafl-table1 --train --launcher $(LAUNCHER) --out runs/table1_retrained
+	$(BIN)/pafl-table1 --train --out runs/table1_retrained
 
 train-racing-mw: $(STAMP)
 	$(BIN)/pafl-train experiment=racing_mw_teacher

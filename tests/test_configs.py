@@ -93,3 +93,29 @@ def test_build_does_not_mutate_the_config():
     before = copy.deepcopy(cfg)
     build_env(cfg, num_envs=2)
     assert cfg == before
+
+
+def _parents(name: str) -> list[str]:
+    """The experiments an experiment file lists in its defaults (not its group overrides)."""
+    import yaml
+
+    raw = yaml.safe_load((CONFIGS / "experiment" / f"{name}.yaml").read_text()) or {}
+    return [d for d in raw.get("defaults", []) if isinstance(d, str) and d != "_self_"]
+
+
+def _depth(name: str) -> int:
+    parents = _parents(name)
+    return 1 + max(_depth(p) for p in parents) if parents else 0
+
+
+def test_no_experiment_or_recipe_inherits_more_than_two_levels():
+    import yaml
+
+    assert len(EXPERIMENTS) <= 20, "configs/experiment/: at most 20 files (stages belong in configs/recipe/)"
+    deep = {n: _depth(n) for n in EXPERIMENTS if _depth(n) > 2}
+    for f in (CONFIGS / "recipe").rglob("*.yaml"):
+        names = yaml.safe_load(f.read_text())["experiment"]
+        depth = 1 + max(_depth(n) for n in ([names] if isinstance(names, str) else names))
+        if depth > 2:
+            deep[str(f.relative_to(CONFIGS))] = depth
+    assert not deep, f"inherit more than 2 levels: {deep}"

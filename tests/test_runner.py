@@ -42,7 +42,7 @@ def test_anneal_restart_counts_from_the_iteration_a_resumed_run_starts_at():
     assert kept.desired_kl == pytest.approx(0.002) and kept.entropy_coef == 0.0  # long past the schedule
     assert again.desired_kl == pytest.approx(0.01 * math.sqrt(0.2))  # 50 of its own 100 iterations
     assert again.entropy_coef == pytest.approx(0.0025)
-    cfg = composed("experiment=columns_teacher_fast", "+train.anneal.restart=true")
+    cfg = composed("experiment=columns_teacher", "+train.anneal.restart=true")
     assert make_anneal(cfg).restart
 
 

@@ -1,13 +1,10 @@
 # @package _global_
-# Stabilised PPO and multi-case settings for the Table I teachers (docs/results.md, "Training that holds still", has the measurement):
-# - the update-size settings of _stable_updates.yaml: std cap, annealed KL target and entropy bonus, validation at
-#   every checkpoint, the stopping rule;
+# Stabilised PPO and multi-case settings for the Table I teachers, which list it after _stable_updates.yaml (the
+# update-size settings: std cap, annealed KL target and entropy bonus, validation at every checkpoint, the stopping
+# rule; docs/findings.md, "The std cap"):
 # - twice the batch (2048 envs x 32 steps) at 3 epochs instead of 5: the update costs what it did per
 #   iteration while each gradient sees twice the samples (pafl-bench --only train);
 # - value bootstrapping on time-outs (the env's time_outs, rsl-rl's PPO) and observation normalisation stay on.
-defaults:
-  - _stable_updates
-  - _self_
 run_name: _stable_ppo   # a building block: each Table I experiment that includes it sets its own
 num_envs: 2048
 # multi-case teachers observe in their case's start frame (origin at the case start, x along its start yaw): every

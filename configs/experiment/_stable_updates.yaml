@@ -1,6 +1,6 @@
 # @package _global_
-run_name: _stable_updates   # a building block of _stable_ppo and the Racing MW second stages; each user sets its own
-# The update-size half of the stabilised PPO settings (docs/results.md, "Why deterministic policies swung"), for any
+run_name: _stable_updates   # a building block of the Table I teachers and the Racing MW recipes; each sets its own
+# The update-size half of the stabilised PPO settings (docs/findings.md, "The std cap"), for any
 # batch size and observation frame, so that a run trained on other settings can be trained on with it:
 # - the action std is capped at 1.0 (algo.actor.distribution_cfg.std_range): actions are clipped to [-1, 1],
 #   so noise beyond that costs the return nothing while the entropy bonus pays for it; the Racing MW teachers

@@ -1,9 +1,10 @@
 # @package _global_
 # Table I teacher for Columns: one perception-aware policy for all four cases (env.cases: all), trained with
-# the stabilised PPO settings of configs/experiment/_stable_ppo.yaml (larger batches, fewer epochs, an
-# annealed trust region and entropy bonus, deterministic validation at every checkpoint).
-# The non-PA ablation is experiment=columns_nopa (reward.terms.perception_aware.weight=0).
+# the stabilised PPO settings of _stable_updates.yaml and _stable_ppo.yaml (larger batches, fewer epochs, an
+# annealed trust region and entropy bonus, deterministic validation at every checkpoint). Table I's rows train
+# from it by their recipes: pafl-train recipe=columns/teacher_pa, recipe=columns/state_nonpa (configs/recipe/).
 defaults:
+  - _stable_updates
   - _stable_ppo
   - override /world: columns
   - override /quad: planner

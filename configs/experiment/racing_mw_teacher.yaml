@@ -1,7 +1,7 @@
 # @package _global_
 # The perception-aware teacher on Racing MW (7 gates, two storeys), k_pa = 0.1 (Table I last row).
 # The ablation (Table III) is experiment=racing_mw_nopa; `make ablation-train` trains both, `make ablation` distils
-# students from the shipped ones.
+# students from the shipped ones. Table I's rows: pafl-train recipe=racing_mw/teacher_pa, recipe=racing_mw/state_nonpa.
 defaults:
   - override /world: racing_mw
   - override /quad: planner
