@@ -18,6 +18,10 @@ Checkpoints are read as weights only and written atomically (:class:`pafl.checkp
 carry the curriculum's and case sampler's state, which a resume takes back. SIGINT or SIGTERM during
 :meth:`PaflRunner.learn` stops after the current iteration, saves, closes the logger and raises
 :class:`pafl.signals.TrainingInterrupted`.
+
+On the CPU it runs rsl-rl's PPO with the speed-ups of :mod:`pafl.speed` that change no number (the heap kept for
+large temporaries, minibatches gathered by ``index_select``); ``tests/test_speed.py`` holds the weights it trains
+equal, bit for bit, to those of rsl-rl's own storage.
 """
 
 from __future__ import annotations
@@ -36,6 +40,7 @@ from rsl_rl.runners import DistillationRunner, OnPolicyRunner
 from pafl.checkpoints import SafeCheckpoints
 from pafl.logging import runner_logger_cfg
 from pafl.signals import StopOnSignal, StopRequested, TrainingInterrupted
+from pafl.speed import keep_heap, use_gather_storage
 
 VALIDATION_FILE = "validation.json"
 STOPPED_FILE = "stopped.json"
@@ -186,7 +191,9 @@ class PaflRunner(SafeOnPolicyRunner):
     def __init__(self, env, train_cfg: dict, log_dir: str | None = None, device: str = "cpu",
                  validator: Validator | None = None, anneal: Anneal | None = None,
                  stop_when: StopWhen | None = None, resume_state: bool = True) -> None:
+        keep_heap()  # no page faults on PPO's large temporaries (pafl.speed; allocation only, same numbers)
         super().__init__(env, train_cfg, log_dir=log_dir, device=device)
+        use_gather_storage(self.alg)  # minibatches by index_select: the same batches, bit for bit
         self.resume_state = resume_state
         self.validator = validator
         if stop_when is not None and validator is None:
