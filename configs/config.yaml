@@ -30,6 +30,10 @@ env:
                          # null: fly env.case only
   obs_frame: world        # frame of the teacher's observation: world; body (velocity and relative vectors by R^T);
                           # case (the case start's frame: origin at its start, x along its yaw; cases look alike)
+  observation: {name: state}  # the teacher's observation set (pafl.env.observations): state (the 35 above, in
+                              # obs_frame), or perceive (no world position: body-frame path vectors and a ring of
+                              # ranges to the obstacles: {name: perceive, azimuths: 16, elevations_deg: [-25, 0, 25],
+                              # max_range: 5.0})
   case_sampler: {name: uniform}  # how a multi-case env draws cases: uniform, or balanced (more of the failing)
   start_spread: 0.25     # m, starts drawn uniformly in a cube of this half-width around the case start
   clearance: 0.15        # m, contact distance from an obstacle surface (ends the episode)

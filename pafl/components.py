@@ -12,4 +12,5 @@ from pafl import (  # noqa: F401
     worlds,
 )
 from pafl.dynamics import pybullet_backend  # noqa: F401  (imports pybullet only when built)
-from pafl.worlds import forest  # noqa: F401
+from pafl.env import observations  # noqa: F401  (the teacher's observation sets)
+from pafl.worlds import bank, families, forest  # noqa: F401  (drawn worlds and their families)

@@ -31,6 +31,7 @@ from pafl.registry import (
 from pafl.rewards import RewardComposer
 from pafl.validation import check_values
 from pafl.worlds import World
+from pafl.worlds.bank import bank_of
 
 _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
               "device", "num_envs", "env", "train", "eval", "transfer", "guard", "sensor", "encoder", "distill",
@@ -142,6 +143,23 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
     quad = quad or QuadParams.from_dict(dict(cfg["quad"]))
     dyn = {**cfg["dynamics"], "name": dynamics_name} if dynamics_name else cfg["dynamics"]
     dynamics = DYNAMICS.build_section(dyn, "dynamics", quad=quad, num_envs=n, device=device)
+    path = GuidingPath.stack(case_paths(cfg, world, cases))
+    rewards = RewardComposer(cfg["reward"]["terms"], n, device)
+    curriculum = CURRICULA.build_section(cfg["curriculum"], "curriculum")
+    sampler = CASE_SAMPLERS.build_section(env_cfg.case_sampler, "env.case_sampler")
+    return FlightEnv(world, path, dynamics, rewards, curriculum, env_cfg, cases=cases, case_sampler=sampler)
+
+
+def case_paths(cfg: Mapping[str, Any], world: World, cases: list[int]) -> list[GuidingPath]:
+    """The guiding path of each case: a drawn world's own (planned per layout with ``world.path``), else planned
+    (cached) with the ``path`` section and ``path.per_case[c]`` over it."""
+    bank = bank_of(world)
+    if bank is not None:
+        per_case = (cfg.get("path") or {}).get(PER_CASE_KEY)
+        if per_case:
+            raise RegistryError(f"path.{PER_CASE_KEY}: world '{world.name}' draws its layouts; its guiding paths are "
+                                "planned per layout with world.path (remove path.per_case)")
+        return [bank.case_paths[c] for c in cases]
     paths = []
     for c in cases:
         prm = case_config(cfg.get("path"), c, world)  # the section, with path.per_case[c] over it
@@ -150,11 +168,7 @@ def build_env(cfg: Mapping[str, Any], num_envs: int | None = None, case: int | N
         except PathError as e:
             raise PathError(f"env.cases: case {c} ({world.case(c).name}) of world '{world.name}' has no guiding "
                             f"path: {e}") from None
-    path = GuidingPath.stack(paths)
-    rewards = RewardComposer(cfg["reward"]["terms"], n, device)
-    curriculum = CURRICULA.build_section(cfg["curriculum"], "curriculum")
-    sampler = CASE_SAMPLERS.build_section(env_cfg.case_sampler, "env.case_sampler")
-    return FlightEnv(world, path, dynamics, rewards, curriculum, env_cfg, cases=cases, case_sampler=sampler)
+    return paths
 
 
 def train_cases(env_cfg: EnvConfig, world: World) -> list[int]:

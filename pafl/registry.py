@@ -180,8 +180,10 @@ STUDENTS = Registry("student")
 LOGGERS = Registry("logger")  # rsl-rl log writers (logger.type; pafl.logging)
 POLICIES = Registry("policy")  # non-learned policies flown like a checkpoint (policy=classical)
 CONTROLLERS = Registry("controller")  # tracking controllers of those policies
+GENERATORS = Registry("world generator")  # procedural layout families of drawn worlds (pafl.worlds.families)
+OBSERVATIONS = Registry("observation")  # the teacher's observation sets (env.observation; pafl.env.observations)
 
 ALL: dict[str, Registry] = {
     r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS,
-                        CASE_SAMPLERS, STUDENTS, LOGGERS, POLICIES, CONTROLLERS)
+                        CASE_SAMPLERS, STUDENTS, LOGGERS, POLICIES, CONTROLLERS, GENERATORS, OBSERVATIONS)
 }

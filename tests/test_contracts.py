@@ -6,6 +6,7 @@ terms have theirs in ``tests/dynamics/test_contract.py`` and ``tests/rewards/tes
 
 from __future__ import annotations
 
+import copy
 import importlib
 import math
 
@@ -25,8 +26,10 @@ from pafl.registry import (
     DISTILLERS,
     DYNAMICS,
     ENCODERS,
+    GENERATORS,
     GUARDS,
     LOGGERS,
+    OBSERVATIONS,
     POLICIES,
     SENSORS,
     STUDENTS,
@@ -200,16 +203,21 @@ def test_distiller_contract(section):
 
 @pytest.mark.parametrize("section", sections("world", WORLDS))
 def test_world_contract(section):
-    """Bounds, cases with starts and goals inside them and clear of obstacles, and a batched signed distance."""
+    """Bounds, cases with starts and goals inside them and clear of obstacles, and a batched signed distance (a drawn
+    world: a bank of its first 2 layouts, each case checked against its own layout)."""
+    if section.get("name") == "drawn":
+        section = {**section, "splits": {"train": [0, 2], "val": [100, 1], "test": [200, 1]}}
     world = WORLDS.build_section(section, "world", device="cpu")
     lo, hi = torch.tensor(world.bounds_min), torch.tensor(world.bounds_max)
     assert (hi > lo).all() and world.cases and world.episode_time_s > 0
-    for case in world.cases:
+    case_layout = getattr(world, "case_layout", [0] * len(world.cases))
+    per_layout = world.geometry.num_layouts > 1
+    for case, lay in zip(world.cases, case_layout):
         ends = torch.tensor([case.start, case.goal])
         assert ((ends >= lo) & (ends <= hi)).all(), case.name
-        assert (world.geometry.sdf(ends) > 0).all(), case.name
+        assert (world.geometry.sdf(ends, layout=torch.tensor([lay, lay]) if per_layout else None) > 0).all(), case.name
     pts = lo + (hi - lo) * torch.rand(64, 3, generator=torch.Generator().manual_seed(0))
-    d = world.geometry.sdf(pts)
+    d = world.geometry.sdf(pts, layout=torch.zeros(64, dtype=torch.long) if per_layout else None)
     assert d.shape == (64,) and torch.isfinite(d).all()
 
 
@@ -260,3 +268,40 @@ def test_logger_contract(section, tmp_path):
         w.add_scalar("x", 1.0, 0)
         w.close()
         assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name", [n for n in GENERATORS.names() if not n.startswith("_test")])
+def test_world_generator_contract(name):
+    """A layout family draws a world per seed, the same for the same seed, its cases inside the bounds and clear of
+    its obstacles (or raises NoRoom, which a bank draws again)."""
+    import numpy as np
+
+    from pafl.worlds.families import NoRoom
+
+    drawn = 0
+    for seed in range(3):
+        try:
+            world = GENERATORS.get(name)(np.random.default_rng([seed, 0]))
+        except NoRoom:
+            continue
+        drawn += 1
+        again = GENERATORS.get(name)(np.random.default_rng([seed, 0]))
+        assert world.geometry.digest() == again.geometry.digest()
+        lo, hi = torch.tensor(world.bounds_min), torch.tensor(world.bounds_max)
+        assert world.cases and world.episode_time_s > 0
+        for case in world.cases:
+            ends = torch.tensor([case.start, case.goal])
+            assert ((ends >= lo) & (ends <= hi)).all() and (world.geometry.sdf(ends) > 0).all(), case.name
+    assert drawn, f"{name}: no seed of 0..2 drew a layout"
+
+
+@pytest.mark.parametrize("name", OBSERVATIONS.names())
+def test_observation_contract(name):
+    """An observation set fills ``(N, num_obs)`` with finite numbers on a map and on a bank of drawn layouts."""
+    from pafl.experiment import build_env
+
+    for world in (("world=columns",), ("world=drawn_forest", "world.splits.train=[0,2]")):
+        cfg = copy.deepcopy(composed(*world, "env.cases=all", f"env.observation={{name: {name}}}"))
+        env = build_env(cfg, num_envs=4)
+        obs = env.get_observations()["teacher"]
+        assert obs.shape == (4, env.num_obs) and torch.isfinite(obs).all()

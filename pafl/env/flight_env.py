@@ -27,9 +27,12 @@ from tensordict import TensorDict
 
 from pafl.curricula import CaseSampler, Curriculum, UniformCases
 from pafl.dynamics import Dynamics
+from pafl.dynamics.base import Dynamics as _BaseDynamics
+from pafl.env.observations import ObsState
 from pafl.math3d import quat_from_yaw, quat_to_matrix, yaw_of
 from pafl.path import GuidingPath
 from pafl.path.guide import GammaConfig
+from pafl.registry import OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
 from pafl.worlds import World
 from pafl.worlds.gates import Openings
@@ -71,6 +74,9 @@ class EnvConfig:
             lies ahead along x"), so one policy flies all cases of a world alike instead of learning each.
             ``case_rel``: as ``case`` but p stays in the world frame, so the policy can still tell where in the
             map it is (the teacher knows the obstacles only through p and the guiding path).
+        observation: the teacher's observation set, ``{"name": <registered>, **params}``
+            (:mod:`pafl.env.observations`): ``state`` (the 35 above, in ``obs_frame``) or ``perceive`` (no world
+            position; body-frame path vectors and a ring of ranges to the obstacles).
     """
 
     num_envs: int = 1024
@@ -85,6 +91,7 @@ class EnvConfig:
     action_repeat_prob: float = 0.0
     miss_margin: float | None = 1.0
     obs_frame: str = "world"
+    observation: dict = field(default_factory=lambda: {"name": "state"})
 
     def __post_init__(self) -> None:
         if self.obs_frame not in ("world", "body", "case", "case_rel"):
@@ -107,7 +114,7 @@ class FlightEnv(VecEnv):
         cfg: task parameters.
     """
 
-    num_obs = 35
+    num_obs = 35  # the default observation set's; an instance takes its set's (self.observation.num_obs)
 
     def __init__(self, world: World, path: GuidingPath, dynamics: Dynamics, rewards: RewardComposer,
                  curriculum: Curriculum, cfg: EnvConfig, sensor: Sensor | None = None,
@@ -126,12 +133,12 @@ class FlightEnv(VecEnv):
         self.multi_case = len(self.cases) > 1
         self.case_sampler = case_sampler or UniformCases()
         self.case_sampler.setup(len(self.cases), dynamics.device)
-        curriculum.setup(len(self.cases))
         t_ep = cfg.episode_time_s or world.episode_time_s
         self.max_episode_length = int(round(t_ep / self.dt))
         dev, n = self.device, self.num_envs
         self.generator = torch.Generator(device=dev).manual_seed(cfg.seed)
         self._set_targets(world, path)
+        curriculum.setup(self.num_groups)
         self.slot = torch.zeros(n, dtype=torch.long, device=dev)  # each env's case slot (index into self.cases)
         self.episode_length_buf = torch.zeros(n, dtype=torch.long, device=dev)
         self.target_idx = torch.zeros(n, dtype=torch.long, device=dev)
@@ -143,6 +150,12 @@ class FlightEnv(VecEnv):
         self.terminal_pos = torch.zeros(n, 3, device=dev)  # where each env's last episode ended
         self.keep_final_obs = False  # True: extras["final_obs"] holds the last teacher obs of the envs that ended
         self._sdf_pos = torch.zeros(n, device=dev)  # clearance of the current positions
+        self.observation = OBSERVATIONS.build_section(cfg.observation, "env.observation", geometry=world.geometry,
+                                                      frame=cfg.obs_frame)
+        self.num_obs = int(self.observation.num_obs)
+        if world.geometry.num_layouts > 1 and type(dynamics).load_obstacles is not _BaseDynamics.load_obstacles:
+            raise ValueError(f"world '{world.name}' draws a layout per env; dynamics '{type(dynamics).__name__}' "
+                             "has its own collision engine, which holds one layout (use dynamics=analytic)")
         dynamics.load_obstacles(world.geometry)  # a backend with a collision engine (pybullet) builds them
         self.reset_envs(torch.arange(n, device=dev))
 
@@ -204,7 +217,8 @@ class FlightEnv(VecEnv):
             crashed |= engine_contact
         crashed &= ~success
         missed &= ~crashed & ~success
-        self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma, case=case)
+        self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma, case=case,
+                                              layout=self.layout)
         gamma = self.path.point_at(self.gamma_s, case)
         d = gamma - p
         rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist,
@@ -237,6 +251,17 @@ class FlightEnv(VecEnv):
         return self.slot if self.multi_case else None
 
     @property
+    def layout(self) -> torch.Tensor | None:
+        """``(N,)`` long: each env's layout in a bank of drawn layouts; None on a map file (one layout)."""
+        return None if self._slot_layout is None else self._slot_layout[self.slot]
+
+    @property
+    def group(self) -> torch.Tensor:
+        """``(N,)`` long: each env's curriculum group (its case slot on a map file; its case's index within its
+        layout in a bank, so that curricula and statistics pool the layouts)."""
+        return self._slot_group[self.slot]
+
+    @property
     def case_index(self) -> torch.Tensor:
         """``(N,)`` long: the world case index each env flies."""
         return self._case_ids[self.slot]
@@ -262,6 +287,14 @@ class FlightEnv(VecEnv):
         self._target_s_pad = pad  # (C, T_max), inf past a case's last target
         self.targets = torch.tensor(self.case.targets, device=dev)  # the first case's (T, 3), for one-case callers
         self.target_s = ts[0]
+        # a bank of drawn layouts (pafl.worlds.bank): each slot's layout, and the group its curriculum and per-case
+        # statistics pool it in (the case's index within its layout); a map file: one layout, a group per slot
+        case_layout = getattr(world, "case_layout", None)
+        case_group = getattr(world, "case_group", None)
+        self._slot_layout = None if case_layout is None else torch.as_tensor(case_layout, device=dev)[self._case_ids]
+        self._slot_group = (torch.arange(len(cases), device=dev) if case_group is None
+                            else torch.as_tensor(case_group, device=dev)[self._case_ids])
+        self.num_groups = int(self._slot_group.max()) + 1
         self._starts = torch.tensor([c.start for c in cases], device=dev)
         self._start_yaws = torch.tensor([c.start_yaw for c in cases], device=dev)
         self._case_frames = quat_to_matrix(quat_from_yaw(self._start_yaws))  # (C, 3, 3) case start frame -> world
@@ -299,7 +332,8 @@ class FlightEnv(VecEnv):
         pos = self._starts[slot] + (torch.rand(m, 3, generator=g, device=dev) * 2 - 1) * spread
         yaw = self._start_yaws[slot].clone()
         # one case: the interface's original three arguments (a plugin curriculum may not take the slot)
-        along, frac = self.curriculum.along_path(m, g, dev, slot) if self.multi_case else \
+        group = self._slot_group[slot]
+        along, frac = self.curriculum.along_path(m, g, dev, group) if self.multi_case else \
             self.curriculum.along_path(m, g, dev)
         length = self.path.length_of(case, m)
         s0 = torch.zeros(m, device=dev)
@@ -311,13 +345,14 @@ class FlightEnv(VecEnv):
             tan = self.path.tangent_at(s_along, c_along)
             yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
             s0[along] = s_along
-            speed = self._along_path_speed(int(along.sum()), slot[along])
+            speed = self._along_path_speed(int(along.sum()), group[along])
             if speed is not None:
                 vel = torch.zeros(m, 3, device=dev)
                 vel[along] = tan * speed[:, None]
         s0, _ = self.path.project(pos, s0, case=case)
         self.dyn.reset(ids, pos, quat_from_yaw(yaw), vel)
-        self._sdf_pos[ids] = self.world.geometry.sdf(pos)
+        layout = None if self._slot_layout is None else self._slot_layout[slot]
+        self._sdf_pos[ids] = self.world.geometry.sdf(pos, layout=layout)
         self.s[ids] = s0
         self.gamma_s[ids] = torch.minimum(s0 + self.cfg.gamma.start, length)
         self.target_idx[ids] = torch.searchsorted(self._target_s_pad[slot], s0[:, None].contiguous(),
@@ -342,38 +377,31 @@ class FlightEnv(VecEnv):
         """
         c = self.cfg.clearance
         geo = self.world.geometry
-        sdf_b = geo.sdf(b)
+        layout = self.layout
+        sdf_b = geo.sdf(b, layout=layout)
         d = torch.minimum(self._sdf_pos, sdf_b) - 0.5 * (b - a).norm(dim=-1)  # _sdf_pos = sdf(a)
         self._sdf_pos = sdf_b
         hit = sdf_b < c
         unsure = (d < c) & ~hit
         if unsure.any():
-            hit[unsure] = ~geo.segment_clear(a[unsure], b[unsure], c)
+            hit[unsure] = ~geo.segment_clear(a[unsure], b[unsure], c, layout=None if layout is None else layout[unsure])
         return hit
 
     def _teacher_obs(self) -> torch.Tensor:
-        """``(N, 35)``: p, v, R(q) (9), omega, last action (4), next target - p, γ - p, path point - p,
-        path tangent at s, progress fraction. p and R(q) in the world frame, omega in the body frame; v and the
-        four relative vectors in ``env.obs_frame`` (world, or body: Rᵀ x); SI units."""
+        """``(N, num_obs)``: the observation set's (``env.observation``, :mod:`pafl.env.observations`); the default
+        ``state`` set is ``(N, 35)``: p, v, R(q) (9), omega, last action (4), next target - p, γ - p, path point
+        - p, path tangent at s, progress fraction, in ``env.obs_frame``; SI units."""
         st = self.dyn.state
         p = st.pos
         case = self.case_arg
-        tgt = self.next_target()
         gamma = self.path.point_at(self.gamma_s, case)
         on_path = self.path.point_at(self.s, case)
         tangent = self.path.tangent_at(self.s, case)
-        rot = quat_to_matrix(st.quat)
-        frac = (self.s / self._path_length())[:, None]
-        rel = torch.stack((st.vel, tgt - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 5, 3)
-        if self.cfg.obs_frame == "body":
-            rel = rel @ rot  # row vectors: x_b = Rᵀ x_w
-        elif self.cfg.obs_frame in ("case", "case_rel"):
-            frame = self._case_frames[self.slot]  # (N, 3, 3): case frame -> world
-            if self.cfg.obs_frame == "case":
-                p = ((p - self._starts[self.slot])[:, None, :] @ frame).squeeze(1)
-            rel, rot = rel @ frame, frame.transpose(1, 2) @ rot
-        return torch.cat((p, rel[:, 0], rot.reshape(-1, 9), st.omega, self.last_action, rel[:, 1:].reshape(-1, 12),
-                          frac), dim=-1)
+        rel = torch.stack((self.next_target() - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 4, 3)
+        return self.observation(ObsState(
+            pos=p, vel=st.vel, quat=st.quat, rot=quat_to_matrix(st.quat), omega=st.omega,
+            last_action=self.last_action, rel=rel, progress=(self.s / self._path_length())[:, None],
+            case_frame=self._case_frames[self.slot], case_start=self._starts[self.slot], layout=self.layout))
 
     def _sensor_obs(self) -> dict[str, torch.Tensor]:
         """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 22)``: what a vehicle
@@ -381,7 +409,10 @@ class FlightEnv(VecEnv):
         what a navigation stack gives it: the next waypoint/gate (the goal once all are passed) relative to the
         vehicle, world frame, m (never the obstacles or the guiding path)."""
         st = self.dyn.state
-        depth = torch.as_tensor(self.sensor.render(st.pos, st.quat), device=self.device, dtype=torch.float32)
+        # a bank's vehicles each see their own layout (a sensor of one map is called as it always was)
+        frames = (self.sensor.render(st.pos, st.quat) if self._slot_layout is None
+                  else self.sensor.render(st.pos, st.quat, layout=self.layout))
+        depth = torch.as_tensor(frames, device=self.device, dtype=torch.float32)
         own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action,
                          self.next_target() - st.pos), -1)
         return {"depth": depth.unsqueeze(1), "student": own}
@@ -390,15 +421,16 @@ class FlightEnv(VecEnv):
         stats = self.rewards.pop_episode_sums(ids)
         from_start = self.from_case_start[ids]
         slot = self.slot[ids]
+        group = self._slot_group[slot]
         if self.multi_case:
-            self.curriculum.update(success[ids][from_start], slot[from_start])
+            self.curriculum.update(success[ids][from_start], group[from_start])
         else:
             self.curriculum.update(success[ids][from_start])
         self.case_sampler.update(slot[from_start], success[ids][from_start])
         ends = getattr(self.curriculum, "episode_ends", None)
         if ends is not None:
             case = slot if self.multi_case else None
-            ends(self.s[ids] / self.path.length_of(case, len(ids)), success[ids], case)
+            ends(self.s[ids] / self.path.length_of(case, len(ids)), success[ids], group if self.multi_case else None)
         stats["Episode/success"] = success[ids].float()
         stats["Episode/crash"] = crashed[ids].float()
         stats["Episode/out_of_bounds"] = out[ids].float()
@@ -409,11 +441,16 @@ class FlightEnv(VecEnv):
             stats["Episode/flight_time_s"] = self.episode_length_buf[won].float() * self.dt
         if from_start.any():
             stats["Episode/success_from_case_start"] = success[ids][from_start].float()
-        if self.multi_case:
+        if self.multi_case and self._slot_layout is None:
             for i, c in enumerate(self.cases):
                 mine = from_start & (slot == i)
                 if mine.any():
                     stats[f"Episode/success_case{c}"] = success[ids][mine].float()
+        elif self.multi_case:  # a bank: per case kind (the case's index within its layout), pooled over layouts
+            for k in range(self.num_groups):
+                mine = from_start & (group == k)
+                if mine.any():
+                    stats[f"Episode/success_case{k}"] = success[ids][mine].float()
         for k, v in {**self.curriculum.state(), **self.case_sampler.state()}.items():
             stats[k] = torch.tensor([v], device=self.device)
         stats["Env/nonfinite_resets"] = torch.tensor([float(self.nonfinite_resets)], device=self.device)

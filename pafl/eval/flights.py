@@ -206,3 +206,16 @@ def evaluation_env(cfg: dict[str, Any], case: int, runs: int, **overrides: Any) 
     quad = overrides.pop("quad", None) or QuadParams.from_dict(dict(cfg["quad"]))
     overrides["quad"] = TransferConfig.from_dict(cfg.get("transfer")).flown_quad(quad)
     return build_env(cfg, num_envs=runs, case=case, seed=int(cfg["seed"]) + 1000 + case, **overrides)
+
+
+def bank_env(cfg: dict[str, Any], world: Any, runs: int, seed_offset: int = 1000, **overrides: Any) -> FlightEnv:
+    """An env flying every case of a bank of drawn layouts (:class:`pafl.worlds.bank.LayoutBank`) ``runs`` times:
+    vehicle ``i`` flies case ``i mod C`` from around its start (no curriculum), with the flown vehicle's transfer
+    mismatch as :func:`evaluation_env`."""
+    cfg = copy.deepcopy(cfg)
+    cfg["curriculum"] = start_curriculum((cfg.get("eval") or {}).get("start"))
+    cfg["env"] = {**(cfg.get("env") or {}), "cases": "all", "case_sampler": {"name": "in_order"}}
+    quad = overrides.pop("quad", None) or QuadParams.from_dict(dict(cfg["quad"]))
+    overrides["quad"] = TransferConfig.from_dict(cfg.get("transfer")).flown_quad(quad)
+    return build_env(cfg, num_envs=len(world.cases) * runs, seed=int(cfg["seed"]) + seed_offset, world=world,
+                     **overrides)

@@ -4,6 +4,10 @@ Same mathematics as the torch kernels in :mod:`pafl.geometry.primitives` (which 
 reference and serve every other device; ``tests/geometry`` holds the two together), but one pass
 per query with early exits and a cheap bounding test per primitive, in parallel over queries.
 
+Every kernel serves a bank of layouts (:meth:`pafl.geometry.Geometry.stack`): the primitives of all
+layouts lie in one array per kind, layout ``l`` owning rows ``off[l]:off[l + 1]``, and each query
+carries its layout index ``lay[i]``; a single world is a bank of one layout (every ``lay`` 0).
+
 Threads: ``PAFL_NUMBA_THREADS`` (default 1). Each call is short (~1 ms for 4096 queries), and on a
 2-core machine shared with torch's own thread pool, numba's parallel workers spin against torch's:
 measured here, 32 steps of 1024 envs took 4.4 s with 2 numba threads beside another busy process
@@ -61,20 +65,21 @@ def _ann_sdf(px, py, pz, a):
 
 
 @nb.njit(**_PAR)
-def sdf_kernel(p, cyl, box_c, box_h, box_yaw, ann, out):
+def sdf_kernel(p, lay, cyl, box_c, box_h, box_yaw, ann, co, bo, ao, out):
     for i in nb.prange(p.shape[0]):
         px, py, pz = p[i, 0], p[i, 1], p[i, 2]
+        m = lay[i]
         best = np.inf
-        for j in range(box_c.shape[0]):  # boxes first: floors and walls bound the search early
+        for j in range(bo[m], bo[m + 1]):  # boxes first: floors and walls bound the search early
             best = min(best, _box_sdf(px, py, pz, box_c[j], box_h[j], box_yaw[j]))
-        for j in range(cyl.shape[0]):
+        for j in range(co[m], co[m + 1]):
             c = cyl[j]
             dx, dy = px - c[0], py - c[1]
             reach = best + c[2]  # the side wall is at least sqrt(d2) - r away
             if reach > 0.0 and dx * dx + dy * dy >= reach * reach:
                 continue
             best = min(best, _cyl_sdf(px, py, pz, c))
-        for j in range(ann.shape[0]):
+        for j in range(ao[m], ao[m + 1]):
             best = min(best, _ann_sdf(px, py, pz, ann[j]))
         out[i] = best
 
@@ -127,17 +132,21 @@ def _seg_hits_box(ax, ay, az, bx, by, bz, cen, half, yaw, clearance):
 
 
 @nb.njit(**_PAR)
-def segment_clear_kernel(a, b, clearance, cyl, box_c, box_h, box_yaw, ann, step, out):
+def segment_clear_kernel(a, b, lay, clearance, cyl, box_c, box_h, box_yaw, ann, co, bo, ao, step, out):
     r_reach = (cyl[:, 2].max() if cyl.shape[0] else 0.0) + clearance
     for i in nb.prange(a.shape[0]):
         ax, ay, az = a[i, 0], a[i, 1], a[i, 2]
         bx, by, bz = b[i, 0], b[i, 1], b[i, 2]
         lo_x, hi_x = min(ax, bx), max(ax, bx)
         lo_y, hi_y = min(ay, by), max(ay, by)
+        lm = lay[i]
+        c0, c1 = co[lm], co[lm + 1]
         ok = True
-        # cylinders arrive sorted by cx: only those whose x-range can reach the segment's are tested
-        j0 = np.searchsorted(cyl[:, 0], lo_x - r_reach) if cyl.shape[0] else 0
-        j1 = np.searchsorted(cyl[:, 0], hi_x + r_reach, side="right") if cyl.shape[0] else 0
+        # each layout's cylinders arrive sorted by cx: only those whose x-range can reach the segment's are tested
+        j0, j1 = c0, c0
+        if c1 > c0:
+            j0 = c0 + np.searchsorted(cyl[c0:c1, 0], lo_x - r_reach)
+            j1 = c0 + np.searchsorted(cyl[c0:c1, 0], hi_x + r_reach, side="right")
         for j in range(j0, j1):
             c = cyl[j]
             m = c[2] + clearance
@@ -147,18 +156,18 @@ def segment_clear_kernel(a, b, clearance, cyl, box_c, box_h, box_yaw, ann, step,
                 ok = False
                 break
         if ok:
-            for j in range(box_c.shape[0]):
+            for j in range(bo[lm], bo[lm + 1]):
                 if _seg_hits_box(ax, ay, az, bx, by, bz, box_c[j], box_h[j], box_yaw[j], clearance):
                     ok = False
                     break
-        if ok and ann.shape[0] > 0:
+        if ok and ao[lm + 1] > ao[lm]:
             length = math.sqrt((bx - ax) ** 2 + (by - ay) ** 2 + (bz - az) ** 2)
             n = max(int(math.ceil(length / step)) + 1, 2)
             margin = 0.5 * length / (n - 1)
             for k in range(n):
                 t = k / (n - 1)
                 px, py, pz = ax + t * (bx - ax), ay + t * (by - ay), az + t * (bz - az)
-                for j in range(ann.shape[0]):
+                for j in range(ao[lm], ao[lm + 1]):
                     if _ann_sdf(px, py, pz, ann[j]) < clearance + margin:
                         ok = False
                         break

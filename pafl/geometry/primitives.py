@@ -13,6 +13,11 @@ wall, which is all that matters when columns meet floor and roof), conservative 
 inflated by ``clearance`` in each axis, so corners are kept a little wider) and conservative by half
 the sampling step for annuli (sampled every ``ANNULUS_STEP``). Conservative means a segment it
 calls clear is clear.
+
+A :class:`Geometry` may hold a bank of layouts (:meth:`Geometry.stack`, the drawn worlds of
+:mod:`pafl.worlds.bank`): every query then takes ``layout``, the layout index of each leading row of its
+points, and answers against that layout's primitives only, in the same one batched call (numba: a row
+range per layout; torch: each row's layout gathered from padded per-layout tensors).
 """
 
 from __future__ import annotations
@@ -20,6 +25,7 @@ from __future__ import annotations
 import hashlib
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
 ANNULUS_STEP = 0.05  # m, sample spacing of segment tests against annuli
@@ -42,10 +48,52 @@ class Geometry:
     box_yaw: torch.Tensor
     annuli: torch.Tensor
     fast: bool = True  # numba kernels for CPU float32 queries (pafl.geometry.fast); torch otherwise
+    offsets: torch.Tensor | None = None  # (L + 1, 3) long: layout l owns cylinders/boxes/annuli [off[l], off[l + 1])
 
     def __post_init__(self) -> None:
         self._np_cache: tuple | None = None
+        self._pad_cache: tuple | None = None
         self._digest: str | None = None
+        if self.offsets is None:
+            self.offsets = torch.tensor([[0, 0, 0], [len(self.cylinders), len(self.box_center), len(self.annuli)]])
+        self.offsets = self.offsets.to(torch.long).cpu()
+
+    @classmethod
+    def stack(cls, layouts: list[Geometry]) -> Geometry:
+        """One geometry holding several layouts; queries then name each row's layout (``layout=``)."""
+        if not layouts:
+            raise ValueError("Geometry.stack: no layouts")
+        if any(g.num_layouts != 1 for g in layouts):
+            raise ValueError("Geometry.stack: stack single layouts only")
+        dev = layouts[0].device
+        parts = [torch.cat([g._tensors()[k].to(dev) for g in layouts]) for k in range(5)]
+        counts = torch.tensor([[len(g.cylinders), len(g.box_center), len(g.annuli)] for g in layouts])
+        off = torch.cat((torch.zeros(1, 3, dtype=torch.long), counts.cumsum(0)))
+        return cls(*parts, fast=layouts[0].fast, offsets=off)
+
+    @property
+    def num_layouts(self) -> int:
+        return len(self.offsets) - 1
+
+    def layout(self, i: int) -> Geometry:
+        """Layout ``i`` as a geometry of its own."""
+        o0, o1 = self.offsets[i].tolist(), self.offsets[i + 1].tolist()
+        t = self._tensors()
+        sl = (t[0][o0[0]:o1[0]], t[1][o0[1]:o1[1]], t[2][o0[1]:o1[1]], t[3][o0[1]:o1[1]], t[4][o0[2]:o1[2]])
+        return Geometry(*sl, fast=self.fast)
+
+    def _rows_layout(self, layout: torch.Tensor | None, rows: int, what: str) -> torch.Tensor | None:
+        """``(rows,)`` long layout per query row; None for a one-layout geometry queried without it."""
+        if layout is None:
+            if self.num_layouts > 1:
+                raise ValueError(f"Geometry.{what}: this geometry holds {self.num_layouts} layouts; give layout=")
+            return None
+        layout = torch.as_tensor(layout, dtype=torch.long)
+        if layout.dim() == 0:
+            layout = layout.expand(1)
+        if rows % max(1, layout.numel()) != 0:
+            raise ValueError(f"Geometry.{what}: {layout.numel()} layout indices for {rows} query rows")
+        return layout.reshape(-1, 1).expand(-1, rows // max(1, layout.numel())).reshape(-1)
 
     @classmethod
     def empty(cls, device: str | torch.device = "cpu") -> Geometry:
@@ -53,7 +101,7 @@ class Geometry:
         return cls(z(0, 5), z(0, 3), z(0, 3), z(0), z(0, 7))
 
     def to(self, device: str | torch.device) -> Geometry:
-        return Geometry(*(t.to(device) for t in self._tensors()), fast=self.fast)
+        return Geometry(*(t.to(device) for t in self._tensors()), fast=self.fast, offsets=self.offsets)
 
     def _tensors(self) -> tuple[torch.Tensor, ...]:
         return (self.cylinders, self.box_center, self.box_half, self.box_yaw, self.annuli)
@@ -68,6 +116,8 @@ class Geometry:
             h = hashlib.sha256()
             for t in self._tensors():
                 h.update(t.detach().cpu().contiguous().numpy().tobytes())
+            if self.num_layouts > 1:  # a single layout keeps the digest it always had (path caches stay valid)
+                h.update(self.offsets.numpy().tobytes())
             self._digest = h.hexdigest()
         return self._digest
 
@@ -75,83 +125,126 @@ class Geometry:
         return self.fast and x.device.type == "cpu" and x.dtype == torch.float32
 
     def _np(self) -> tuple:
+        """The kernels' arrays: cylinders (each layout's sorted by cx), boxes, annuli, then the three offset arrays."""
         if self._np_cache is None:
             arrays = [t.detach().cpu().contiguous().numpy() for t in self._tensors()]
-            arrays[0] = arrays[0][arrays[0][:, 0].argsort(kind="stable")].copy()  # cylinders sorted by cx
-            self._np_cache = tuple(arrays)
+            cyl, off = arrays[0], self.offsets.numpy()
+            order = [o0 + cyl[o0:o1, 0].argsort(kind="stable") for o0, o1 in zip(off[:-1, 0], off[1:, 0])]
+            arrays[0] = cyl[np.concatenate(order)].copy() if len(cyl) else cyl
+            self._np_cache = (*arrays, *(np.ascontiguousarray(off[:, k]) for k in range(3)))
         return self._np_cache
+
+    def _np_layout(self, layout: torch.Tensor | None, rows: int) -> np.ndarray:
+        return np.zeros(rows, dtype=np.int64) if layout is None else layout.contiguous().numpy()
+
+    def _padded(self) -> tuple[torch.Tensor, ...]:
+        """Per-layout primitives padded to one count: ``(L, C_max, 5)``, ``(L, B_max, 3)`` x2, ``(L, B_max)``,
+        ``(L, A_max, 7)``; padding rows are primitives far away (never nearest, never hit)."""
+        if self._pad_cache is None:
+            far = 1.0e6
+            fill = (torch.tensor([far, far, 0.0, 0.0, 0.0]), torch.tensor([far, far, far]), torch.zeros(3),
+                    torch.zeros(()), torch.tensor([far, far, far, 0.0, 0.0, 0.0, 0.0]))
+            kinds = (0, 1, 1, 1, 2)
+            out = []
+            for t, f, k in zip(self._tensors(), fill, kinds):
+                off = self.offsets[:, k].tolist()
+                width = max(1, max(b - a for a, b in zip(off[:-1], off[1:])))
+                pad = f.to(t.device, t.dtype).expand(self.num_layouts, width, *t.shape[1:]).clone()
+                for layout_i, (a, b) in enumerate(zip(off[:-1], off[1:])):
+                    pad[layout_i, : b - a] = t[a:b]
+                out.append(pad)
+            self._pad_cache = tuple(out)
+        return self._pad_cache
 
     @property
     def num_primitives(self) -> int:
         return len(self.cylinders) + len(self.box_center) + len(self.annuli)
 
     # ------------------------------------------------------------------ signed distance
-    def sdf(self, points: torch.Tensor) -> torch.Tensor:
+    def sdf(self, points: torch.Tensor, layout: torch.Tensor | None = None) -> torch.Tensor:
         """Signed distance to the nearest obstacle surface (negative inside).
 
         Args:
-            points: ``(..., 3)`` world positions.
+            points: ``(M, ..., 3)`` world positions (any shape ``(..., 3)`` without ``layout``).
+            layout: ``(M,)`` long, the layout of each leading row (a bank of layouts only; broadcast over the
+                rest of the row).
 
         Returns:
-            ``(...)`` distances in metres; ``+inf`` for a world without obstacles.
+            ``(M, ...)`` distances in metres; ``+inf`` for a world without obstacles.
         """
         shape = points.shape[:-1]
         p = points.reshape(-1, 3)
+        lay = self._rows_layout(layout, p.shape[0], "sdf")
         if self._use_fast(p):
             from pafl.geometry.fast import sdf_kernel
 
+            arr = self._np()
             out = torch.empty(p.shape[0], dtype=torch.float32)
-            sdf_kernel(p.detach().contiguous().numpy(), *self._np(), out.numpy())
+            sdf_kernel(p.detach().contiguous().numpy(), self._np_layout(lay, p.shape[0]), *arr, out.numpy())
             return out.reshape(shape)
         out = torch.full((p.shape[0],), float("inf"), device=p.device, dtype=p.dtype)
-        per_row = max(1, self.num_primitives)
-        step = max(1, _CHUNK // per_row)
+        prims = self._tensors() if lay is None else self._padded()
+        n_cyl, n_box, n_ann = (int(v) for v in self.offsets[-1])
+        width = (lambda t: t.shape[1]) if lay is not None else len
+        step = max(1, _CHUNK // max(1, width(prims[0]) + width(prims[1]) + width(prims[4])))
         for i in range(0, p.shape[0], step):
             q = p[i : i + step]
+            cyl, bc, bh, by, ann = prims if lay is None else (t[lay[i : i + step].to(t.device)] for t in prims)
             d = out[i : i + step]
-            if len(self.cylinders):
-                d = torch.minimum(d, _cylinder_sdf(q, self.cylinders).amin(-1))
-            if len(self.box_center):
-                d = torch.minimum(d, _box_sdf(q, self.box_center, self.box_half, self.box_yaw).amin(-1))
-            if len(self.annuli):
-                d = torch.minimum(d, _annulus_sdf(q, self.annuli).amin(-1))
+            if n_cyl:
+                d = torch.minimum(d, _cylinder_sdf(q, cyl).amin(-1))
+            if n_box:
+                d = torch.minimum(d, _box_sdf(q, bc, bh, by).amin(-1))
+            if n_ann:
+                d = torch.minimum(d, _annulus_sdf(q, ann).amin(-1))
             out[i : i + step] = d
+        if lay is not None:  # a layout without obstacles: +inf, not the distance to the padding far away
+            empty = (self.offsets[1:] - self.offsets[:-1]).sum(-1) == 0
+            out[empty[lay].to(out.device)] = float("inf")
         return out.reshape(shape)
 
     # ------------------------------------------------------------------ segments
-    def segment_clear(self, a: torch.Tensor, b: torch.Tensor, clearance: float) -> torch.Tensor:
+    def segment_clear(self, a: torch.Tensor, b: torch.Tensor, clearance: float,
+                      layout: torch.Tensor | None = None) -> torch.Tensor:
         """Whether each segment a→b keeps at least ``clearance`` from every obstacle.
 
         Args:
-            a: ``(..., 3)`` segment starts; b: ``(..., 3)`` segment ends (broadcast together).
+            a: ``(M, ..., 3)`` segment starts; b: ``(M, ..., 3)`` segment ends (broadcast together).
             clearance: metres.
+            layout: ``(M,)`` long, the layout of each leading row (a bank of layouts only).
 
         Returns:
-            ``(...)`` bool, True where the whole segment is clear (conservative, see module doc).
+            ``(M, ...)`` bool, True where the whole segment is clear (conservative, see module doc).
         """
         a, b = torch.broadcast_tensors(a, b)
         shape = a.shape[:-1]
         a2, b2 = a.reshape(-1, 3), b.reshape(-1, 3)
+        lay = self._rows_layout(layout, a2.shape[0], "segment_clear")
         if self._use_fast(a2):
             from pafl.geometry.fast import segment_clear_kernel
 
+            cyl, bc, bh, by, ann, co, bo, ao = self._np()
             res = torch.empty(a2.shape[0], dtype=torch.bool)
-            segment_clear_kernel(a2.detach().contiguous().numpy(), b2.detach().contiguous().numpy(), float(clearance),
-                                 *self._np(), ANNULUS_STEP, res.numpy())
+            segment_clear_kernel(a2.detach().contiguous().numpy(), b2.detach().contiguous().numpy(),
+                                 self._np_layout(lay, a2.shape[0]), float(clearance), cyl, bc, bh, by, ann,
+                                 co, bo, ao, ANNULUS_STEP, res.numpy())
             return res.reshape(shape)
         clear = torch.ones(a2.shape[0], dtype=torch.bool, device=a.device)
-        per_row = max(1, len(self.cylinders) + len(self.box_center) + 64 * len(self.annuli))
+        prims = self._tensors() if lay is None else self._padded()
+        n_cyl, n_box, n_ann = (int(v) for v in self.offsets[-1])
+        width = (lambda t: t.shape[1]) if lay is not None else len
+        per_row = max(1, width(prims[0]) + width(prims[1]) + 64 * width(prims[4]))
         step = max(1, _CHUNK // per_row)
         for i in range(0, a2.shape[0], step):
             sa, sb = a2[i : i + step], b2[i : i + step]
+            cyl, bc, bh, by, ann = prims if lay is None else (t[lay[i : i + step].to(t.device)] for t in prims)
             c = clear[i : i + step]
-            if len(self.cylinders):
-                c &= (_segment_cylinder_distance(sa, sb, self.cylinders) >= clearance).all(-1)
-            if len(self.box_center):
-                c &= ~_segment_hits_inflated_box(sa, sb, self.box_center, self.box_half, self.box_yaw,
-                                                 clearance).any(-1)
-            if len(self.annuli):
-                c &= _segment_clear_of_annuli(sa, sb, self.annuli, clearance)
+            if n_cyl:
+                c &= (_segment_cylinder_distance(sa, sb, cyl) >= clearance).all(-1)
+            if n_box:
+                c &= ~_segment_hits_inflated_box(sa, sb, bc, bh, by, clearance).any(-1)
+            if n_ann:
+                c &= _segment_clear_of_annuli(sa, sb, ann, clearance)
             clear[i : i + step] = c
         return clear.reshape(shape)
 
@@ -174,12 +267,13 @@ def _box_like_sdf(qx: torch.Tensor, qy: torch.Tensor, qz: torch.Tensor | None = 
 
 
 def _cylinder_sdf(p: torch.Tensor, cyl: torch.Tensor) -> torch.Tensor:
-    """``(N, 3)`` x ``(C, 5)`` -> ``(N, C)`` exact SDF of vertical finite cylinders."""
-    dx = p[:, None, 0] - cyl[:, 0]
-    dy = p[:, None, 1] - cyl[:, 1]
-    dr = torch.sqrt(dx * dx + dy * dy) - cyl[:, 2]
-    zc = 0.5 * (cyl[:, 3] + cyl[:, 4])
-    dz = (p[:, None, 2] - zc).abs() - 0.5 * (cyl[:, 4] - cyl[:, 3])
+    """``(N, 3)`` x ``(C, 5)`` (or per row ``(N, C, 5)``, as every kernel here) -> ``(N, C)`` exact SDF of
+    vertical finite cylinders."""
+    dx = p[:, None, 0] - cyl[..., 0]
+    dy = p[:, None, 1] - cyl[..., 1]
+    dr = torch.sqrt(dx * dx + dy * dy) - cyl[..., 2]
+    zc = 0.5 * (cyl[..., 3] + cyl[..., 4])
+    dz = (p[:, None, 2] - zc).abs() - 0.5 * (cyl[..., 4] - cyl[..., 3])
     return _box_like_sdf(dr, dz)
 
 
@@ -192,12 +286,12 @@ def _box_sdf(p: torch.Tensor, center: torch.Tensor, half: torch.Tensor, yaw: tor
 
 def _annulus_sdf(p: torch.Tensor, ann: torch.Tensor) -> torch.Tensor:
     """``(N, 3)`` -> ``(N, A)`` exact SDF of flat annuli (normal = yaw direction, horizontal)."""
-    local = _rotate_into_yaw(p[:, None, :] - ann[:, 0:3], ann[:, 3])
+    local = _rotate_into_yaw(p[:, None, :] - ann[..., 0:3], ann[..., 3])
     u = local[..., 0]  # along the normal
     rho = torch.sqrt(local[..., 1] ** 2 + local[..., 2] ** 2)
-    mid = 0.5 * (ann[:, 4] + ann[:, 5])
-    half_w = 0.5 * (ann[:, 5] - ann[:, 4])
-    return _box_like_sdf((rho - mid).abs() - half_w, u.abs() - ann[:, 6])
+    mid = 0.5 * (ann[..., 4] + ann[..., 5])
+    half_w = 0.5 * (ann[..., 5] - ann[..., 4])
+    return _box_like_sdf((rho - mid).abs() - half_w, u.abs() - ann[..., 6])
 
 
 def _segment_cylinder_distance(a: torch.Tensor, b: torch.Tensor, cyl: torch.Tensor) -> torch.Tensor:
@@ -207,8 +301,8 @@ def _segment_cylinder_distance(a: torch.Tensor, b: torch.Tensor, cyl: torch.Tens
     following the clamped solution of Ericson, Real-Time Collision Detection, 5.1.9.
     """
     d1 = (b - a)[:, None, :]  # (N, 1, 3)
-    p2 = torch.stack((cyl[:, 0], cyl[:, 1], cyl[:, 3]), -1)  # (C, 3)
-    h = (cyl[:, 4] - cyl[:, 3])  # axis direction is (0, 0, h)
+    p2 = torch.stack((cyl[..., 0], cyl[..., 1], cyl[..., 3]), -1)  # (C, 3)
+    h = (cyl[..., 4] - cyl[..., 3])  # axis direction is (0, 0, h)
     r = a[:, None, :] - p2  # (N, C, 3)
     aa = (d1 * d1).sum(-1)  # (N, 1)
     ee = h * h  # (C,)
@@ -222,10 +316,10 @@ def _segment_cylinder_distance(a: torch.Tensor, b: torch.Tensor, cyl: torch.Tens
     s = torch.where(t != t_cl, ((bb * t_cl - c) / aa.clamp(min=1e-12)).clamp(0, 1), s)
     s = torch.where(aa > 1e-12, s, torch.zeros_like(s))
     c1 = a[:, None, :] + s[..., None] * d1
-    c2x, c2y = cyl[:, 0], cyl[:, 1]
-    c2z = cyl[:, 3] + t_cl * h
+    c2x, c2y = cyl[..., 0], cyl[..., 1]
+    c2z = cyl[..., 3] + t_cl * h
     dist = torch.sqrt((c1[..., 0] - c2x) ** 2 + (c1[..., 1] - c2y) ** 2 + (c1[..., 2] - c2z) ** 2)
-    return dist - cyl[:, 2]
+    return dist - cyl[..., 2]
 
 
 def _segment_hits_inflated_box(a: torch.Tensor, b: torch.Tensor, center: torch.Tensor, half: torch.Tensor,
@@ -251,6 +345,8 @@ def _segment_clear_of_annuli(a: torch.Tensor, b: torch.Tensor, ann: torch.Tensor
     n = max(n, 2)
     t = torch.linspace(0.0, 1.0, n, device=a.device, dtype=a.dtype)
     pts = a[:, None, :] + t[None, :, None] * (b - a)[:, None, :]  # (N, n, 3)
+    if ann.dim() == 3:  # per-row annuli: each sample point takes its segment's
+        ann = ann.repeat_interleave(n, dim=0)
     d = _annulus_sdf(pts.reshape(-1, 3), ann).amin(-1).reshape(len(a), n).amin(-1)
     margin = 0.5 * length / (n - 1)
     return d >= clearance + margin

@@ -147,16 +147,17 @@ class GuidingPath:
         return cum[idx, best] + t[idx, best], dist[idx, best]
 
     def gamma(self, p: torch.Tensor, s: torch.Tensor, geometry: Geometry, cfg: GammaConfig,
-              case: torch.Tensor | None = None) -> torch.Tensor:
+              case: torch.Tensor | None = None, layout: torch.Tensor | None = None) -> torch.Tensor:
         """Exact γ: arc length ``(N,)`` of the farthest visible candidate ahead of ``s`` (full walk).
 
-        The first candidate (``s + cfg.start``) counts as visible, as in the reading this follows.
+        The first candidate (``s + cfg.start``) counts as visible, as in the reading this follows. ``layout``
+        ``(N,)``: each env's layout where ``geometry`` is a bank of drawn layouts.
         """
         length = self.length_of(case, len(p))
         k = int(float(self.lengths.max()) / cfg.step) + 2
         cand_s = torch.minimum(s[:, None] + cfg.start + cfg.step * torch.arange(k, device=p.device), length[:, None])
         cand = self.point_at(cand_s, case)  # (N, k, 3)
-        ok = geometry.segment_clear(p[:, None, :], cand, cfg.clearance)
+        ok = geometry.segment_clear(p[:, None, :], cand, cfg.clearance, layout=layout)
         ok &= (cand - p[:, None, :]).norm(dim=-1) <= cfg.max_dist
         ok[:, 0] = True
         run = torch.cumprod(ok.to(torch.int32), dim=1)  # 1 until the first blocked candidate
@@ -164,7 +165,8 @@ class GuidingPath:
         return cand_s[torch.arange(len(p), device=p.device), last]
 
     def gamma_update(self, p: torch.Tensor, s: torch.Tensor, gamma_s: torch.Tensor, geometry: Geometry,
-                     cfg: GammaConfig, lookahead: int = 2, case: torch.Tensor | None = None) -> torch.Tensor:
+                     cfg: GammaConfig, lookahead: int = 2, case: torch.Tensor | None = None,
+                     layout: torch.Tensor | None = None) -> torch.Tensor:
         """Incremental γ for a control loop: test the previous γ and ``lookahead`` candidates past it.
 
         Keeps γ where it was if still visible, advances over consecutive visible candidates, and falls
@@ -178,7 +180,7 @@ class GuidingPath:
         steps = torch.arange(lookahead + 1, device=p.device) * cfg.step
         cand_s = torch.minimum(base[:, None] + steps, length[:, None])
         cand = self.point_at(cand_s, case)
-        ok = geometry.segment_clear(p[:, None, :], cand, cfg.clearance)
+        ok = geometry.segment_clear(p[:, None, :], cand, cfg.clearance, layout=layout)
         ok &= (cand - p[:, None, :]).norm(dim=-1) <= cfg.max_dist
         ok[:, 0] |= cand_s[:, 0] <= first + 1e-6  # the first candidate counts as visible, as in gamma()
         run = torch.cumprod(ok.to(torch.int32), dim=1)

@@ -195,13 +195,15 @@ class DepthCamera:
         """``(height, width)`` of one image."""
         return self.cam.height, self.cam.width
 
-    def render(self, pos: torch.Tensor, quat: torch.Tensor, noise: bool = True) -> torch.Tensor:
+    def render(self, pos: torch.Tensor, quat: torch.Tensor, noise: bool = True,
+               layout: torch.Tensor | None = None) -> torch.Tensor:
         """Depth images of a batch of vehicle poses.
 
         Args:
             pos: ``(N, 3)`` body positions, world frame, metres.
             quat: ``(N, 4)`` body -> world quaternions ``(w, x, y, z)``.
             noise: apply the configured noise model (no effect when ``noise_k`` and ``dropout`` are 0).
+            layout: ``(N,)`` each vehicle's layout where the geometry is a bank of drawn layouts.
 
         Returns:
             ``(N, H, W)`` float32 z-depth in ``[0, max_range]`` metres, on the geometry's device.
@@ -214,7 +216,17 @@ class DepthCamera:
 
             if self._scene is None:
                 self._scene = FastScene.from_geometry(self.geometry)
-            depth = render_numba(self._scene, origin, rot, self.cam)
+            depth = render_numba(self._scene, origin, rot, self.cam, layout)
+        elif self.geometry.num_layouts > 1:  # the torch reference renders a bank one layout at a time
+            from pafl.sensors.depth_torch import render_torch
+
+            if layout is None:
+                raise ValueError(f"depth: the geometry holds {self.geometry.num_layouts} layouts; give layout=")
+            layout = layout.to(self.device)
+            depth = torch.empty(len(pos), self.cam.height, self.cam.width, device=self.device)
+            for i in layout.unique().tolist():
+                mine = layout == i
+                depth[mine] = render_torch(self.geometry.layout(i), origin[mine], rot[mine], self.cam)
         else:
             from pafl.sensors.depth_torch import render_torch
 

@@ -43,6 +43,7 @@ class FastScene:
         shape: ``(M, 3)`` cylinder ``r, z_min, z_max``; box half extents; annulus ``r_in, r_out, half_thickness``.
         sphere: ``(M, 4)`` bounding sphere ``x, y, z, radius``.
         corners: ``(M, 8, 3)`` bounding-box corners, corner ``k`` at ``(±, ±, ±)`` by bits 0, 1, 2 of ``k``.
+        off: ``(L + 1,)`` int64: layout ``l`` of a bank (:meth:`Geometry.stack`) owns primitives ``off[l]:off[l+1]``.
     """
 
     kind: np.ndarray
@@ -50,9 +51,17 @@ class FastScene:
     shape: np.ndarray
     sphere: np.ndarray
     corners: np.ndarray
+    off: np.ndarray
 
     @classmethod
     def from_geometry(cls, g: Geometry) -> FastScene:
+        """The scene of every layout of ``g``, one block per layout (boxes first within each)."""
+        blocks = [cls._one(g.layout(i) if g.num_layouts > 1 else g) for i in range(g.num_layouts)]
+        off = np.concatenate(([0], np.cumsum([len(b[0]) for b in blocks]))).astype(np.int64)
+        return cls(*(np.ascontiguousarray(np.concatenate([b[k] for b in blocks])) for k in range(5)), off)
+
+    @staticmethod
+    def _one(g: Geometry) -> tuple[np.ndarray, ...]:
         f64 = lambda t: t.detach().cpu().double().numpy().reshape(-1, t.shape[-1] if t.dim() > 1 else 1)  # noqa: E731
         cyl, bc, bh, by, ann = f64(g.cylinders), f64(g.box_center), f64(g.box_half), f64(g.box_yaw)[:, 0], f64(g.annuli)
         nb_, nc, na = len(bc), len(cyl), len(ann)
@@ -72,11 +81,20 @@ class FastScene:
                             centre[:, None, 2] + local[..., 2]), -1)
         sphere = np.c_[centre, np.linalg.norm(half, axis=-1)]
         arr = lambda x: np.ascontiguousarray(x, dtype=np.float64)  # noqa: E731
-        return cls(kind, arr(frame).reshape(-1, 5), arr(shape).reshape(-1, 3), arr(sphere).reshape(-1, 4),
-                   arr(corners).reshape(-1, 8, 3))
+        return (kind, arr(frame).reshape(-1, 5), arr(shape).reshape(-1, 3), arr(sphere).reshape(-1, 4),
+                arr(corners).reshape(-1, 8, 3))
+
+    def layouts(self, layout: torch.Tensor | None, n: int) -> np.ndarray:
+        """``(n,)`` int64 layout per env (zeros for a one-layout scene); a bank needs ``layout``."""
+        if layout is None:
+            if len(self.off) > 2:
+                raise ValueError(f"depth: the scene holds {len(self.off) - 1} layouts; give layout=")
+            return np.zeros(n, dtype=np.int64)
+        return layout.detach().cpu().to(torch.int64).contiguous().numpy()
 
 
-def render_numba(scene: FastScene, origin_w: torch.Tensor, rot_wc: torch.Tensor, cam: CameraConfig) -> torch.Tensor:
+def render_numba(scene: FastScene, origin_w: torch.Tensor, rot_wc: torch.Tensor, cam: CameraConfig,
+                 layout: torch.Tensor | None = None) -> torch.Tensor:
     """Noise-free depth images, numba kernel.
 
     Args:
@@ -84,6 +102,7 @@ def render_numba(scene: FastScene, origin_w: torch.Tensor, rot_wc: torch.Tensor,
         origin_w: ``(N, 3)`` camera centres, world frame, metres (CPU).
         rot_wc: ``(N, 3, 3)`` camera -> world rotations (CPU).
         cam: intrinsics and range.
+        layout: ``(N,)`` each env's layout in a bank of layouts (None: the one layout).
 
     Returns:
         ``(N, H, W)`` float32 z-depth in ``[0, max_range]``.
@@ -92,8 +111,8 @@ def render_numba(scene: FastScene, origin_w: torch.Tensor, rot_wc: torch.Tensor,
     org = origin_w.detach().cpu().double().contiguous().numpy()
     rot = rot_wc.detach().cpu().double().contiguous().numpy()
     out = torch.empty((org.shape[0], cam.height, cam.width), dtype=torch.float32)
-    depth_kernel(org, rot, a, b, cam.focal, float(cam.max_range), cam.cull_radius(), scene.kind, scene.frame,
-                 scene.shape, scene.sphere, scene.corners, out.numpy())
+    depth_kernel(org, rot, a, b, cam.focal, float(cam.max_range), cam.cull_radius(), scene.layouts(layout, len(org)),
+                 scene.off, scene.kind, scene.frame, scene.shape, scene.sphere, scene.corners, out.numpy())
     return out
 
 
@@ -201,7 +220,7 @@ def _screen_rect(corners, o, rot, f, w, h, far, cc, box):
 
 # ---------------------------------------------------------------------- the kernel
 @nb.njit(**_PAR)
-def depth_kernel(org, rot, a, b, f, far, reach, kind, frame, shape, sphere, corners, out):
+def depth_kernel(org, rot, a, b, f, far, reach, lay, off, kind, frame, shape, sphere, corners, out):
     n_env, h, w = out.shape
     for n in nb.prange(n_env):
         img = out[n]
@@ -209,7 +228,7 @@ def depth_kernel(org, rot, a, b, f, far, reach, kind, frame, shape, sphere, corn
         o, r = org[n], rot[n]
         cc = np.empty((8, 3))
         box = np.empty(5)
-        for k in range(kind.shape[0]):
+        for k in range(off[lay[n]], off[lay[n] + 1]):
             sx, sy, sz = sphere[k, 0] - o[0], sphere[k, 1] - o[1], sphere[k, 2] - o[2]
             if math.sqrt(sx * sx + sy * sy + sz * sz) - sphere[k, 3] > reach:
                 continue
@@ -240,3 +259,74 @@ def _raster(img, kind, fr, sh, o, r, a, b, zmin, i0, i1, j0, j1):
             t = _ray_t(kind, lx, ly, lz, rx + aj * e1x, ry + aj * e1y, rz + aj * e1z, p0, p1, p2)
             if t < img[i, j]:
                 img[i, j] = t
+
+
+# ---------------------------------------------------------------------- free rays (the teacher's range ring)
+_AZ_BINS = 64  # world-azimuth bins of the range kernel's rays
+
+
+@nb.njit(cache=True, inline="always")
+def _az_bin(a):
+    return int(math.floor((a + math.pi) / (2.0 * math.pi) * _AZ_BINS))
+
+
+@nb.njit(cache=True, inline="always")
+def _ray_test(o, dirs_n, k, kind, fr, sh, out_n):
+    """The exact test of ray ``k`` at one primitive; keeps the nearer return."""
+    cs, sn = fr[3], fr[4]
+    vx, vy, vz = o[0] - fr[0], o[1] - fr[1], o[2] - fr[2]
+    dx, dy, dz = dirs_n[k, 0], dirs_n[k, 1], dirs_n[k, 2]
+    t = _ray_t(kind, cs * vx + sn * vy, -sn * vx + cs * vy, vz, cs * dx + sn * dy, -sn * dx + cs * dy, dz,
+               sh[0], sh[1], sh[2])
+    if t < out_n[k]:
+        out_n[k] = t
+
+
+@nb.njit(**_PAR)
+def range_kernel(org, dirs, far, lay, off, kind, frame, shape, sphere, out):
+    """Distance along each unit ray ``dirs[n, k]`` (world frame) from ``org[n]`` to the first surface of env
+    ``n``'s layout, ``far`` where none is nearer.
+
+    Culling: a primitive whose bounding sphere lies beyond ``far`` is skipped. A vertical cylinder outside which
+    the origin stands (in x-y) can only be hit by rays whose x-y direction lies within ``asin(r / d)`` of its
+    bearing: the rays are binned by world azimuth, and only those bins are tested. Other primitives test every
+    ray whose line meets their bounding sphere."""
+    n_env, n_ray = out.shape
+    for n in nb.prange(n_env):
+        o, dn, on = org[n], dirs[n], out[n]
+        start = np.zeros(_AZ_BINS + 1, dtype=np.int64)
+        idx = np.empty(n_ray, dtype=np.int64)
+        bins = np.empty(n_ray, dtype=np.int64)
+        for k in range(n_ray):
+            on[k] = far
+            bins[k] = min(_az_bin(math.atan2(dn[k, 1], dn[k, 0])), _AZ_BINS - 1)
+            start[bins[k] + 1] += 1
+        for b in range(_AZ_BINS):
+            start[b + 1] += start[b]
+        fill = start[:-1].copy()
+        for k in range(n_ray):
+            idx[fill[bins[k]]] = k
+            fill[bins[k]] += 1
+        for p in range(off[lay[n]], off[lay[n] + 1]):
+            sx, sy, sz = sphere[p, 0] - o[0], sphere[p, 1] - o[1], sphere[p, 2] - o[2]
+            rad = sphere[p, 3]
+            d2 = sx * sx + sy * sy + sz * sz
+            if math.sqrt(d2) - rad > far:
+                continue
+            if kind[p] == _CYL:
+                r = shape[p, 0]
+                dxy = math.sqrt(sx * sx + sy * sy)
+                if dxy > r:
+                    beta = math.atan2(sy, sx)
+                    w = math.asin(r / dxy) + 1e-9
+                    b0, b1 = _az_bin(beta - w), _az_bin(beta + w)
+                    for b in range(b0, b1 + 1):
+                        bb = b % _AZ_BINS
+                        for j in range(start[bb], start[bb + 1]):
+                            _ray_test(o, dn, idx[j], kind[p], frame[p], shape[p], on)
+                    continue
+            for k in range(n_ray):
+                along = sx * dn[k, 0] + sy * dn[k, 1] + sz * dn[k, 2]
+                if (d2 - along * along > rad * rad or along < -rad) and d2 > rad * rad:
+                    continue  # the ray's line misses the sphere, or the sphere lies behind the origin
+                _ray_test(o, dn, k, kind[p], frame[p], shape[p], on)

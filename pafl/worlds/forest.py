@@ -23,6 +23,15 @@ def forest(seed: int = 0, num_columns: int = 60, half_size: float = 10.0, height
         radius: column radius range (m), drawn uniformly.
         keep_out: columns keep this far (m, surface) from the case starts and goals.
     """
+    checks = [(isinstance(num_columns, int) and num_columns >= 0, "num_columns", num_columns, "an integer >= 0"),
+              (half_size > 2.0, "half_size", half_size, "> 2 m (the cases lie 2 m inside it)"),
+              (height > 0.1, "height", height, "> 0.1 m (the floor and roof plates)"),
+              (len(radius) == 2 and 0.0 < radius[0] <= radius[1], "radius", list(radius),
+               "[min, max] with 0 < min <= max"),
+              (keep_out >= 0.0, "keep_out", keep_out, ">= 0 m")]
+    for ok, key, value, want in checks:
+        if not ok:
+            raise ValueError(f"world.{key}={value!r}: must be {want}")
     g = torch.Generator().manual_seed(seed)
     z = 0.5 * height
     span = half_size - 2.0

@@ -1,0 +1,116 @@
+"""``pafl-generalise [--families forest rooms] [--layouts N] [--runs R]``: every policy on unseen test layouts.
+
+Per family of ``assets/generalise.yaml``: its drawn world's test split (``world.splits.test``, never trained on)
+is flown by the family's policies (the drawn-world teachers and students), by the fixed-map Table I rows of its
+kind (``<policy>_fixed_map``, from ``assets/table1.yaml``) and by the classical planner. Writes
+``generalise.json``, ``generalise.md`` and ``generalise.png`` to ``--out`` (default runs/generalise); prints the
+table with each family's test seed range.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import yaml
+
+from pafl.cli.common import USER_ERRORS, compose, load_run_config, report_error
+
+MANIFEST = Path("assets/generalise.yaml")
+TABLE1 = Path("assets/table1.yaml")
+_FAMILY_KEYS = {"world", "fixed_map", "policies"}
+
+
+def read_manifest(path: Path) -> dict:
+    """``{family: {world, fixed_map, policies}}``, checked: each key known, each policy a path."""
+    if not path.is_file():
+        raise FileNotFoundError(f"no manifest at {path}")
+    spec = yaml.safe_load(path.read_text()) or {}
+    for fam, entry in spec.items():
+        if not isinstance(entry, dict) or set(entry) - _FAMILY_KEYS or "world" not in entry:
+            raise ValueError(f"{path}: {fam}: give {{world: <configs/world name>, fixed_map: <Table I world>, "
+                             f"policies: {{<name>: <asset dir>}}}}; got {entry!r}")
+    return spec
+
+
+def fixed_map_rows(world: str | None) -> dict[str, str]:
+    """The state rows of a Table I world (``assets/table1.yaml``), named ``<policy>_fixed_map``."""
+    if world is None or not TABLE1.is_file():
+        return {}
+    rows = (yaml.safe_load(TABLE1.read_text()) or {}).get(world) or {}
+    if "rows" in rows and isinstance(rows["rows"], dict):  # a manifest with per-row fields
+        rows = rows["rows"]
+    out = {}
+    for name in ("teacher_pa", "state_nonpa"):
+        entry = rows.get(name)
+        path = entry.get("path") if isinstance(entry, dict) else entry
+        if path:
+            out[f"{name}_fixed_map"] = str(path)
+    return out
+
+
+def main(argv: list[str] | None = None) -> None:
+    ap = argparse.ArgumentParser(prog="pafl-generalise", description=__doc__.splitlines()[0])
+    ap.add_argument("--families", nargs="+", default=None, help="families of the manifest (default: all)")
+    ap.add_argument("--manifest", type=Path, default=MANIFEST)
+    ap.add_argument("--layouts", type=int, default=None, help="fly the first N test layouts (default: all)")
+    ap.add_argument("--runs", type=int, default=1, help="flights per test case (default 1)")
+    ap.add_argument("--no-classical", action="store_true", help="leave the classical planner's row out")
+    ap.add_argument("--no-fixed-map", action="store_true", help="leave the fixed-map Table I rows out")
+    ap.add_argument("--out", type=Path, default=Path("runs/generalise"))
+    args = ap.parse_args(argv)
+    try:
+        run(args)
+    except USER_ERRORS as e:
+        raise report_error("pafl-generalise", e) from None
+
+
+def run(args: argparse.Namespace) -> None:
+    from tqdm import tqdm
+
+    from pafl.dynamics import QuadParams
+    from pafl.eval import generalise as gen
+    from pafl.eval.evaluate import student_or_teacher
+    from pafl.training import run_checkpoint
+
+    spec = read_manifest(args.manifest)
+    families = args.families or list(spec)
+    unknown = sorted(set(families) - set(spec))
+    if unknown:
+        raise ValueError(f"--families: {unknown} not in {args.manifest} (it has {', '.join(spec)})")
+    if args.runs < 1:
+        raise ValueError(f"--runs {args.runs}: give >= 1")
+    rows, banks = [], {}
+    for fam in families:
+        entry = spec[fam]
+        base = compose([f"world={entry['world']}"])
+        bank = gen.test_bank(base["world"], count=args.layouts)
+        banks[fam] = bank
+        gen.log(f"pafl-generalise: {fam}: {bank.describe()}")
+        bounds = gen.case_bounds(bank, QuadParams.from_dict(dict(base["quad"])))
+        policies = dict(entry.get("policies") or {})
+        if not args.no_fixed_map:
+            policies.update(fixed_map_rows(entry.get("fixed_map")))
+        for name, where in policies.items():
+            ckpt = run_checkpoint(where)
+            cfg = gen.flight_config(load_run_config(ckpt.parent), base["world"], args.runs)
+            loader, _ = student_or_teacher(ckpt, None, "teacher")
+            flights, cases = gen.fly_policy(cfg, bank, ckpt, loader, args.runs)
+            rows.append(gen.summarise(fam, name, where, bank, flights, cases, bounds))
+            gen.log(f"  {name}: {100 * rows[-1].success_rate:.1f} % of {rows[-1].flights}")
+        if not args.no_classical:
+            ccfg = compose([f"world={entry['world']}", "policy=classical"])
+            ccfg = gen.flight_config(ccfg, base["world"], args.runs)
+            bar = tqdm(total=len(bank.cases), desc=f"classical on {fam}", file=sys.stderr, leave=False)
+            flights, cases = gen.fly_classical(ccfg, bank, args.runs, progress=bar.update)
+            bar.close()
+            rows.append(gen.summarise(fam, "classical", "policy=classical", bank, flights, cases, bounds))
+            gen.log(f"  classical: {100 * rows[-1].success_rate:.1f} % of {rows[-1].flights}")
+    gen.write(rows, args.out, banks)
+    print((args.out / "generalise.md").read_text())
+    print(f"pafl-generalise: {args.out / 'generalise.json'}, generalise.md, generalise.png")
+
+
+if __name__ == "__main__":
+    main()

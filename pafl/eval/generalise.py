@@ -1,0 +1,188 @@
+"""Policies flown on layouts they have never seen: every case of a family's test split, one row per policy.
+
+:func:`generalise` takes, per family, the family's world section (its test split is flown) and the policies to
+fly there: the drawn-world teachers (and students), the fixed-map Table I rows (``<policy>_fixed_map``, the
+memorisation baseline: trained on one map, flown on new layouts of its kind) and the classical planner. Each
+policy flies every test case ``runs`` times from around its start; a row holds the success rate with its Wilson
+interval, the mean time of the successful flights and their mean time over each flight's point-mass bound
+(the straight-line bound of its case, :func:`pafl.eval.pmm.pmm_bound_for_case`).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import sys
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import torch
+
+from pafl.dynamics import QuadParams
+from pafl.eval.flights import Flight, bank_env, evaluation_env, fly_case
+from pafl.eval.stats import wilson_interval
+from pafl.experiment import build_world
+from pafl.path.prm import PER_CASE_KEY
+from pafl.worlds.bank import LayoutBank, bank_of
+
+PolicyLoader = Callable[[dict[str, Any], Any, Any], Callable[[Any], Any]]
+
+
+@dataclass
+class Row:
+    """One policy on one family's test layouts."""
+
+    family: str
+    policy: str
+    layouts: int
+    seeds: str
+    flights: int
+    success_rate: float
+    success_lo: float
+    success_hi: float
+    time_mean_s: float | None
+    time_over_pmm: float | None
+    crash_rate: float
+    source: str
+
+
+def test_bank(world_section: Mapping[str, Any], device: str = "cpu", count: int | None = None) -> LayoutBank:
+    """The test split of a drawn world section (``count`` of its layouts, from its first seed, if given)."""
+    sec = copy.deepcopy(dict(world_section))
+    sec["split"] = "test"
+    if count is not None:
+        first, have = sec["splits"]["test"]
+        if not 1 <= count <= have:
+            raise ValueError(f"--layouts {count}: the test split holds {have} layouts (world.splits.test)")
+        sec["splits"] = {**sec["splits"], "test": [first, count]}
+    bank = bank_of(build_world({"world": sec}, device))
+    if bank is None:
+        raise ValueError(f"world '{sec.get('name')}' is not a drawn world (world=drawn_forest, drawn_rooms)")
+    return bank
+
+
+def flight_config(run_cfg: Mapping[str, Any], world_section: Mapping[str, Any], runs: int) -> dict[str, Any]:
+    """A policy's own run config, flown on the test split: its world replaced, the planner's per-case settings of
+    its map dropped (a drawn layout plans its own paths), no guard."""
+    cfg = copy.deepcopy(dict(run_cfg))
+    cfg["world"] = {**copy.deepcopy(dict(world_section)), "split": "test"}
+    cfg["path"] = {k: v for k, v in (cfg.get("path") or {}).items() if k not in (PER_CASE_KEY, "via")}
+    cfg["eval"] = {**(cfg.get("eval") or {}), "runs_per_case": runs, "start": None}
+    cfg.pop("guard", None)
+    return cfg
+
+
+def fly_policy(cfg: dict[str, Any], bank: LayoutBank, checkpoint: Any, loader: PolicyLoader,
+               runs: int) -> tuple[list[Flight], torch.Tensor]:
+    """Every case of ``bank`` flown ``runs`` times in one batched env; returns the flights and each flight's case."""
+    env = bank_env(cfg, bank, runs)
+    policy = loader(cfg, checkpoint, env)
+    flights = fly_case(env, policy)
+    return flights, torch.arange(env.num_envs) % len(bank.cases)
+
+
+def fly_classical(cfg: dict[str, Any], bank: LayoutBank, runs: int,
+                  progress: Callable[[], None] | None = None) -> tuple[list[Flight], torch.Tensor]:
+    """The classical planner on every test case: one single-case env per case (it plans each case's trajectory with
+    the layout's map and guiding path, :mod:`pafl.classical.policy`)."""
+    from pafl.classical.policy import policy_loader
+
+    flights, cases = [], []
+    for c in range(len(bank.cases)):
+        layout = bank.layouts[bank.case_layout[c]]
+        k = bank.case_group[c]
+        ccfg = copy.deepcopy(cfg)
+        ccfg["path"] = {**(cfg.get("path") or {}), **(cfg["world"].get("path") or {})}
+        ccfg["path"][PER_CASE_KEY] = {k: {"via": [list(v) for v in _layout_via(layout, k)]}}
+        env = evaluation_env(ccfg, k, runs, world=layout)  # the bank's planner settings: its very (cached) path
+        flights += fly_case(env, policy_loader(ccfg, None, env))
+        cases += [c] * runs
+        if progress is not None:
+            progress()
+    return flights, torch.tensor(cases)
+
+
+def _layout_via(layout, k: int):
+    from pafl.worlds.bank import _via
+
+    return _via(layout, layout.cases[k])
+
+
+def summarise(family: str, policy: str, source: str, bank: LayoutBank, flights: list[Flight], cases: torch.Tensor,
+              bounds: torch.Tensor) -> Row:
+    """A :class:`Row`: success with its Wilson interval, mean time and mean time over each flight's bound."""
+    n = len(flights)
+    won = [i for i, f in enumerate(flights) if f.success]
+    lo, hi = wilson_interval(len(won), n)
+    times = [flights[i].time_s for i in won]
+    ratios = [flights[i].time_s / float(bounds[int(cases[i])]) for i in won]
+    return Row(family=family, policy=policy, layouts=bank.count, seeds=bank.seed_range, flights=n,
+               success_rate=len(won) / n, success_lo=lo, success_hi=hi,
+               time_mean_s=sum(times) / len(times) if times else None,
+               time_over_pmm=sum(ratios) / len(ratios) if ratios else None,
+               crash_rate=sum(f.crashed for f in flights) / n, source=str(source))
+
+
+def case_bounds(bank: LayoutBank, quad: QuadParams) -> torch.Tensor:
+    """``(C,)`` s: each test case's straight-line point-mass bound."""
+    from pafl.eval.pmm import pmm_bound_for_case
+
+    return torch.tensor([pmm_bound_for_case(bank, c, quad) for c in bank.cases])
+
+
+def write(rows: list[Row], out: Path, banks: Mapping[str, LayoutBank]) -> None:
+    """``generalise.json`` (the rows), ``generalise.md`` (a table per family, its test seeds above it) and
+    ``generalise.png`` (success with its interval per policy and family)."""
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "generalise.json").write_text(json.dumps([asdict(r) for r in rows], indent=1))
+    (out / "generalise.md").write_text(markdown(rows, banks))
+    plot(rows, out / "generalise.png")
+
+
+def markdown(rows: list[Row], banks: Mapping[str, LayoutBank]) -> str:
+    lines = ["# Policies on layouts they have never seen", ""]
+    for fam, bank in banks.items():
+        lines += [f"## {fam}: {bank.count} test layouts ({bank.seed_range}), {len(bank.cases)} cases", "",
+                  "| policy | flights | success | 95 % interval | time (s) | time / PMM | crashes |",
+                  "|---|---|---|---|---|---|---|"]
+        for r in (r for r in rows if r.family == fam):
+            t = "–" if r.time_mean_s is None else f"{r.time_mean_s:.2f}"
+            x = "–" if r.time_over_pmm is None else f"{r.time_over_pmm:.2f}"
+            lines.append(f"| {r.policy} | {r.flights} | {100 * r.success_rate:.1f} % | "
+                         f"[{100 * r.success_lo:.1f}, {100 * r.success_hi:.1f}] | {t} | {x} | "
+                         f"{100 * r.crash_rate:.1f} % |")
+        lines.append("")
+    lines.append("Success: reaching the goal without contact within the time limit, from a start drawn around the "
+                 "case start; interval: Wilson's; time / PMM: mean over successful flights of the flight time over "
+                 "its case's straight-line point-mass bound. Generated by `pafl-generalise` from generalise.json.")
+    return "\n".join(lines) + "\n"
+
+
+def plot(rows: list[Row], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fams = list(dict.fromkeys(r.family for r in rows))
+    fig, axes = plt.subplots(1, len(fams), figsize=(5.5 * len(fams), 3.6), squeeze=False)
+    for ax, fam in zip(axes[0], fams):
+        mine = [r for r in rows if r.family == fam]
+        y = [100 * r.success_rate for r in mine]
+        err = [[100 * (r.success_rate - r.success_lo) for r in mine], [100 * (r.success_hi - r.success_rate)
+                                                                       for r in mine]]
+        ax.barh(range(len(mine)), y, xerr=err, color=["C1" if r.policy.endswith("_fixed_map") else "C0" for r in mine])
+        ax.set_yticks(range(len(mine)), [r.policy for r in mine])
+        ax.invert_yaxis()
+        ax.set_xlim(0, 100)
+        ax.set_xlabel("success on unseen test layouts (%)")
+        ax.set_title(f"{fam}: {mine[0].layouts} layouts ({mine[0].seeds})", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def log(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)

@@ -1,0 +1,79 @@
+"""A FlightEnv over a bank of drawn layouts: each env collides with, sees and ranges its own layout; resets draw
+new layouts; the perceiving teacher's observation holds no world position; fixed seeds rerun bit for bit."""
+
+import copy
+
+import pytest
+import torch
+
+from pafl.experiment import build_env
+from tests.helpers import composed
+
+SMALL = ("world=drawn_forest", "world.splits.train=[0,4]", "world.splits.val=[100000,2]",
+         "world.splits.test=[200000,2]", "env.cases=all", "curriculum=none")
+
+
+def _cfg(*extra):
+    return copy.deepcopy(composed(*SMALL, *extra))
+
+
+def test_each_env_collides_with_its_own_layout():
+    env = build_env(_cfg(), num_envs=2)
+    bank = env.world
+    col = bank.layouts[0].geometry.cylinders[0]  # a column of layout 0
+    inside = torch.tensor([float(col[0]), float(col[1]), 1.3])
+    other = bank.layouts[1].geometry.sdf(inside[None])[0]
+    assert float(other) > env.cfg.clearance, "the test needs a point clear in layout 1"
+    env.slot[:] = torch.tensor([0, 2])  # env 0 flies layout 0's case 0, env 1 layout 1's case 0
+    env.dyn.state.pos[:] = inside
+    env._sdf_pos[:] = bank.geometry.sdf(env.dyn.state.pos, layout=env.layout)
+    _, _, done, extras = env.step(env.dyn.hover_action(2))
+    assert done.tolist() == [1.0, 0.0]
+    assert extras["episode"]["Episode/crash"].tolist() == [1.0]
+
+
+def test_resets_draw_new_layouts():
+    env = build_env(_cfg(), num_envs=256)
+    assert set(env.layout.tolist()) == {0, 1, 2, 3}
+    assert env.num_groups == 2 and env.curriculum.num_cases == 2
+
+
+def test_perceive_observation_has_no_world_position():
+    env = build_env(_cfg("env.observation={name: perceive}"), num_envs=8)
+    obs = env.get_observations()["teacher"]
+    assert obs.shape == (8, 32 + 48) and env.num_obs == 80
+    st = env.dyn.state
+    from pafl.math3d import quat_to_matrix
+
+    v_b = (st.vel[:, None, :] @ quat_to_matrix(st.quat)).squeeze(1)
+    torch.testing.assert_close(obs[:, 0:3], v_b)
+    ranges = obs[:, 32:]
+    assert ((ranges > 0) & (ranges <= 5.0)).all()
+    again = env.observation.ring.measure(st.pos, st.quat, env.layout)
+    torch.testing.assert_close(ranges, again)
+
+
+def test_reruns_are_bit_identical():
+    def roll():
+        torch.manual_seed(0)
+        env = build_env(_cfg("env.observation={name: perceive}", "seed=3"), num_envs=64)
+        out = []
+        for _ in range(20):
+            a = torch.rand(64, 4, generator=env.generator) * 2 - 1
+            obs, r, d, _ = env.step(a)
+            out.append(torch.cat((obs["teacher"].flatten(), r, d)))
+        return torch.cat(out)
+
+    assert torch.equal(roll(), roll())
+
+
+@pytest.mark.pybullet
+def test_a_bank_refuses_a_backend_with_its_own_collision_engine():
+    pytest.importorskip("pybullet")
+    with pytest.raises(ValueError, match="draws a layout per env"):
+        build_env(_cfg("dynamics=pybullet"), num_envs=2)
+
+
+def test_path_per_case_is_refused_on_a_bank():
+    with pytest.raises(KeyError, match="path.per_case: world 'columns_forest-train' draws its layouts"):
+        build_env(_cfg("path.per_case={0: {samples: 600}}"), num_envs=2)
