@@ -10,7 +10,7 @@ export WANDB_MODE ?= offline
 # pytest workers of the test targets (pytest-xdist; one torch thread each, tests/conftest.py): one per core here
 TEST_WORKERS ?= 2
 
-.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench ablation ablation-train camera-study lint clean
+.PHONY: install test test-trust test-all demo train train-table1 table1 train-racing-mw student student-racing-mw latency bench generalise ablation ablation-train camera-study lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -37,9 +37,9 @@ test-all: $(STAMP)
 # flies every Columns case from depth alone beside the multi-case teacher (Table I rows), and a strip of the depth
 # frames it acted on, with its actions, shows the camera's view (runs/demo/student/*_depth_strip.png).
 demo: $(STAMP)
-	$(BIN)/pafl-eval assets/columns_teacher --out runs/demo --no-wandb
+	$(BIN)/pafl-eval assets/demo/columns_teacher --out runs/demo --no-wandb
 	$(BIN)/pafl-table1 --worlds columns --policies teacher_pa student_pa --no-classical --out runs/demo/table1
-	$(BIN)/pafl-eval assets/columns_student_all eval.runs_per_case=1 eval.plots=false --out runs/demo/student --no-wandb --depth-strip
+	$(BIN)/pafl-eval assets/demo/columns_student eval.runs_per_case=1 eval.plots=false --out runs/demo/student --no-wandb --depth-strip
 
 # Reproduce the shipped showcase teacher (Columns case 0 only, planner's drone).
 train: $(STAMP)
@@ -69,6 +69,13 @@ latency: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/pafl-bench
+
+# Every policy of assets/generalise.yaml on the unseen test layouts of its drawn world (world.splits.test), beside
+# the fixed-map Table I rows of its kind and the classical planner (on the first CLASSICAL_LAYOUTS layouts: one
+# trajectory optimisation per case): runs/generalise/generalise.{json,md,png}, the test seed range above each table.
+CLASSICAL_LAYOUTS ?= 16
+generalise: $(STAMP)
+	$(BIN)/pafl-generalise --classical-layouts $(CLASSICAL_LAYOUTS) --out runs/generalise
 
 # Table III with statistics: SEEDS distillation seeds from each shipped teacher (PA and k_pa = 0) of each of WORLDS,
 # every student and teacher flown RUNS times per case; comparison.md/json (mean over seeds with its t interval,

@@ -13,4 +13,4 @@ from pafl import (  # noqa: F401
 )
 from pafl.dynamics import pybullet_backend  # noqa: F401  (imports pybullet only when built)
 from pafl.env import observations  # noqa: F401  (the teacher's observation sets)
-from pafl.worlds import bank, families, forest  # noqa: F401  (drawn worlds and their families)
+from pafl.worlds import bank, bench_layouts, families, forest  # noqa: F401  (drawn worlds, their families, bench)

@@ -47,3 +47,16 @@ def test_the_plugin_terms_are_summed_per_episode():
     torch.testing.assert_close(ep["Episode_Reward/altitude"], torch.full((2,), -0.05), atol=2e-3, rtol=0)
     torch.testing.assert_close(ep["Episode_Reward/tilt"], torch.full((2,), -0.05 * (1 - math.cos(roll))),
                                atol=2e-3, rtol=0)
+
+
+def test_the_plugin_layout_family_draws_a_bank():
+    """A family added by a plugin: its world option composes and its bank draws layouts with clear paths."""
+    from pafl.experiment import build_world
+
+    cfg = copy.deepcopy(composed("world=drawn_slalom", "world.splits.train=[0,2]"))
+    bank = build_world(cfg)
+    assert bank.family == "slalom" and bank.count == 2 and len(bank.cases) == 2
+    for c, path in enumerate(bank.case_paths):
+        v = path.vertices
+        lay = torch.full((len(v) - 1,), bank.case_layout[c])
+        assert bank.geometry.segment_clear(v[:-1], v[1:], 0.45, layout=lay).all()

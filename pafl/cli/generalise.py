@@ -56,6 +56,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--manifest", type=Path, default=MANIFEST)
     ap.add_argument("--layouts", type=int, default=None, help="fly the first N test layouts (default: all)")
     ap.add_argument("--runs", type=int, default=1, help="flights per test case (default 1)")
+    ap.add_argument("--classical-layouts", type=int, default=16, metavar="K",
+                    help="the classical planner flies the first K test layouts (one trajectory optimisation per case, "
+                         "~10 s each here; default 16)")
     ap.add_argument("--no-classical", action="store_true", help="leave the classical planner's row out")
     ap.add_argument("--no-fixed-map", action="store_true", help="leave the fixed-map Table I rows out")
     ap.add_argument("--out", type=Path, default=Path("runs/generalise"))
@@ -102,10 +105,11 @@ def run(args: argparse.Namespace) -> None:
         if not args.no_classical:
             ccfg = compose([f"world={entry['world']}", "policy=classical"])
             ccfg = gen.flight_config(ccfg, base["world"], args.runs)
-            bar = tqdm(total=len(bank.cases), desc=f"classical on {fam}", file=sys.stderr, leave=False)
-            flights, cases = gen.fly_classical(ccfg, bank, args.runs, progress=bar.update)
+            sub = gen.test_bank(base["world"], count=min(args.classical_layouts, bank.count))
+            bar = tqdm(total=len(sub.cases), desc=f"classical on {fam}", file=sys.stderr, leave=False)
+            flights, cases = gen.fly_classical(ccfg, sub, args.runs, progress=bar.update)
             bar.close()
-            rows.append(gen.summarise(fam, "classical", "policy=classical", bank, flights, cases, bounds))
+            rows.append(gen.summarise(fam, "classical", "policy=classical", sub, flights, cases, bounds[:len(sub.cases)]))
             gen.log(f"  classical: {100 * rows[-1].success_rate:.1f} % of {rows[-1].flights}")
     gen.write(rows, args.out, banks)
     print((args.out / "generalise.md").read_text())

@@ -66,6 +66,9 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     ev = eval_settings(cfg)
     runs = int(ev.runs_per_case)
     world = build_world(cfg, str(cfg["device"]))
+    if getattr(world, "case_layout", None) is not None:  # a bank of drawn layouts (pafl.worlds.bank)
+        raise ValueError(f"world '{world.name}' draws a layout per env ({len(world.cases)} cases): fly a policy on "
+                         "a drawn world's unseen test layouts with pafl-generalise (make generalise)")
     cases = eval_cases(cfg, world)
     quad = QuadParams.from_dict(dict(cfg["quad"]))
     paper = paper_rows()

@@ -145,12 +145,12 @@ def markdown(rows: list[Row], banks: Mapping[str, LayoutBank]) -> str:
     lines = ["# Policies on layouts they have never seen", ""]
     for fam, bank in banks.items():
         lines += [f"## {fam}: {bank.count} test layouts ({bank.seed_range}), {len(bank.cases)} cases", "",
-                  "| policy | flights | success | 95 % interval | time (s) | time / PMM | crashes |",
-                  "|---|---|---|---|---|---|---|"]
+                  "| policy | layouts | flights | success | 95 % interval | time (s) | time / PMM | crashes |",
+                  "|---|---|---|---|---|---|---|---|"]
         for r in (r for r in rows if r.family == fam):
             t = "–" if r.time_mean_s is None else f"{r.time_mean_s:.2f}"
             x = "–" if r.time_over_pmm is None else f"{r.time_over_pmm:.2f}"
-            lines.append(f"| {r.policy} | {r.flights} | {100 * r.success_rate:.1f} % | "
+            lines.append(f"| {r.policy} | {r.layouts} | {r.flights} | {100 * r.success_rate:.1f} % | "
                          f"[{100 * r.success_lo:.1f}, {100 * r.success_hi:.1f}] | {t} | {x} | "
                          f"{100 * r.crash_rate:.1f} % |")
         lines.append("")

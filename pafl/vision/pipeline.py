@@ -140,6 +140,7 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     if not f.is_file():
         raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
     run = yaml.safe_load(f.read_text())
+    _check_drawn_worlds(run.get("world") or {}, cfg.get("world") or {}, checkpoint)
     differ = [k for k in TEACHER_MUST_MATCH if run.get(k) != cfg.get(k)]
     if differ:
         k = differ[0]
@@ -163,6 +164,20 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     if run.get("path") is not None:
         out["path"] = copy.deepcopy(run["path"])
     return out
+
+
+def _check_drawn_worlds(teacher: dict[str, Any], student: dict[str, Any], checkpoint: Path) -> None:
+    """A student of a drawn world distils on its training layouts only, from a teacher trained on the same family."""
+    if student.get("name") != "drawn":
+        return
+    if student.get("split", "train") != "train":
+        raise ValueError(f"world.split={student.get('split')!r}: a student distils on the training layouts only "
+                         "(world.splits.train); the val and test layouts are never trained on")
+    fam, tfam = (student.get("family") or {}).get("name"), (teacher.get("family") or {}).get("name")
+    if teacher.get("name") != "drawn" or fam != tfam:
+        raise ValueError(f"world.family: the teacher {checkpoint} was trained on "
+                         f"{tfam or teacher.get('file') or teacher.get('name')!r}, this student distils on drawn "
+                         f"{fam!r} layouts; distil from a teacher of the same family")
 
 
 def student_paper(tcfg: dict[str, Any]) -> str:
