@@ -109,7 +109,8 @@ def run(args: argparse.Namespace) -> None:
             bar = tqdm(total=len(sub.cases), desc=f"classical on {fam}", file=sys.stderr, leave=False)
             flights, cases = gen.fly_classical(ccfg, sub, args.runs, progress=bar.update)
             bar.close()
-            rows.append(gen.summarise(fam, "classical", "policy=classical", sub, flights, cases, bounds[:len(sub.cases)]))
+            rows.append(gen.summarise(fam, "classical", "policy=classical", sub, flights, cases,
+                                      bounds[:len(sub.cases)]))
             gen.log(f"  classical: {100 * rows[-1].success_rate:.1f} % of {rows[-1].flights}")
     gen.write(rows, args.out, banks)
     print((args.out / "generalise.md").read_text())
