@@ -1,27 +1,75 @@
-"""Every shipped run dir (assets/) still passes the checks pafl-eval makes before flying it: a change of a
-config rule or default must not lock out the checkpoints shipped under older settings."""
+"""What assets/ ships: every directory named by a manifest, every checksum a manifest gives verified, the Table I
+manifest generated from them; every shipped run dir still passes the checks pafl-eval makes before flying it (a
+change of a config rule or default must not lock out the checkpoints shipped under older settings)."""
 
 from __future__ import annotations
 
+import shutil
 from pathlib import Path
 
 import pytest
+import yaml
 
+from pafl.assets import ManifestError, load_manifest, manifests, table1_text, unnamed_dirs, verify
 from pafl.cli.common import load_run_config
 from pafl.experiment import eval_settings, train_settings
 from pafl.validation import check_values
 
 ROOT = Path(__file__).resolve().parents[1]
-RUN_DIRS = sorted(p.parent for p in (ROOT / "assets").rglob("config.yaml"))
+ASSETS = ROOT / "assets"
+MANIFESTS = manifests(ASSETS)
+POLICY_DIRS = [m.parent for m in MANIFESTS if load_manifest(m)["kind"] != "study"]
+
+
+def test_the_tree_ships_the_table1_rows_the_demo_and_the_studies():
+    kinds = [load_manifest(m)["kind"] for m in MANIFESTS]
+    assert kinds.count("table1") == 16 and kinds.count("demo") == 2 and kinds.count("study") == 2
+
+
+@pytest.mark.parametrize("manifest", MANIFESTS, ids=lambda p: str(p.parent.relative_to(ASSETS)))
+def test_every_checksum_a_manifest_gives_matches(manifest):
+    verify(manifest)
+
+
+def test_every_directory_in_assets_is_named_by_a_manifest():
+    assert unnamed_dirs(ASSETS) == []
+    loose = [f for f in ASSETS.iterdir() if f.is_file() and f.name != "table1.yaml"]
+    assert loose == [], "assets/ holds directories with manifests and the generated table1.yaml only"
+
+
+def test_the_table1_manifest_is_generated_from_the_policies_manifests():
+    assert (ASSETS / "table1.yaml").read_text() == table1_text(ASSETS), "run make manifests"
+
+
+def test_a_checksum_that_does_not_match_names_the_file_and_key(tmp_path):
+    from pafl.eval.table1 import load_manifest as load_table1
+
+    run = tmp_path / "assets" / "table1" / "racing" / "teacher_pa"
+    shutil.copytree(ASSETS / "table1" / "racing" / "teacher_pa", run)
+    (tmp_path / "assets" / "table1.yaml").write_text(yaml.safe_dump({"racing": {"teacher_pa": str(
+        run.relative_to(tmp_path))}}))
+    load_table1(tmp_path / "assets" / "table1.yaml")  # as shipped: it loads
+    ckpt = run / load_manifest(run)["checkpoint"]
+    ckpt.write_bytes(ckpt.read_bytes() + b"\0")
+    with pytest.raises(ManifestError, match=rf"^{run / 'manifest.yaml'}: sha256: {ckpt.name} hashes to [0-9a-f]{{64}}, "
+                                            r"the manifest says [0-9a-f]{64}$"):
+        load_table1(tmp_path / "assets" / "table1.yaml")  # before anything flies
+
+
+def test_an_unknown_manifest_key_names_the_file(tmp_path):
+    f = tmp_path / "manifest.yaml"
+    f.write_text("kind: demo\ncheckpoint: model_1.pt\nsha: x\n")
+    with pytest.raises(ManifestError, match=rf"^{f}: unknown key\(s\) \['sha'\]"):
+        load_manifest(f)
 
 
 def test_there_are_shipped_runs():
-    assert len(RUN_DIRS) >= 10
+    assert len(POLICY_DIRS) >= 10
 
 
-@pytest.mark.parametrize("run_dir", RUN_DIRS, ids=lambda p: str(p.relative_to(ROOT / "assets")))
+@pytest.mark.parametrize("run_dir", POLICY_DIRS, ids=lambda p: str(p.relative_to(ASSETS)))
 def test_shipped_config_passes_the_evaluation_checks(run_dir):
     cfg = load_run_config(run_dir)
     check_values(cfg)
     train_settings(cfg), eval_settings(cfg)  # the strict reads of the train and eval sections
-    assert any(run_dir.glob("model_*.pt")), f"{run_dir}: no checkpoint beside its config.yaml"
+    assert (run_dir / load_manifest(run_dir)["checkpoint"]).is_file()

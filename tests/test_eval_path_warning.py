@@ -8,8 +8,8 @@ from pathlib import Path
 from pafl.cli.evaluate import path_changes, warn_path_changes
 
 ROOT = Path(__file__).resolve().parents[1]
-TEACHER = ROOT / "assets" / "office_teacher_again" / "model_1497.pt"
-STUDENT = ROOT / "assets" / "office_student_again" / "model_9.pt"
+TEACHER = ROOT / "assets" / "table1" / "office" / "teacher_pa" / "model_1447.pt"
+STUDENT = ROOT / "assets" / "table1" / "office" / "student_pa" / "model_9.pt"
 
 
 def test_path_changes_name_each_changed_key_with_both_values():

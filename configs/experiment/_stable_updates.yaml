@@ -4,7 +4,7 @@ run_name: _stable_updates   # a building block of the Table I teachers and the R
 # batch size and observation frame, so that a run trained on other settings can be trained on with it:
 # - the action std is capped at 1.0 (algo.actor.distribution_cfg.std_range): actions are clipped to [-1, 1],
 #   so noise beyond that costs the return nothing while the entropy bonus pays for it; the Racing MW teachers
-#   trained without a cap ended with std 3.9-13.1 (assets/racing_mw_teacher/model_2650.pt), i.e. the stochastic
+#   trained without a cap ended with std 3.9-13.1 (assets/racing_mw_teacher/model_2650.pt, in git history: docs/assets.md), i.e. the stochastic
 #   policy that training measured flew saturated bang-bang noise, unlike the deterministic mean evaluated;
 # - train.anneal: the adaptive schedule's KL target shrinks 0.01 -> 0.002 and the entropy bonus 0.005 -> 0
 #   over training, so late updates are small and neighbouring checkpoints fly alike;

@@ -1,6 +1,6 @@
 # @package _global_
 # The perception-aware teacher on Columns case 0 only, with the planner's drone (the showcase; the shipped
-# assets/columns_teacher). The Table I teacher for every Columns case is experiment=columns_teacher.
+# assets/demo/columns_teacher). The Table I teacher for every Columns case is experiment=columns_teacher.
 defaults:
   - override /world: columns
   - override /quad: planner

@@ -1,6 +1,6 @@
 # @package _global_
 # The vision student on Columns case 0 (Table I, student column), distilled by DAgger from the shipped
-# PA teacher (assets/columns_teacher/model_500.pt): `pafl-vision experiment=columns_student`.
+# PA teacher (assets/demo/columns_teacher/model_500.pt): `pafl-vision experiment=columns_student`.
 # Teacher frames -> autoencoder -> DAgger -> teacher vs student over 20 runs; ~10 min on this 2-core machine.
 defaults:
   - override /world: columns

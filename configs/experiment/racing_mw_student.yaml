@@ -1,6 +1,6 @@
 # @package _global_
 # The vision student on Racing MW (Table III vision rows), distilled by DAgger from a Racing MW teacher:
-# `pafl-vision experiment=racing_mw_student` (the shipped PA teacher) or
+# `pafl-vision experiment=racing_mw_student` (Table I's PA teacher) or
 # `pafl-vision experiment=racing_mw_student student.teacher=<run>/model_<it>.pt` (e.g. the k_pa = 0 teacher;
 # its run's eval.paper picks the paper's row). `make ablation` runs it after both teachers.
 defaults:
@@ -11,7 +11,7 @@ defaults:
 run_name: racing_mw_student
 env: {case: 0}
 student:
-  teacher: assets/racing_mw_teacher/model_2650.pt   # iteration 2650 (2000 + 1000 resumed), chosen on validation starts
+  teacher: assets/table1/racing_mw/teacher_pa/model_600.pt
   # one flight of the 80 m track is ~9 s (450 steps): every collection pass covers the whole track
   collect: {num_envs: 64, steps: 500}
 # 10 DAgger rounds: the student first flies alone around round 4 (beta 0.06), and its own states only then

@@ -4,7 +4,7 @@
 # r_pa in its penalty form, r_pa - 1 <= 0 (same k_pa, the same gradient in yaw; docs/rewards.md): with the paper's
 # r_pa = exp(-|dpsi|), which pays up to k_pa for every step flown, the Racing PA teacher brakes in the second half of
 # case 0 and flies it at 1.57 x its PMM bound (trained with baseline: 0.0); in the penalty form it flies every case
-# at <= 1.22 x (assets/racing_teacher_pa_penalty, Table I's row). docs/findings.md, "r_pa's penalty form".
+# at <= 1.22 x (Table I's row, assets/table1/racing/teacher_pa). docs/findings.md, "r_pa's penalty form".
 defaults:
   - _stable_updates
   - _stable_ppo

@@ -2,7 +2,7 @@
 # -> the teacher's 4 actions; its hidden state is carried between control steps and zeroed at each episode start.
 # Same teacher, frames and distillers as `student: mlp` (pafl.vision.recurrent; docs/vision.md).
 name: gru
-teacher: assets/columns_teacher/model_500.pt   # PPO checkpoint that labels actions (its config.yaml beside it)
+teacher: assets/demo/columns_teacher/model_500.pt   # PPO checkpoint that labels actions (its config.yaml beside it)
 hidden_dims: [128]           # the MLP head after the GRU
 activation: elu
 inputs: [velocity, rotation]  # state parts beside z, as student=mlp

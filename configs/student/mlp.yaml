@@ -1,6 +1,6 @@
 # The vision student: MLP on [normalised z, normalised v, R(q)] -> the teacher's 4 actions (CTBR).
 name: mlp
-teacher: assets/columns_teacher/model_500.pt   # PPO checkpoint that labels actions (its config.yaml beside it)
+teacher: assets/demo/columns_teacher/model_500.pt   # PPO checkpoint that labels actions (its config.yaml beside it)
 hidden_dims: [256, 256]
 activation: elu
 inputs: [velocity, rotation]  # state parts beside z: the paper's v, R(q); add body_rates (gyro), last_action

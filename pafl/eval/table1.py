@@ -16,6 +16,7 @@ from typing import Any
 
 import yaml
 
+from pafl.assets import MANIFEST_FILE, verify
 from pafl.eval.stats import wilson_interval
 from pafl.runner import checkpoint_spread
 
@@ -26,7 +27,9 @@ WORLD_TITLES = {"columns": "Columns", "office": "Office", "racing": "Racing", "r
 
 
 def load_manifest(path: str | Path) -> dict[str, dict[str, Path]]:
-    """``assets/table1.yaml`` -> {world: {policy: run dir}}, paths relative to the manifest's folder's parent."""
+    """``assets/table1.yaml`` -> {world: {policy: run dir}}, paths relative to the manifest's folder's parent.
+    A run dir with a ``manifest.yaml`` (a shipped policy, :mod:`pafl.assets`) is checked against its sha256 here,
+    before anything flies."""
     p = Path(path)
     if not p.is_file():
         raise FileNotFoundError(f"table1: no manifest {p}")
@@ -38,6 +41,8 @@ def load_manifest(path: str | Path) -> dict[str, dict[str, Path]]:
             if policy not in POLICIES:
                 raise ValueError(f"{p}: {world}.{policy}: unknown policy; use one of {', '.join(POLICIES)}")
             out.setdefault(str(world), {})[policy] = root / str(run)
+            if (root / str(run) / MANIFEST_FILE).is_file():
+                verify(root / str(run))
     return out
 
 

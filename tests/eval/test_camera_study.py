@@ -11,8 +11,8 @@ import pytest
 from pafl.eval.camera_study import markdown, plan_study, plot, settings, study_rows, vfov_for
 from pafl.eval.stats import wilson_interval
 
-MANIFEST = {"racing_mw": {"state_nonpa": Path("assets/racing_mw_nopa"),
-                          "teacher_pa": Path("assets/racing_mw_teacher")}}
+MANIFEST = {"racing_mw": {"state_nonpa": Path("assets/table1/racing_mw/state_nonpa"),
+                          "teacher_pa": Path("assets/table1/racing_mw/teacher_pa")}}
 
 
 def test_vertical_field_of_view_by_hand():

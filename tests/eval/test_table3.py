@@ -58,15 +58,16 @@ def test_plan_jobs_names_what_is_missing(tmp_path):
     with pytest.raises(ValueError, match="world 'moon' has no student experiment"):
         plan_jobs({}, ["moon"], [0], tmp_path)
     with pytest.raises(ValueError, match="office: no shipped state_nonpa teacher"):
-        plan_jobs({"office": {"teacher_pa": Path("assets/office_teacher")}}, ["office"], [0], tmp_path)
-    jobs = plan_jobs({"columns": {"state_nonpa": Path("assets/columns_nopa_all"),
-                                  "teacher_pa": Path("assets/columns_teacher_all")}}, ["columns"], [0, 1], tmp_path)
+        plan_jobs({"office": {"teacher_pa": Path("assets/table1/office/teacher_pa")}}, ["office"], [0], tmp_path)
+    shipped = {"columns": {"state_nonpa": Path("assets/table1/columns/state_nonpa"),
+                           "teacher_pa": Path("assets/table1/columns/teacher_pa")}}
+    jobs = plan_jobs(shipped, ["columns"], [0, 1], tmp_path)
     assert [(j.row, j.seed, j.teacher.name) for j in jobs] == [
-        ("state_nonpa", 0, "model_350.pt"), ("state_nonpa", 1, "model_350.pt"),
-        ("teacher_pa", 0, "model_350.pt"), ("teacher_pa", 1, "model_350.pt")]
+        ("state_nonpa", 0, "model_175.pt"), ("state_nonpa", 1, "model_175.pt"),
+        ("teacher_pa", 0, "model_175.pt"), ("teacher_pa", 1, "model_175.pt")]
     assert jobs[3].run_dir == tmp_path / "columns" / "teacher_pa_s1"
-    one = plan_jobs({"columns": {"state_nonpa": Path("assets/columns_nopa_all"),
-                                 "teacher_pa": Path("assets/columns_teacher_all")}}, ["columns"], [0], tmp_path,
+    one = plan_jobs({"columns": {"state_nonpa": Path("assets/table1/columns/state_nonpa"),
+                                 "teacher_pa": Path("assets/table1/columns/teacher_pa")}}, ["columns"], [0], tmp_path,
                     rows=["teacher_pa"])
     assert [(j.row, j.seed) for j in one] == [("teacher_pa", 0)]
     with pytest.raises(ValueError, match="rows \\['pa'\\]"):

@@ -28,7 +28,7 @@ from tests.helpers import CONFIGS, composed, quad_params, shipped_world
 TILT, LOW, CONTACT, BOUNDS = (1 << REASONS.index(r) for r in ("tilt", "low", "contact", "bounds"))
 RECOVERY = yaml.safe_load((CONFIGS / "guard" / "recovery.yaml").read_text())
 COLUMN = (2.0, 0.0)  # the one column of the test world, r = 0.1
-TEACHER = CONFIGS.parent / "assets" / "columns_teacher"  # the shipped Columns teacher
+TEACHER = CONFIGS.parent / "assets" / "demo" / "columns_teacher"  # the shipped Columns teacher
 
 
 # one pytest-xdist worker runs this module (make test: --dist loadgroup), so its module fixtures run once
@@ -422,7 +422,7 @@ def test_preventable_crashes_count_unflagged_ones_and_those_with_room():
 @pytest.fixture(scope="module")
 def teacher_runs(tmp_path_factory):
     """The shipped Columns teacher, 20 runs of case 0, with the recovery guard: PyBullet under the hitl and
-    stress presets, and clean on both backends (what ``pafl-eval assets/columns_teacher --preset ...`` flies)."""
+    stress presets, and clean on both backends (what ``pafl-eval assets/demo/columns_teacher --preset ...`` flies)."""
     pytest.importorskip("pybullet")
     from pafl.cli.common import load_run_config
     from pafl.cli.evaluate import apply_presets

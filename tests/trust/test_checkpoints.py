@@ -12,7 +12,7 @@ import torch
 from pafl.checkpoints import CheckpointError, load_checkpoint, newest_usable, run_checkpoints, save_atomic
 from tests.trust.util import REPO, Payload
 
-SHIPPED = sorted(REPO.glob("assets/*/model_*.pt"))
+SHIPPED = sorted(REPO.glob("assets/**/model_*.pt"))
 
 
 def _state() -> dict:

@@ -72,8 +72,8 @@ def test_hostile_checkpoint_runs_nothing_on_resume(hostile, tmp_path):
 
 def test_hostile_teacher_runs_nothing_in_vision(tmp_path):
     teacher, marker = tmp_path / "teacher", tmp_path / "payload_ran"
-    shutil.copytree(REPO / "assets" / "columns_teacher", teacher)
-    malicious_copy(REPO / "assets/columns_teacher/model_500.pt", teacher / "model_500.pt", marker)
+    shutil.copytree(REPO / "assets" / "demo" / "columns_teacher", teacher)
+    malicious_copy(REPO / "assets/demo/columns_teacher/model_500.pt", teacher / "model_500.pt", marker)
     p = run([str(BIN / "pafl-vision"), "experiment=vision_smoke", f"student.teacher={teacher / 'model_500.pt'}",
              f"hydra.run.dir={tmp_path / 'vision'}"], cwd=tmp_path, check=False)
     _refused(p, marker, teacher / "model_500.pt")

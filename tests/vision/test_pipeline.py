@@ -121,8 +121,9 @@ def _with(section: str, **values) -> dict:
 def test_teacher_of_another_world_fails_before_running(tmp_path):
     from pafl.vision.pipeline import run_pipeline
 
-    cfg = _with("student", teacher="assets/racing_mw_teacher/model_2650.pt")  # a Racing MW teacher, a Columns student
-    with pytest.raises(ValueError, match=r"student.teacher: .*model_2650.pt was trained with other \['world'.*"
+    # a Racing MW teacher, a Columns student
+    cfg = _with("student", teacher="assets/table1/racing_mw/teacher_pa/model_600.pt")
+    with pytest.raises(ValueError, match=r"student.teacher: .*model_600.pt was trained with other \['world'.*"
                                          r"its world: 'racing_mw'; this experiment's: 'columns'"):
         run_pipeline(cfg, tmp_path / "w")
     assert not (tmp_path / "w").exists()
@@ -132,9 +133,9 @@ def test_teacher_of_another_observation_frame_fails_before_running(tmp_path):
     from pafl.vision.pipeline import run_pipeline
 
     # the multi-case Columns teacher observes in the case_rel frame; the smoke experiment's env in the world frame
-    cfg = _with("student", teacher="assets/columns_teacher_all/model_350.pt")
+    cfg = _with("student", teacher="assets/table1/columns/teacher_pa/model_175.pt")
     cfg["env"]["obs_frame"] = "world"
-    with pytest.raises(ValueError, match=r"env.obs_frame: the teacher .*model_350.pt observes in the 'case_rel' "
+    with pytest.raises(ValueError, match=r"env.obs_frame: the teacher .*model_175.pt observes in the 'case_rel' "
                                          r"frame, this experiment's env in 'world'; set env.obs_frame=case_rel"):
         run_pipeline(cfg, tmp_path / "f")
     assert not (tmp_path / "f").exists()
@@ -145,7 +146,7 @@ def test_the_teacher_is_flown_on_its_own_guiding_paths(tmp_path):
     the experiment's, so its labels and its row come from its own paths."""
     from pafl.vision.pipeline import teacher_config
 
-    run = yaml.safe_load((CONFIGS.parent / "assets" / "columns_teacher_all" / "config.yaml").read_text())
+    run = yaml.safe_load((CONFIGS.parent / "assets" / "table1" / "columns" / "teacher_pa" / "config.yaml").read_text())
     run["path"] = {**run["path"], "per_case": {2: {"samples": 1200}}}
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
     cfg = vision_cfg()

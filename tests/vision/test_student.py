@@ -18,7 +18,7 @@ from pafl.vision.student import (
 )
 from tests.vision.conftest import TINY_SPEC, vision_cfg
 
-TEACHER = "assets/columns_teacher/model_500.pt"
+TEACHER = "assets/demo/columns_teacher/model_500.pt"
 
 
 def test_env_groups_with_and_without_camera(tiny_env):
