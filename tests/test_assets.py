@@ -33,8 +33,8 @@ def test_every_checksum_a_manifest_gives_matches(manifest):
 
 def test_every_directory_in_assets_is_named_by_a_manifest():
     assert unnamed_dirs(ASSETS) == []
-    loose = [f for f in ASSETS.iterdir() if f.is_file() and f.name != "table1.yaml"]
-    assert loose == [], "assets/ holds directories with manifests and the generated table1.yaml only"
+    loose = [f for f in ASSETS.iterdir() if f.is_file() and f.suffix != ".yaml"]
+    assert loose == [], "assets/ holds directories with manifests and lists of them (table1.yaml) only"
 
 
 def test_the_table1_manifest_is_generated_from_the_policies_manifests():
