@@ -18,7 +18,7 @@ import yaml
 from pafl.registry import check_keys
 
 MANIFEST_FILE = "manifest.yaml"
-KINDS = ("table1", "demo", "study")
+KINDS = ("table1", "demo", "study", "generalise")  # generalise: a drawn-world policy (world: its family)
 TABLE1_POLICIES = ("state_nonpa", "teacher_pa", "student_pa", "student_nonpa")  # the paper's rows, in its order
 POLICY_KEYS = ("kind", "world", "policy", "recipe", "trained_by", "commit", "was", "checkpoint", "sha256",
                "evaluation")
@@ -101,6 +101,18 @@ def table1(root: str | Path) -> dict[str, dict[str, str]]:
             out.setdefault(str(m["world"]), {})[str(m["policy"])] = str(f.parent.relative_to(root.parent))
     order = {p: k for k, p in enumerate(TABLE1_POLICIES)}
     return {w: dict(sorted(ps.items(), key=lambda kv: order.get(kv[0], len(order)))) for w, ps in out.items()}
+
+
+def generalise(root: str | Path) -> dict[str, dict[str, str]]:
+    """family -> policy -> run dir (relative to ``root``'s parent) of every ``kind: generalise`` manifest: the
+    drawn-world policies ``pafl-generalise`` flies beside the fixed-map rows."""
+    root = Path(root)
+    out: dict[str, dict[str, str]] = {}
+    for f in manifests(root):
+        m = load_manifest(f)
+        if m["kind"] == "generalise":
+            out.setdefault(str(m["world"]), {})[str(m["policy"])] = str(f.parent.relative_to(root.parent))
+    return out
 
 
 def table1_text(root: str | Path) -> str:

@@ -1,10 +1,10 @@
 """``pafl-generalise [--families forest rooms] [--layouts N] [--runs R]``: every policy on unseen test layouts.
 
-Per family of ``assets/generalise.yaml``: its drawn world's test split (``world.splits.test``, never trained on)
-is flown by the family's policies (the drawn-world teachers and students), by the fixed-map Table I rows of its
-kind (``<policy>_fixed_map``, from ``assets/table1.yaml``) and by the classical planner. Writes
-``generalise.json``, ``generalise.md`` and ``generalise.png`` to ``--out`` (default runs/generalise); prints the
-table with each family's test seed range.
+Per family of ``assets/generalise.yaml``: its drawn world's test split (``world.splits.test``, never trained on) is
+flown by the family's policies (the drawn-world teachers and students: every ``kind: generalise`` manifest under
+``assets/`` with ``world: <family>``), by the fixed-map Table I rows of its kind (``<policy>_fixed_map``, from
+``assets/table1.yaml``) and by the classical planner. Writes ``generalise.json``, ``generalise.md`` and
+``generalise.png`` to ``--out`` (default runs/generalise); prints the table with each family's test seed range.
 """
 
 from __future__ import annotations
@@ -35,14 +35,15 @@ def read_manifest(path: Path) -> dict:
 
 
 def fixed_map_rows(world: str | None) -> dict[str, str]:
-    """The state rows of a Table I world (``assets/table1.yaml``), named ``<policy>_fixed_map``."""
+    """The rows of a Table I world (``assets/table1.yaml``: its state teachers and vision students), named
+    ``<policy>_fixed_map``."""
     if world is None or not TABLE1.is_file():
         return {}
     rows = (yaml.safe_load(TABLE1.read_text()) or {}).get(world) or {}
     if "rows" in rows and isinstance(rows["rows"], dict):  # a manifest with per-row fields
         rows = rows["rows"]
     out = {}
-    for name in ("teacher_pa", "state_nonpa"):
+    for name in ("teacher_pa", "state_nonpa", "student_pa", "student_nonpa"):
         entry = rows.get(name)
         path = entry.get("path") if isinstance(entry, dict) else entry
         if path:
@@ -72,12 +73,14 @@ def main(argv: list[str] | None = None) -> None:
 def run(args: argparse.Namespace) -> None:
     from tqdm import tqdm
 
+    from pafl.assets import generalise as shipped_policies
     from pafl.dynamics import QuadParams
     from pafl.eval import generalise as gen
     from pafl.eval.evaluate import student_or_teacher
     from pafl.training import run_checkpoint
 
     spec = read_manifest(args.manifest)
+    shipped = shipped_policies(args.manifest.parent)  # kind: generalise manifests under the manifest's folder
     families = args.families or list(spec)
     unknown = sorted(set(families) - set(spec))
     if unknown:
@@ -92,7 +95,7 @@ def run(args: argparse.Namespace) -> None:
         banks[fam] = bank
         gen.log(f"pafl-generalise: {fam}: {bank.describe()}")
         bounds = gen.case_bounds(bank, QuadParams.from_dict(dict(base["quad"])))
-        policies = dict(entry.get("policies") or {})
+        policies = {**shipped.get(fam, {}), **(entry.get("policies") or {})}
         if not args.no_fixed_map:
             policies.update(fixed_map_rows(entry.get("fixed_map")))
         for name, where in policies.items():

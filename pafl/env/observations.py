@@ -8,8 +8,10 @@ env itself) and calls the set. Two ship:
   On a fixed map it lets a policy fly by memory: it knows the obstacles only through p and the guiding path.
 * ``perceive``: what avoiding obstacles it has never seen needs, and no world position: v, the four path
   vectors (next target, γ(t), the nearest path point, the tangent) in the body frame, R(q), omega, last action,
-  progress fraction, and a ring of body-frame ranges to the obstacles of the vehicle's own layout
-  (:class:`pafl.sensors.ranges.RangeRing`).
+  progress fraction, a ring of body-frame ranges to the obstacles of the vehicle's own layout
+  (:class:`pafl.sensors.ranges.RangeRing`) and, with ``nearest: K``, the nearest surface point of each of the K
+  nearest obstacles in the body frame (:meth:`pafl.geometry.Geometry.nearest`): a ring of rays 22.5° apart misses a
+  0.1 m column 3 m away, a nearest point does not.
 """
 
 from __future__ import annotations
@@ -77,23 +79,31 @@ class StateObservation:
 
 @OBSERVATIONS.register("perceive")
 class PerceiveObservation:
-    """A teacher that perceives (32 + rays): v, next target - p, γ - p, path point - p and the path tangent in the
-    body frame (Rᵀ x), R(q) (9, world), omega (body), last action (4), progress fraction, then the ranges of a
-    body-frame ring of rays (m, ``max_range`` where clear). No world position: what lies ahead is known
-    from the ranges and the collision-free reference γ(t), not from where on a map the vehicle is.
+    """A teacher that perceives (32 + rays + 3 nearest): v, next target - p, γ - p, path point - p and the path
+    tangent in the body frame (Rᵀ x), R(q) (9, world), omega (body), last action (4), progress fraction, the ranges
+    of a body-frame ring of rays (m, ``max_range`` where clear), then the nearest surface points of the ``nearest``
+    nearest obstacles minus p, body frame (zeros beyond ``max_range``). No world position: what lies ahead is known
+    from the ranges, the nearest points and the collision-free reference γ(t), not from where on a map it is.
 
     Args:
         azimuths, elevations_deg, max_range: the ring (:class:`pafl.sensors.ranges.RingConfig`).
+        nearest: how many nearest obstacles' surface points (0: none).
         frame: the env's ``obs_frame``, which this set does not read (it is always the body frame).
     """
 
     def __init__(self, geometry: Geometry, frame: str = "world", azimuths: int = 16,
-                 elevations_deg: tuple[float, ...] = (-25.0, 0.0, 25.0), max_range: float = 5.0):
+                 elevations_deg: tuple[float, ...] = (-25.0, 0.0, 25.0), max_range: float = 5.0, nearest: int = 0):
+        if isinstance(nearest, bool) or not isinstance(nearest, int) or nearest < 0:
+            raise ValueError(f"env.observation.nearest={nearest!r}: give an integer >= 0")
         self.ring = RangeRing(geometry, RingConfig(int(azimuths), tuple(elevations_deg), float(max_range)))
-        self.num_obs = 32 + self.ring.cfg.num_rays
+        self.geometry, self.nearest, self.max_range = geometry, nearest, float(max_range)
+        self.num_obs = 32 + self.ring.cfg.num_rays + 3 * nearest
 
     def __call__(self, s: ObsState) -> torch.Tensor:
         rel = torch.cat((s.vel[:, None, :], s.rel), dim=1) @ s.rot  # (N, 5, 3) body frame
-        ranges = self.ring.measure(s.pos, s.quat, s.layout)
-        return torch.cat((rel[:, 0], s.rot.reshape(-1, 9), s.omega, s.last_action, rel[:, 1:].reshape(-1, 12),
-                          s.progress, ranges), dim=-1)
+        parts = [rel[:, 0], s.rot.reshape(-1, 9), s.omega, s.last_action, rel[:, 1:].reshape(-1, 12), s.progress,
+                 self.ring.measure(s.pos, s.quat, s.layout)]
+        if self.nearest:
+            pts, _ = self.geometry.nearest(s.pos, self.nearest, self.max_range, layout=s.layout)
+            parts.append(((pts.to(s.pos.device) - s.pos[:, None, :]) @ s.rot).reshape(len(s.pos), -1))
+        return torch.cat(parts, dim=-1)

@@ -176,6 +176,65 @@ def segment_clear_kernel(a, b, lay, clearance, cyl, box_c, box_h, box_yaw, ann, 
         out[i] = ok
 
 
+@nb.njit(cache=True, inline="always")
+def _keep_nearest(best, pts, d, qx, qy, qz):
+    """Insert a surface point at distance ``d`` into the sorted ``best`` (k,) / ``pts`` (k, 3) if it is nearer."""
+    k = best.shape[0]
+    if d >= best[k - 1]:
+        return
+    j = k - 1
+    while j > 0 and best[j - 1] > d:
+        best[j] = best[j - 1]
+        pts[j, 0], pts[j, 1], pts[j, 2] = pts[j - 1, 0], pts[j - 1, 1], pts[j - 1, 2]
+        j -= 1
+    best[j] = d
+    pts[j, 0], pts[j, 1], pts[j, 2] = qx, qy, qz
+
+
+@nb.njit(**_PAR)
+def nearest_kernel(p, lay, cyl, box_c, box_h, box_yaw, ann, co, bo, ao, far, out_pts, out_d):
+    """Per query, the nearest surface point of each of its ``k`` nearest primitives (solid: a point inside one gets
+    its own position at distance 0), nearest first; ``far`` and the query point itself where fewer lie within
+    ``far``. Cylinders and boxes exactly (the clamped point); annuli by one projection along the SDF's gradient."""
+    k = out_d.shape[1]
+    h = 1e-4
+    for i in nb.prange(p.shape[0]):
+        px, py, pz = p[i, 0], p[i, 1], p[i, 2]
+        lm = lay[i]
+        best, pts = out_d[i], out_pts[i]
+        for j in range(k):
+            best[j] = far
+            pts[j, 0], pts[j, 1], pts[j, 2] = px, py, pz
+        for j in range(co[lm], co[lm + 1]):
+            c = cyl[j]
+            dx, dy = px - c[0], py - c[1]
+            rho = math.sqrt(dx * dx + dy * dy)
+            if rho - c[2] >= best[k - 1]:
+                continue
+            s = min(1.0, c[2] / rho) if rho > 0.0 else 0.0
+            qx, qy, qz = c[0] + s * dx, c[1] + s * dy, min(max(pz, c[3]), c[4])
+            _keep_nearest(best, pts, math.sqrt((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2), qx, qy, qz)
+        for j in range(bo[lm], bo[lm + 1]):
+            cen, half, yaw = box_c[j], box_h[j], box_yaw[j]
+            cs, sn = math.cos(yaw), math.sin(yaw)
+            vx, vy, vz = px - cen[0], py - cen[1], pz - cen[2]
+            lx = min(max(cs * vx + sn * vy, -half[0]), half[0])
+            ly = min(max(-sn * vx + cs * vy, -half[1]), half[1])
+            lz = min(max(vz, -half[2]), half[2])
+            qx, qy, qz = cen[0] + cs * lx - sn * ly, cen[1] + sn * lx + cs * ly, cen[2] + lz
+            _keep_nearest(best, pts, math.sqrt((qx - px) ** 2 + (qy - py) ** 2 + (qz - pz) ** 2), qx, qy, qz)
+        for j in range(ao[lm], ao[lm + 1]):
+            a = ann[j]
+            d = _ann_sdf(px, py, pz, a)
+            if d >= best[k - 1]:
+                continue
+            gx = (_ann_sdf(px + h, py, pz, a) - _ann_sdf(px - h, py, pz, a)) / (2 * h)
+            gy = (_ann_sdf(px, py + h, pz, a) - _ann_sdf(px, py - h, pz, a)) / (2 * h)
+            gz = (_ann_sdf(px, py, pz + h, a) - _ann_sdf(px, py, pz - h, a)) / (2 * h)
+            dd = max(d, 0.0)
+            _keep_nearest(best, pts, dd, px - dd * gx, py - dd * gy, pz - dd * gz)
+
+
 @nb.njit(**_PAR)
 def _touch(x):
     for i in nb.prange(x.shape[0]):

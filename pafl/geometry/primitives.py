@@ -53,6 +53,7 @@ class Geometry:
     def __post_init__(self) -> None:
         self._np_cache: tuple | None = None
         self._pad_cache: tuple | None = None
+        self._np64: tuple | None = None
         self._digest: str | None = None
         if self.offsets is None:
             self.offsets = torch.tensor([[0, 0, 0], [len(self.cylinders), len(self.box_center), len(self.annuli)]])
@@ -203,6 +204,45 @@ class Geometry:
             out[empty[lay].to(out.device)] = float("inf")
         return out.reshape(shape)
 
+    # ------------------------------------------------------------------ nearest obstacles
+    def nearest(self, points: torch.Tensor, k: int, far: float, layout: torch.Tensor | None = None
+                ) -> tuple[torch.Tensor, torch.Tensor]:
+        """The nearest surface point of each of the ``k`` nearest primitives (a point inside one: itself, at 0).
+
+        Args:
+            points: ``(M, 3)`` world positions. k: how many primitives. far: m; fewer within it are padded with
+                the query point itself at distance ``far``. layout: ``(M,)`` (a bank of layouts only).
+
+        Returns:
+            ``(M, k, 3)`` surface points (world frame) and ``(M, k)`` their distances, nearest first. CPU float32
+            queries use the numba kernel; others the torch reference (cylinders and boxes; annuli are left out).
+        """
+        p = points.reshape(-1, 3)
+        lay = self._rows_layout(layout, p.shape[0], "nearest")
+        if self._use_fast(p):
+            from pafl.geometry.fast import nearest_kernel
+
+            pts = torch.empty(p.shape[0], k, 3, dtype=torch.float64)
+            dist = torch.empty(p.shape[0], k, dtype=torch.float64)
+            if self._np64 is None:
+                self._np64 = tuple(a.astype(np.float64) if a.dtype.kind == "f" else a for a in self._np())
+            nearest_kernel(p.detach().double().contiguous().numpy(), self._np_layout(lay, p.shape[0]), *self._np64,
+                           float(far), pts.numpy(), dist.numpy())
+            return pts.float(), dist.float()
+        prims = self._tensors() if lay is None else tuple(t[lay.to(t.device)] for t in self._padded())
+        cyl, bc, bh, by = prims[0], prims[1], prims[2], prims[3]
+        q_cyl = _cylinder_closest(p, cyl)  # (M, C, 3)
+        q_box = _box_closest(p, bc, bh, by)  # (M, B, 3)
+        q = torch.cat((q_cyl, q_box), dim=1)
+        d = (q - p[:, None, :]).norm(dim=-1)
+        pad = max(0, k - d.shape[1])
+        d = torch.cat((d, d.new_full((len(p), pad), far)), 1)
+        q = torch.cat((q, p[:, None, :].expand(-1, pad, 3)), 1)
+        d, idx = d.topk(k, dim=1, largest=False)
+        q = q.gather(1, idx[..., None].expand(-1, -1, 3))
+        far_ = d >= far
+        return torch.where(far_[..., None], p[:, None, :].expand_as(q), q), d.clamp(max=far)
+
     # ------------------------------------------------------------------ segments
     def segment_clear(self, a: torch.Tensor, b: torch.Tensor, clearance: float,
                       layout: torch.Tensor | None = None) -> torch.Tensor:
@@ -292,6 +332,24 @@ def _annulus_sdf(p: torch.Tensor, ann: torch.Tensor) -> torch.Tensor:
     mid = 0.5 * (ann[..., 4] + ann[..., 5])
     half_w = 0.5 * (ann[..., 5] - ann[..., 4])
     return _box_like_sdf((rho - mid).abs() - half_w, u.abs() - ann[..., 6])
+
+
+def _cylinder_closest(p: torch.Tensor, cyl: torch.Tensor) -> torch.Tensor:
+    """``(N, 3)`` x ``(C, 5)`` (or ``(N, C, 5)``) -> ``(N, C, 3)`` nearest point of each solid vertical cylinder."""
+    dx, dy = p[:, None, 0] - cyl[..., 0], p[:, None, 1] - cyl[..., 1]
+    rho = torch.sqrt(dx * dx + dy * dy)
+    s = torch.where(rho > 0, (cyl[..., 2] / rho.clamp(min=1e-12)).clamp(max=1.0), torch.zeros_like(rho))
+    z = torch.minimum(torch.maximum(p[:, None, 2].expand_as(rho), cyl[..., 3]), cyl[..., 4])
+    return torch.stack((cyl[..., 0] + s * dx, cyl[..., 1] + s * dy, z), -1)
+
+
+def _box_closest(p: torch.Tensor, center: torch.Tensor, half: torch.Tensor, yaw: torch.Tensor) -> torch.Tensor:
+    """``(N, 3)`` -> ``(N, B, 3)`` nearest point of each solid yawed box (its local point clamped to the box)."""
+    local = _rotate_into_yaw(p[:, None, :] - center, yaw)
+    q = torch.maximum(torch.minimum(local, half), -half)
+    c, s = torch.cos(yaw), torch.sin(yaw)
+    return torch.stack((center[..., 0] + c * q[..., 0] - s * q[..., 1], center[..., 1] + s * q[..., 0] + c * q[..., 1],
+                        center[..., 2] + q[..., 2]), -1)
 
 
 def _segment_cylinder_distance(a: torch.Tensor, b: torch.Tensor, cyl: torch.Tensor) -> torch.Tensor:

@@ -57,3 +57,34 @@ def test_layout_round_trip_and_digest(layouts):
     for i, g in enumerate(layouts):
         assert bank.layout(i).digest() == g.digest()  # a single layout keeps its own digest (path caches)
     assert bank.digest() != Geometry.stack(layouts[::-1]).digest()
+
+
+def test_nearest_points_hand_computed():
+    from pafl.worlds.world import geometry_from_lists
+
+    geo = geometry_from_lists([[3.0, 0.0, 0.5, 0.0, 2.0]], [[0.0, 0.0, -0.05, 10.0, 10.0, 0.05, 0.0]], [])
+    for g in (geo, Geometry(*geo._tensors(), fast=False)):
+        pts, d = g.nearest(torch.tensor([[0.0, 0.0, 1.0], [3.0, 0.0, 2.5]]), 3, 5.0)
+        # the column's side at (2.5, 0, 1) 2.5 m away, the floor's top at (0, 0, 0) 1 m away; nothing else: padded
+        torch.testing.assert_close(d[0], torch.tensor([1.0, 2.5, 5.0]))
+        torch.testing.assert_close(pts[0], torch.tensor([[0.0, 0.0, 0.0], [2.5, 0.0, 1.0], [0.0, 0.0, 1.0]]))
+        torch.testing.assert_close(pts[1, 0], torch.tensor([3.0, 0.0, 2.0]))  # above the column: its top face
+
+
+@pytest.mark.parametrize("fast", [True, False])
+def test_nearest_on_a_bank_matches_each_layout_and_the_sdf(layouts, fast):
+    n = 4 if fast else 3  # the torch reference leaves annuli out (the Racing map's gates)
+    bank = Geometry.stack(layouts[:n])
+    bank = Geometry(*bank._tensors(), fast=fast, offsets=bank.offsets)
+    p, _, lay = _points(300)
+    lay = lay % n
+    pts, d = bank.nearest(p, 6, 5.0, layout=lay)
+    sdf = bank.sdf(p, layout=lay)
+    outside = sdf > 0
+    torch.testing.assert_close(d[outside, 0], sdf[outside].clamp(max=5.0), atol=1e-5, rtol=0)
+    assert (d[:, 1:] >= d[:, :-1]).all()  # nearest first
+    torch.testing.assert_close((pts - p[:, None, :]).norm(dim=-1)[d < 5.0], d[d < 5.0], atol=1e-5, rtol=0)
+    for i in range(n):
+        mine = lay == i
+        p1, d1 = layouts[i].nearest(p[mine], 6, 5.0)
+        torch.testing.assert_close(d[mine], d1, atol=1e-5, rtol=0)
