@@ -10,7 +10,7 @@ export WANDB_MODE ?= offline
 # pytest workers of the test targets (pytest-xdist; one torch thread each, tests/conftest.py): one per core here
 TEST_WORKERS ?= 2
 
-.PHONY: install test test-trust test-all demo train manifests train-table1 table1 train-racing-mw student student-racing-mw latency bench generalise ablation ablation-train camera-study lint clean
+.PHONY: install test test-trust test-all demo train results manifests train-table1 table1 train-racing-mw student student-racing-mw latency bench generalise ablation ablation-train camera-study lint clean
 
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -48,6 +48,10 @@ train: $(STAMP)
 # Table I from the shipped checkpoints (assets/table1.yaml): every case of every world, 20 runs each.
 table1: $(STAMP)
 	$(BIN)/pafl-table1 --out runs/table1
+
+# docs/results.md from the JSON its tables came from (docs/data/, assets/table3, assets/camera_study).
+results: $(STAMP)
+	$(BIN)/python -m pafl.cli.results
 
 # Verify every manifest under assets/ (checkpoint sha256s, every directory named by one) and write assets/table1.yaml
 # from the Table I manifests (docs/assets.md).

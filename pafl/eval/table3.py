@@ -146,7 +146,10 @@ def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str, launc
 
 
 def _cases(job: Job, who: str) -> list[dict[str, Any]]:
-    return json.loads((job.run_dir / "eval" / who / "results.json").read_text())["cases"]
+    """A job's ``who`` (teacher, student) evaluation: the run's ``eval/<who>/results.json``, or
+    ``eval_<who>.json`` in a shipped study folder (``assets/table3``, ``assets/camera_study``)."""
+    f = job.run_dir / "eval" / who / "results.json"
+    return json.loads((f if f.is_file() else job.run_dir / f"eval_{who}.json").read_text())["cases"]
 
 
 def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
@@ -159,6 +162,7 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
     per_seed: list[dict[str, Any]] = []
     for job in jobs:
         distill = job.run_dir / "distill" / "validation.json"  # DAgger's per-round validation (students)
+        distill = distill if distill.is_file() else job.run_dir / "distill_validation.json"  # a shipped study's
         spread = json.loads(distill.read_text()).get("last3_spread_points") if distill.is_file() else None
         for who, policy in (("teacher", job.row), ("student", STUDENT_OF[job.row])):
             for c in _cases(job, who):

@@ -1,0 +1,52 @@
+# The prose of docs/results.md, section by section; the tables come from the JSON each names. make results renders it.
+intro: >-
+  Every table here is rendered by `make results` (`python -m pafl.cli.results`) from the JSON named beside it; do
+  not edit this page, edit `docs/data/results.yaml` or refresh the JSON. Each figure was printed by the command
+  beside it on this project's 2-core CPU machine (torch 2.13.0 CPU, no GPU), shared and noisy. What was learnt from
+  them is in [findings.md](findings.md); the policies are in [assets.md](assets.md).
+table1:
+  title: Table I, every world and case
+  command: "`make table1` (`pafl-table1 --out runs/table1`): 20 runs per case from uniform starts, 5 min 40 s wall alone at fa47c19"
+  notes:
+    - >-
+      Every state policy flies every case it was trained for, one policy per world, at 100 %; 20 runs give a 95 %
+      Wilson interval of 84-100 % for 20/20, so "at least 95 %" is what the sample can claim, not more.
+    - >-
+      The time bar (at most 1.25 x the point-mass bound) is met on every Columns, Racing and Racing MW case and on
+      Office case 2; not on Office cases 0, 1, 3. The bound there is the straight line, blind to Office's walls;
+      the bound through the doorways (`pafl-paths world=office --doorways`) is 1.164 / 1.222 / 1.032 / 1.211 s.
+    - >-
+      Columns case 0 is the only case whose layout the paper published; the other Columns and Racing cases are
+      pafl's own, and Office is a stand-in map (docs/worlds.md).
+table3:
+  title: Table III with statistics, every world
+  command: "`make ablation SEEDS=3 WORLDS=<world> RUNS=50` (`pafl-ablation --seeds 3 --worlds <world> --runs 50`): 3 distillation seeds per teacher row, each student and its teacher flown 50 times per case on the same starts"
+  summary_title: Every case pooled, per world
+  notes:
+    - >-
+      The paper's claim (PA student 100 %, non-PA 70 %) is not reproduced on any world: pafl's k_pa = 0 students fly
+      93-100 % everywhere; the one world with a difference in the paper's direction is Columns (from its case 0).
+    - >-
+      The PA reward does what it says: PA teachers and students keep the camera nearer the path direction (yaw error
+      column), but with pafl's camera (86 degrees wide, tilted up 45 degrees) a student that looks 60 degrees off
+      the path still sees enough.
+    - >-
+      These students were distilled from the Table I teachers of their day (the study folders' config, in git
+      history: docs/assets.md); a rerun distils from today's rows and is a study of them.
+camera:
+  title: The camera study, Racing MW
+  command: "`make camera-study` (`pafl-camera-study --world racing_mw --hfov 60 90 120 --pitch 0 45 --seeds 1 --runs 50`): one student per camera and teacher row, seed 0, 50 flights each"
+  notes:
+    - >-
+      The PA student is never worse and better in 4 of 6 cameras, most with a level camera; but each cell is one
+      distillation seed, and a sign test over the 6 settings (4 better, 2 ties) gives p = 0.125: not
+      distinguishable at this sample size, except perhaps 90 degrees / 0 degrees.
+    - The paper's 100 % vs 70 % is reached by no cell.
+throughput:
+  title: Throughput
+  notes:
+    - Numba kernels run single-threaded (`PAFL_NUMBA_THREADS`, docs/architecture.md).
+latency:
+  title: Latency (Table II shape)
+  notes:
+    - "The bar: at most 0.3 ms total median."
