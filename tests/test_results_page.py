@@ -11,3 +11,10 @@ def test_make_results_regenerates_the_page_unchanged():
 
 def test_the_page_is_short():
     assert PAGE.read_text().count("\n") <= 400
+
+
+def test_readme_and_findings_stay_short():
+    root = PAGE.parents[1]
+    readme = (root / "README.md").read_text().splitlines()
+    assert len(readme) <= 100 and max(len(line) for line in readme) <= 200
+    assert (root / "docs" / "findings.md").read_text().count("\n") <= 300
