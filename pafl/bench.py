@@ -52,16 +52,18 @@ def emit(metric: str, value: float, unit: str, **extra) -> None:
 
 @BENCHMARKS.register("env")
 def bench_env(args: BenchArgs) -> None:
-    """Full teacher env (analytic backend, teacher observations and the PA reward), then its parts."""
+    """Full teacher env (analytic backend, teacher observations and the PA reward), then its parts; ``--set``
+    overrides apply (``--set +dynamics.kernel=numba``: the numba dynamics kernel)."""
     from pafl.experiment import build_env
 
     n = args.num_envs
-    env = build_env(args.config([f"world={args.world}", "logger=none"]), num_envs=n)
+    env = build_env(args.config([f"world={args.world}", "logger=none", *args.overrides]), num_envs=n)
     g = torch.Generator().manual_seed(0)
     actions = env.dyn.hover_action(n) + 0.2 * torch.randn(n, 4, generator=g)
     rate, rates = median_rate(lambda: env.step(actions), n, args.steps, args.repeats)
     emit("env_steps_per_s", rate, "env-steps/s", backend="analytic", world=args.world, num_envs=n,
-         obs="teacher", reward="pa", threads=torch.get_num_threads(), runs=[round(r) for r in rates])
+         obs="teacher", reward="pa", threads=torch.get_num_threads(), kernel=getattr(env.dyn, "kernel", None),
+         overrides=list(args.overrides), runs=[round(r) for r in rates])
     thrust, rates_cmd = env.dyn.action_to_ctbr(actions)
     rate, rates = median_rate(lambda: env.dyn.step(thrust, rates_cmd), n, args.steps, args.repeats)
     emit("dynamics_steps_per_s", rate, "env-steps/s", backend="analytic", num_envs=n,
@@ -181,5 +183,5 @@ def bench_train(args: BenchArgs) -> None:
          collection_ms=round(1e3 * parts["collection"], 1), update_ms=round(1e3 * parts["update"], 1),
          collection_parts_ms=ms(COLLECTION_PARTS), obs_normalisers_ms=round(1e3 * parts["obs_normalisers"], 1),
          update_parts_ms=ms(UPDATE_PARTS), env_only_ms=round(1e3 * env_s, 1),
-         collection_over_env_only=round(env_s / parts["collection"], 3),
+         collection_over_env_only=round(env_s / parts["collection"], 3), minor_faults=round(parts["minor_faults"]),
          runs_s=[round(r["iteration"], 3) for r in runs])

@@ -19,6 +19,7 @@ rest of the update); ``backward``; ``optimiser`` (zero_grad, gradient clipping, 
 from __future__ import annotations
 
 import contextlib
+import resource
 import statistics
 import time
 import types
@@ -150,12 +151,14 @@ class IterationProfile:
 
 
 def profile_iterations(runner, iterations: int) -> list[dict[str, float]]:
-    """Run ``iterations`` iterations of ``runner.learn`` one at a time, each profiled: the parts of each."""
+    """Run ``iterations`` iterations of ``runner.learn`` one at a time, each profiled: the parts of each, and the
+    process's minor page faults during it (``minor_faults``; large temporaries the allocator maps anew fault)."""
     runs = []
     for _ in range(iterations):
+        faults = resource.getrusage(resource.RUSAGE_SELF).ru_minflt
         with IterationProfile(runner) as prof:
             runner.learn(1)
-        runs.append(prof.parts())
+        runs.append({**prof.parts(), "minor_faults": resource.getrusage(resource.RUSAGE_SELF).ru_minflt - faults})
     return runs
 
 

@@ -24,7 +24,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--world", default="columns")
     ap.add_argument("--experiment", default=None, help="experiment whose settings `train` times (columns_teacher)")
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
-                    help="Hydra overrides for `train` on top of --experiment (e.g. algo.num_learning_epochs=3)")
+                    help="Hydra overrides for `train` on top of --experiment (e.g. algo.num_learning_epochs=3), "
+                         "and for `env` (e.g. +dynamics.kernel=numba)")
     ap.add_argument("--device", default="cpu", help="`device`: cpu or cuda (docs/scaling.md)")
     ap.add_argument("--only", nargs="*", default=None,
                     help=f"benchmarks to run (of: {', '.join(BENCHMARKS.names())}; "
