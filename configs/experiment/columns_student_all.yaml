@@ -15,6 +15,6 @@ student:
   inputs: [velocity, rotation, body_rates, last_action, next_target]
   collect: {num_envs: 128}
 # 9 DAgger rounds: with 6, every multi-case student dipped in round 4 (beta 0.06, its first round flown almost
-# alone: e.g. Columns 94 -> 81 -> 95 -> 100 %) and the last three rounds moved 9-22 points (docs/results.md)
+# alone: e.g. Columns 94 -> 81 -> 95 -> 100 %) and the last three rounds moved 9-22 points (the notebook: git show 41dcc0e:docs/results.md)
 distill: {rounds: 9}
 eval: {runs_per_case: 20, cases: all}

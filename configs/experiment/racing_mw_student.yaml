@@ -15,6 +15,6 @@ student:
   # one flight of the 80 m track is ~9 s (450 steps): every collection pass covers the whole track
   collect: {num_envs: 64, steps: 500}
 # 10 DAgger rounds: the student first flies alone around round 4 (beta 0.06), and its own states only then
-# dominate what each round adds; 6 rounds left its validation success swinging 80 -> 45 % (docs/results.md)
+# dominate what each round adds; 6 rounds left its validation success swinging 80 -> 45 % (the notebook: git show 41dcc0e:docs/results.md)
 distill: {steps_per_round: 500, rounds: 10}
 eval: {runs_per_case: 50, cases: [0]}     # >= 50 runs per row (issue 9: Table III with intervals)

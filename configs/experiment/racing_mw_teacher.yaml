@@ -14,5 +14,5 @@ curriculum: {fraction: 0.8, min_fraction: 0.2, window: 1000}
 # keep the best saved one from iteration 1000 on validation starts (pafl.training.select_checkpoint).
 # Not the stabilised settings of the other Table I teachers (_stable_ppo): with them (std cap, annealed KL and
 # entropy, 2048 envs) Racing MW validated at 0 % at all 61 checkpoints of 1500 iterations, never finishing the
-# track from the case start (docs/results.md, "Teachers shipped").
+# track from the case start (git show 41dcc0e:docs/results.md, "Teachers shipped").
 train: {max_iterations: 2000, select_from: 1000, evaluate: true}

@@ -3,7 +3,9 @@ intro: >-
   Every table here is rendered by `make results` (`python -m pafl.cli.results`) from the JSON named beside it; do
   not edit this page, edit `docs/data/results.yaml` or refresh the JSON. Each figure was printed by the command
   beside it on this project's 2-core CPU machine (torch 2.13.0 CPU, no GPU), shared and noisy. What was learnt from
-  them is in [findings.md](findings.md); the policies are in [assets.md](assets.md).
+  them is in [findings.md](findings.md); the policies are in [assets.md](assets.md). The lab notebook this page
+  replaced, with every section other docs and comments cite by name ("Moving path starts", ...), is
+  `git show 41dcc0e:docs/results.md`.
 table1:
   title: Table I, every world and case
   command: "`make table1` (`pafl-table1 --out runs/table1`): 20 runs per case from uniform starts, 5 min 40 s wall alone at fa47c19"
