@@ -36,6 +36,7 @@ from pafl.registry import DYNAMICS
 ANNULUS_SEGMENTS = 48  # sectors of the triangle mesh of a circular gate (radial error 0.2 % of r)
 _VEHICLE_GROUP, _OBSTACLE_GROUP = 1, 2
 _SHAPES = {"cylinders", "box_center", "box_half", "box_yaw", "annuli"}  # Geometry fields built here
+_NOT_SHAPES = {"offsets"}  # Geometry fields that are no shape (which rows belong to which layout)
 
 
 class PyBulletError(RuntimeError):
@@ -113,8 +114,11 @@ class PyBulletDynamics(Dynamics):
             PyBulletError: naming the shape, when the geometry holds a kind this backend cannot build.
         """
         extra = [f.name for f in dataclasses.fields(geometry)
-                 if f.name not in _SHAPES and isinstance(getattr(geometry, f.name), torch.Tensor)
+                 if f.name not in _SHAPES | _NOT_SHAPES and isinstance(getattr(geometry, f.name), torch.Tensor)
                  and len(getattr(geometry, f.name))]
+        if getattr(geometry, "num_layouts", 1) != 1:  # drawn worlds: each env its own layout
+            raise PyBulletError(f"dynamics 'pybullet' builds one layout for every env; this geometry holds "
+                                f"{geometry.num_layouts} (a drawn world): use dynamics=analytic")
         if extra:
             raise PyBulletError(f"dynamics 'pybullet' cannot represent obstacle shape(s) {extra} of this world; "
                                 f"it builds cylinders, boxes and annuli")
