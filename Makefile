@@ -82,7 +82,7 @@ bench: $(STAMP)
 # Every policy of assets/generalise.yaml on the unseen test layouts of its drawn world (world.splits.test), beside
 # the fixed-map Table I rows of its kind and the classical planner (on the first CLASSICAL_LAYOUTS layouts: one
 # trajectory optimisation per case): runs/generalise/generalise.{json,md,png}, the test seed range above each table.
-CLASSICAL_LAYOUTS ?= 16
+CLASSICAL_LAYOUTS ?= 8
 generalise: $(STAMP)
 	$(BIN)/pafl-generalise --classical-layouts $(CLASSICAL_LAYOUTS) --out runs/generalise
 

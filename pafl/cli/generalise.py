@@ -17,7 +17,8 @@ import yaml
 
 from pafl.cli.common import USER_ERRORS, compose, load_run_config, report_error
 
-MANIFEST = Path("assets/generalise.yaml")
+ASSETS = Path("assets")
+MANIFEST = ASSETS / "generalise.yaml"
 TABLE1 = Path("assets/table1.yaml")
 _FAMILY_KEYS = {"world", "fixed_map", "policies"}
 
@@ -55,11 +56,12 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="pafl-generalise", description=__doc__.splitlines()[0])
     ap.add_argument("--families", nargs="+", default=None, help="families of the manifest (default: all)")
     ap.add_argument("--manifest", type=Path, default=MANIFEST)
+    ap.add_argument("--assets", type=Path, default=ASSETS, help="where the shipped drawn-world policies' manifests lie")
     ap.add_argument("--layouts", type=int, default=None, help="fly the first N test layouts (default: all)")
     ap.add_argument("--runs", type=int, default=1, help="flights per test case (default 1)")
-    ap.add_argument("--classical-layouts", type=int, default=16, metavar="K",
+    ap.add_argument("--classical-layouts", type=int, default=8, metavar="K",
                     help="the classical planner flies the first K test layouts (one trajectory optimisation per case, "
-                         "~10 s each here; default 16)")
+                         "~10 s each here; default 8)")
     ap.add_argument("--no-classical", action="store_true", help="leave the classical planner's row out")
     ap.add_argument("--no-fixed-map", action="store_true", help="leave the fixed-map Table I rows out")
     ap.add_argument("--out", type=Path, default=Path("runs/generalise"))
@@ -80,19 +82,18 @@ def run(args: argparse.Namespace) -> None:
     from pafl.training import run_checkpoint
 
     spec = read_manifest(args.manifest)
-    shipped = shipped_policies(args.manifest.parent)  # kind: generalise manifests under the manifest's folder
+    shipped = shipped_policies(args.assets) if args.assets.is_dir() else {}  # every kind: generalise manifest
     families = args.families or list(spec)
     unknown = sorted(set(families) - set(spec))
     if unknown:
         raise ValueError(f"--families: {unknown} not in {args.manifest} (it has {', '.join(spec)})")
     if args.runs < 1:
         raise ValueError(f"--runs {args.runs}: give >= 1")
-    rows, banks = [], {}
+    rows = []
     for fam in families:
         entry = spec[fam]
         base = compose([f"world={entry['world']}"])
-        bank = gen.test_bank(base["world"], count=args.layouts)
-        banks[fam] = bank
+        bank = gen.heldout_bank(base["world"], count=args.layouts)
         gen.log(f"pafl-generalise: {fam}: {bank.describe()}")
         bounds = gen.case_bounds(bank, QuadParams.from_dict(dict(base["quad"])))
         policies = {**shipped.get(fam, {}), **(entry.get("policies") or {})}
@@ -108,14 +109,14 @@ def run(args: argparse.Namespace) -> None:
         if not args.no_classical:
             ccfg = compose([f"world={entry['world']}", "policy=classical"])
             ccfg = gen.flight_config(ccfg, base["world"], args.runs)
-            sub = gen.test_bank(base["world"], count=min(args.classical_layouts, bank.count))
+            sub = gen.heldout_bank(base["world"], count=min(args.classical_layouts, bank.count))
             bar = tqdm(total=len(sub.cases), desc=f"classical on {fam}", file=sys.stderr, leave=False)
             flights, cases = gen.fly_classical(ccfg, sub, args.runs, progress=bar.update)
             bar.close()
             rows.append(gen.summarise(fam, "classical", "policy=classical", sub, flights, cases,
                                       bounds[:len(sub.cases)]))
             gen.log(f"  classical: {100 * rows[-1].success_rate:.1f} % of {rows[-1].flights}")
-    gen.write(rows, args.out, banks)
+    gen.write(rows, args.out)
     print((args.out / "generalise.md").read_text())
     print(f"pafl-generalise: {args.out / 'generalise.json'}, generalise.md, generalise.png")
 

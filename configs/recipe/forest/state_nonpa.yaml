@@ -8,7 +8,8 @@ stages:
   - name: perceive
     stop_when: {success: 0.85, checkpoints: 3}
   - name: fast
-    overrides: [algo.save_interval=25, train.max_iterations=800, "+algo.actor.distribution_cfg.std_range=[1.0e-3, 1.0]", reward.terms.reached_distance.weight=0.0,
-                +reward.terms.time.weight=-1.5, +reward.terms.perception_aware.params.baseline=1.0,
-                "train.anneal={desired_kl: 0.002, entropy_coef: 0.0, restart: true}"]
+    overrides: [algo.save_interval=25, train.max_iterations=287, "+algo.actor.distribution_cfg.std_range=[1.0e-3, 1.0]",
+                reward.terms.reached_distance.weight=0.0, +reward.terms.time.weight=-1.5,
+                +reward.terms.perception_aware.params.baseline=1.0,
+                "train.anneal={desired_kl: 0.002, entropy_coef: 0.0, restart: true, iterations: 800}"]
     stop_when: {success: 0.95, checkpoints: 5, time_over_pmm: 1.3}

@@ -13,5 +13,5 @@ stages:
   - name: fast
     overrides: [algo.save_interval=25, train.max_iterations=600, reward.terms.reached_distance.weight=0.0,
                 +reward.terms.time.weight=-1.5, +reward.terms.perception_aware.params.baseline=1.0,
-                "train.anneal={desired_kl: 0.002, entropy_coef: 0.0, restart: true}"]
+                +train.anneal.restart=true]
     stop_when: {success: 0.95, checkpoints: 5, time_over_pmm: 1.3}
