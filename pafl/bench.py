@@ -144,12 +144,11 @@ def env_only_seconds(env, steps: int, generator: torch.Generator) -> float:
 def bench_train(args: BenchArgs) -> None:
     """One PPO iteration at an experiment's settings (``--experiment``, default columns_teacher; its
     num_envs and algo), split as rsl-rl's runner splits it: collection (policy act + env step + storage)
-    and update (returns + PPO epochs). Median over ``repeats`` iterations after one warm-up.
-
-    Then ``train_iteration_breakdown``: ``repeats`` iterations of the runner's own loop (``runner.learn(1)``)
-    profiled part by part (:mod:`pafl.train_profile`), each beside a block of as many env steps alone at the same
-    num_envs (interleaved, so that load on a shared machine hits both alike): per-part medians in seconds, the
-    update's share, and collection env-steps/s over env-only env-steps/s."""
+    and update (returns + PPO epochs). Median over ``repeats`` iterations of the runner's own loop
+    (``runner.learn(1)``) after one warm-up, each profiled part by part (:mod:`pafl.train_profile`) and each beside a
+    block of as many env steps alone at the same num_envs (interleaved, so that load on a shared machine hits both
+    alike): ``train_iteration_breakdown`` holds the per-part medians, the update's share, collection env-steps/s
+    over env-only env-steps/s and the minor page faults per iteration."""
     from pafl.experiment import build_env
     from pafl.runner import PaflRunner, runner_config
     from pafl.train_profile import COLLECTION_PARTS, UPDATE_PARTS, median_parts, profile_iterations
@@ -159,7 +158,14 @@ def bench_train(args: BenchArgs) -> None:
     env = build_env(cfg)
     runner = PaflRunner(env, runner_config(cfg, "bench"), log_dir=None, device=str(cfg["device"]))
     steps = int(cfg["algo"]["num_steps_per_env"])
-    collect, update = ppo_iteration_times(runner, env, steps, args.repeats)
+    g = torch.Generator().manual_seed(0)
+    profile_iterations(runner, 1)  # warm-up
+    runs, env_only = [], []
+    for _ in range(max(1, args.repeats)):
+        runs += profile_iterations(runner, 1)
+        env_only.append(env_only_seconds(env, steps, g))
+    parts = median_parts(runs)
+    collect, update = parts["collection"], parts["update"]
     n = env.num_envs * steps
     algo = cfg["algo"]["algorithm"]
     same = {"experiment": exp, "num_envs": env.num_envs, "steps_per_env": steps, "threads": torch.get_num_threads(),
@@ -170,12 +176,6 @@ def bench_train(args: BenchArgs) -> None:
          seconds=round(update, 3), **same)
     emit("train_seconds_per_iteration", collect + update, "s", update_share=round(update / (collect + update), 3),
          **same)
-    g = torch.Generator().manual_seed(0)
-    runs, env_only = [], []
-    for _ in range(max(1, args.repeats)):
-        runs += profile_iterations(runner, 1)
-        env_only.append(env_only_seconds(env, steps, g))
-    parts = median_parts(runs)
     env_s = statistics.median(env_only)
     ms = lambda keys: {k: round(1e3 * parts[k], 1) for k in keys}  # noqa: E731
     emit("train_iteration_breakdown", parts["iteration"], "s", **same,
