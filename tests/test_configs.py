@@ -43,9 +43,15 @@ def test_experiment_composes_and_builds(name):
 
 @pytest.mark.parametrize("name", WORLDS)
 def test_world_option_composes_and_builds(name):
-    cfg = composed(f"world={name}")
+    drawn = composed(f"world={name}")["world"]["name"] == "drawn"
+    # a drawn world: its first 2 layouts per split (the shipped splits plan hundreds of layouts on a fresh machine)
+    small = ("world.splits.train=[0,2]", "world.splits.val=[100000,1]", "world.splits.test=[200000,1]")
+    cfg = composed(f"world={name}", *(small if drawn else ()))
     env = _build_and_step(cfg)
-    assert env.world.name.startswith(name if name != "forest" else "forest-")
+    if drawn:
+        assert env.world.count == 2 and env.world.family == cfg["world"]["family"]["name"]
+    else:
+        assert env.world.name.startswith(name if name != "forest" else "forest-")
 
 
 def test_default_config_is_the_columns_pa_teacher():

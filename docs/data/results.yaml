@@ -20,6 +20,24 @@ table1:
     - >-
       Columns case 0 is the only case whose layout the paper published; the other Columns and Racing cases are
       pafl's own, and Office is a stand-in map (docs/worlds.md).
+generalise:
+  title: Policies on layouts they have never seen (drawn worlds)
+  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 7 min 06 s wall here beside one training (test paths cached)"
+  notes:
+    - >-
+      The test layouts (seeds 200000-200127 of each family) are never trained on; the teachers trained on seeds
+      0-511 and were validated on 100000-100099 (docs/worlds.md, "Drawn worlds"). The drawn-world teachers observe
+      no world position (env.observation=perceive); the `_fixed_map` rows are Table I's Columns (forest) and Office
+      (rooms) rows, trained on one map of the same kind.
+    - >-
+      The forest teachers are short of the issue's bar (95 % at <= 1.3 x the point-mass bound): 82.8 % (PA) and
+      86.3 % (k_pa = 0), both after a minimum-time stage cut at 285/287 iterations (configs/recipe/forest/). The
+      rooms teachers pass the second family's bar (90 %): 95.7 % (PA), 94.9 % (k_pa = 0). Rooms' time / PMM is
+      against the straight-line bound, which passes through the walls.
+    - >-
+      The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here),
+      at its minimum-time plan (time scale 1, no per-layout search); on rooms it found no plan for 5 of the 16
+      cases (IPOPT's iteration limit, or no collision-free trajectory after 30 rounds of via balls).
 table3:
   title: Table III with statistics, every world
   command: "`make ablation SEEDS=3 WORLDS=<world> RUNS=50` (`pafl-ablation --seeds 3 --worlds <world> --runs 50`): 3 distillation seeds per teacher row, each student and its teacher flown 50 times per case on the same starts"

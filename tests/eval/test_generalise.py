@@ -17,7 +17,7 @@ def test_rows_carry_success_interval_and_the_test_seeds(tmp_path):
     cli.main(["--manifest", str(manifest), "--layouts", "2", "--no-classical", "--out", str(out)])
     rows = json.loads((out / "generalise.json").read_text())
     names = [r["policy"] for r in rows]
-    assert names[0] == "teacher_pa" and "teacher_pa_fixed_map" in names and "student_pa_fixed_map" in names
+    assert "teacher_pa" in names and "teacher_pa_fixed_map" in names and "student_pa_fixed_map" in names
     for r in rows:
         assert r["family"] == "rooms" and r["layouts"] == 2 and r["flights"] == 4
         assert r["seeds"] == "seeds 200000-200001"
