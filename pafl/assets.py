@@ -91,28 +91,28 @@ def unnamed_dirs(root: str | Path) -> list[Path]:
     return out
 
 
-def table1(root: str | Path) -> dict[str, dict[str, str]]:
-    """world -> policy -> run dir (relative to ``root``'s parent) of every ``kind: table1`` manifest."""
+def policies(root: str | Path, kind: str) -> dict[str, dict[str, str]]:
+    """world -> policy -> run dir (relative to ``root``'s parent) of every ``kind`` manifest under ``root``."""
     root = Path(root)
     out: dict[str, dict[str, str]] = {}
     for f in manifests(root):
         m = load_manifest(f)
-        if m["kind"] == "table1":
+        if m["kind"] == kind:
             out.setdefault(str(m["world"]), {})[str(m["policy"])] = str(f.parent.relative_to(root.parent))
+    return out
+
+
+def table1(root: str | Path) -> dict[str, dict[str, str]]:
+    """world -> policy -> run dir of every ``kind: table1`` manifest, the paper's rows in its order."""
     order = {p: k for k, p in enumerate(TABLE1_POLICIES)}
-    return {w: dict(sorted(ps.items(), key=lambda kv: order.get(kv[0], len(order)))) for w, ps in out.items()}
+    return {w: dict(sorted(ps.items(), key=lambda kv: order.get(kv[0], len(order))))
+            for w, ps in policies(root, "table1").items()}
 
 
 def generalise(root: str | Path) -> dict[str, dict[str, str]]:
-    """family -> policy -> run dir (relative to ``root``'s parent) of every ``kind: generalise`` manifest: the
-    drawn-world policies ``pafl-generalise`` flies beside the fixed-map rows."""
-    root = Path(root)
-    out: dict[str, dict[str, str]] = {}
-    for f in manifests(root):
-        m = load_manifest(f)
-        if m["kind"] == "generalise":
-            out.setdefault(str(m["world"]), {})[str(m["policy"])] = str(f.parent.relative_to(root.parent))
-    return out
+    """family -> policy -> run dir of every ``kind: generalise`` manifest: the drawn-world policies
+    ``pafl-generalise`` flies beside the fixed-map rows."""
+    return policies(root, "generalise")
 
 
 def table1_text(root: str | Path) -> str:
