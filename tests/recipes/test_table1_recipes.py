@@ -72,10 +72,16 @@ def test_every_table1_teacher_row_has_a_recipe():
     assert rows and rows <= set(RECIPES)
 
 
+DRAWN_RECIPES = ("forest", "rooms")  # configs/recipe/<family>/: teachers of drawn worlds (world=drawn_*)
+
+
 @pytest.mark.parametrize("name", RECIPES)
 def test_every_recipe_composes_and_passes_the_checks(name):
     from pafl.cli.recipe import stage_configs
 
     recipe = load_recipe(recipe_file(name, config_dir()), name)
-    configs = stage_configs(recipe, ["num_envs=4"])
+    # a drawn world's recipe is checked on its first 2 layouts per split: its 512 training layouts would be planned
+    # on a fresh machine (minutes) only to compose the same config
+    small = ["world.splits.train=[0,2]", "world.splits.val=[100000,1]", "world.splits.test=[200000,1]"]
+    configs = stage_configs(recipe, ["num_envs=4", *(small if name.split("/")[0] in DRAWN_RECIPES else [])])
     assert list(configs) == [s.name for s in recipe.stages]
