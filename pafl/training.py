@@ -182,7 +182,7 @@ def select_checkpoint(cfg: dict[str, Any], run_dir: str | Path, from_iteration: 
     ``validation.json``), and the stabilised experiments keep neighbouring checkpoints within a few points.
     Why it exists: a PPO teacher's deterministic policy can differ a lot between neighbouring checkpoints
     (Racing MW PA teacher before stabilisation: 25-100 % over iterations 2000-2998,
-    assets/racing_mw_teacher/selection.json) while its stochastic training success stays 84-100 %.
+    its selection.json, in git history at 41dcc0e) while its stochastic training success stays 84-100 %.
     """
     from tqdm import tqdm
 
