@@ -85,11 +85,11 @@ def score_bank(env, policy, bounds: torch.Tensor) -> dict[str, Any]:
     """Fly ``policy`` once from every vehicle of a bank env (:func:`pafl.eval.flights.bank_env`): the record of
     :func:`score_policy`, its ``cases`` the case kinds (a case's index within its layout) pooled over the layouts,
     ``case_time_over_pmm`` the mean over a kind's successful flights of each flight's time over its case's bound."""
-    from pafl.eval.flights import fly_case
+    from pafl.eval.flights import bank_cases, fly_case
 
     flights = fly_case(env, policy)
-    slot = env.slot.new_tensor(range(env.num_envs)) % len(env.cases)  # vehicle i flew slot i mod C (in_order)
-    group = env._slot_group[slot].tolist()
+    slot = bank_cases(env)
+    group = [env.world.case_group[s] for s in slot.tolist()]
     ratio = [f.time_s / float(bounds[s]) for f, s in zip(flights, slot.tolist())]
     record = {"success_rate": sum(f.success for f in flights) / len(flights), "runs": len(flights),
               "time_mean_s": _mean([f.time_s for f in flights if f.success]), "cases": {}, "case_times_s": {},
@@ -107,13 +107,6 @@ def _mean(v: list[float]) -> float | None:
     return sum(v) / len(v) if v else None
 
 
-def bank_bounds(world, quad) -> torch.Tensor:
-    """``(C,)`` s: the straight-line point-mass bound of every case of a bank (as the tables give it)."""
-    from pafl.eval.pmm import pmm_bound_for_case
-
-    return torch.tensor([pmm_bound_for_case(world, c, quad) for c in world.cases])
-
-
 def make_validator(cfg: dict[str, Any]):
     """The :class:`~pafl.runner.PaflRunner` validator of a training config; None with ``train.validate_runs: 0``.
     A drawn world validates on its ``val`` layouts (never the training or test seeds), every case
@@ -122,6 +115,7 @@ def make_validator(cfg: dict[str, Any]):
         return None
     from pafl.dynamics.base import QuadParams
     from pafl.eval.flights import bank_env
+    from pafl.eval.pmm import case_bounds
     from pafl.experiment import build_world
     from pafl.worlds.bank import bank_of, split_config
 
@@ -131,7 +125,7 @@ def make_validator(cfg: dict[str, Any]):
         vcfg["seed"] = int(cfg["seed"]) + VALIDATION_SEED_OFFSET
         val = build_world(vcfg, str(cfg["device"]))
         env = bank_env(vcfg, val, int(train_settings(cfg).validate_runs), seed_offset=0)
-        bounds = bank_bounds(val, QuadParams.from_dict(dict(cfg["quad"])))
+        bounds = case_bounds(val, QuadParams.from_dict(dict(cfg["quad"])))
         return lambda policy: score_bank(env, policy, bounds)
     envs = validation_envs(cfg, world)
     bounds = validation_bounds(cfg, envs, world)

@@ -15,6 +15,7 @@ from pathlib import Path
 
 import yaml
 
+from pafl.assets import TABLE1_POLICIES
 from pafl.cli.common import USER_ERRORS, compose, load_run_config, report_error
 
 ASSETS = Path("assets")
@@ -40,16 +41,8 @@ def fixed_map_rows(world: str | None) -> dict[str, str]:
     ``<policy>_fixed_map``."""
     if world is None or not TABLE1.is_file():
         return {}
-    rows = (yaml.safe_load(TABLE1.read_text()) or {}).get(world) or {}
-    if "rows" in rows and isinstance(rows["rows"], dict):  # a manifest with per-row fields
-        rows = rows["rows"]
-    out = {}
-    for name in ("teacher_pa", "state_nonpa", "student_pa", "student_nonpa"):
-        entry = rows.get(name)
-        path = entry.get("path") if isinstance(entry, dict) else entry
-        if path:
-            out[f"{name}_fixed_map"] = str(path)
-    return out
+    rows = (yaml.safe_load(TABLE1.read_text()) or {}).get(world) or {}  # policy -> run dir (generated)
+    return {f"{name}_fixed_map": str(rows[name]) for name in TABLE1_POLICIES if rows.get(name)}
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -79,6 +72,7 @@ def run(args: argparse.Namespace) -> None:
     from pafl.dynamics import QuadParams
     from pafl.eval import generalise as gen
     from pafl.eval.evaluate import student_or_teacher
+    from pafl.eval.pmm import case_bounds
     from pafl.training import run_checkpoint
 
     spec = read_manifest(args.manifest)
@@ -95,7 +89,7 @@ def run(args: argparse.Namespace) -> None:
         base = compose([f"world={entry['world']}"])
         bank = gen.heldout_bank(base["world"], count=args.layouts)
         gen.log(f"pafl-generalise: {fam}: {bank.describe()}")
-        bounds = gen.case_bounds(bank, QuadParams.from_dict(dict(base["quad"])))
+        bounds = case_bounds(bank, QuadParams.from_dict(dict(base["quad"])))
         policies = {**shipped.get(fam, {}), **(entry.get("policies") or {})}
         if not args.no_fixed_map:
             policies.update(fixed_map_rows(entry.get("fixed_map")))

@@ -35,6 +35,7 @@ from pafl.path.guide import GammaConfig
 from pafl.registry import OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
 from pafl.worlds import World
+from pafl.worlds.bank import bank_of
 from pafl.worlds.gates import Openings
 
 OBS_GROUP = "teacher"
@@ -289,11 +290,10 @@ class FlightEnv(VecEnv):
         self.target_s = ts[0]
         # a bank of drawn layouts (pafl.worlds.bank): each slot's layout, and the group its curriculum and per-case
         # statistics pool it in (the case's index within its layout); a map file: one layout, a group per slot
-        case_layout = getattr(world, "case_layout", None)
-        case_group = getattr(world, "case_group", None)
-        self._slot_layout = None if case_layout is None else torch.as_tensor(case_layout, device=dev)[self._case_ids]
-        self._slot_group = (torch.arange(len(cases), device=dev) if case_group is None
-                            else torch.as_tensor(case_group, device=dev)[self._case_ids])
+        bank = bank_of(world)
+        self._slot_layout = None if bank is None else torch.as_tensor(bank.case_layout, device=dev)[self._case_ids]
+        self._slot_group = (torch.arange(len(cases), device=dev) if bank is None
+                            else torch.as_tensor(bank.case_group, device=dev)[self._case_ids])
         self.num_groups = int(self._slot_group.max()) + 1
         self._starts = torch.tensor([c.start for c in cases], device=dev)
         self._start_yaws = torch.tensor([c.start_yaw for c in cases], device=dev)
@@ -441,16 +441,12 @@ class FlightEnv(VecEnv):
             stats["Episode/flight_time_s"] = self.episode_length_buf[won].float() * self.dt
         if from_start.any():
             stats["Episode/success_from_case_start"] = success[ids][from_start].float()
-        if self.multi_case and self._slot_layout is None:
-            for i, c in enumerate(self.cases):
-                mine = from_start & (slot == i)
-                if mine.any():
-                    stats[f"Episode/success_case{c}"] = success[ids][mine].float()
-        elif self.multi_case:  # a bank: per case kind (the case's index within its layout), pooled over layouts
-            for k in range(self.num_groups):
+        if self.multi_case:  # per group: a map's world case; a bank's case kind, pooled over its layouts
+            names = self.cases if self._slot_layout is None else range(self.num_groups)
+            for k, name in enumerate(names):
                 mine = from_start & (group == k)
                 if mine.any():
-                    stats[f"Episode/success_case{k}"] = success[ids][mine].float()
+                    stats[f"Episode/success_case{name}"] = success[ids][mine].float()
         for k, v in {**self.curriculum.state(), **self.case_sampler.state()}.items():
             stats[k] = torch.tensor([v], device=self.device)
         stats["Env/nonfinite_resets"] = torch.tensor([float(self.nonfinite_resets)], device=self.device)

@@ -102,7 +102,7 @@ class PerceiveObservation:
     def __call__(self, s: ObsState) -> torch.Tensor:
         rel = torch.cat((s.vel[:, None, :], s.rel), dim=1) @ s.rot  # (N, 5, 3) body frame
         parts = [rel[:, 0], s.rot.reshape(-1, 9), s.omega, s.last_action, rel[:, 1:].reshape(-1, 12), s.progress,
-                 self.ring.measure(s.pos, s.quat, s.layout)]
+                 self.ring.measure(s.pos, s.quat, s.layout, rot=s.rot)]
         if self.nearest:
             pts, _ = self.geometry.nearest(s.pos, self.nearest, self.max_range, layout=s.layout)
             parts.append(((pts.to(s.pos.device) - s.pos[:, None, :]) @ s.rot).reshape(len(s.pos), -1))

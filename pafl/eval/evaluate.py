@@ -17,6 +17,7 @@ from pafl.experiment import build_world, eval_cases, eval_settings
 from pafl.guards import build_guard
 from pafl.registry import split_section
 from pafl.transfer import perturbations_for
+from pafl.worlds.bank import bank_of
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
 PolicyLoader = Callable[[dict[str, Any], "str | Path", Any], Callable[[Any], Any]]
@@ -66,7 +67,7 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     ev = eval_settings(cfg)
     runs = int(ev.runs_per_case)
     world = build_world(cfg, str(cfg["device"]))
-    if getattr(world, "case_layout", None) is not None:  # a bank of drawn layouts (pafl.worlds.bank)
+    if bank_of(world) is not None:
         raise ValueError(f"world '{world.name}' draws a layout per env ({len(world.cases)} cases): fly a policy on "
                          "a drawn world's unseen test layouts with pafl-generalise (make generalise)")
     cases = eval_cases(cfg, world)

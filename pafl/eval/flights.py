@@ -219,3 +219,8 @@ def bank_env(cfg: dict[str, Any], world: Any, runs: int, seed_offset: int = 1000
     overrides["quad"] = TransferConfig.from_dict(cfg.get("transfer")).flown_quad(quad)
     return build_env(cfg, num_envs=len(world.cases) * runs, seed=int(cfg["seed"]) + seed_offset, world=world,
                      **overrides)
+
+
+def bank_cases(env: FlightEnv) -> torch.Tensor:
+    """``(N,)`` long: the bank case each vehicle of a :func:`bank_env` flies in its first episode (``i mod C``)."""
+    return torch.arange(env.num_envs) % len(env.cases)

@@ -20,12 +20,11 @@ from typing import Any
 
 import torch
 
-from pafl.dynamics import QuadParams
-from pafl.eval.flights import Flight, bank_env, evaluation_env, fly_case
+from pafl.eval.flights import Flight, bank_cases, bank_env, evaluation_env, fly_case
 from pafl.eval.stats import wilson_interval
 from pafl.experiment import build_world
 from pafl.path.prm import PER_CASE_KEY
-from pafl.worlds.bank import LayoutBank, bank_of
+from pafl.worlds.bank import LayoutBank, bank_of, doorway_via
 
 PolicyLoader = Callable[[dict[str, Any], Any, Any], Callable[[Any], Any]]
 
@@ -81,7 +80,7 @@ def fly_policy(cfg: dict[str, Any], bank: LayoutBank, checkpoint: Any, loader: P
     env = bank_env(cfg, bank, runs)
     policy = loader(cfg, checkpoint, env)
     flights = fly_case(env, policy)
-    return flights, torch.arange(env.num_envs) % len(bank.cases)
+    return flights, bank_cases(env)
 
 
 def fly_classical(cfg: dict[str, Any], bank: LayoutBank, runs: int,
@@ -98,7 +97,7 @@ def fly_classical(cfg: dict[str, Any], bank: LayoutBank, runs: int,
         k = bank.case_group[c]
         ccfg = copy.deepcopy(cfg)
         ccfg["path"] = {**(cfg.get("path") or {}), **(cfg["world"].get("path") or {})}
-        ccfg["path"][PER_CASE_KEY] = {k: {"via": [list(v) for v in _layout_via(layout, k)]}}
+        ccfg["path"][PER_CASE_KEY] = {k: {"via": [list(v) for v in doorway_via(layout, layout.cases[k])]}}
         env = evaluation_env(ccfg, k, runs, world=layout)  # the bank's planner settings: its very (cached) path
         try:
             flights += fly_case(env, policy_loader(ccfg, None, env))
@@ -110,12 +109,6 @@ def fly_classical(cfg: dict[str, Any], bank: LayoutBank, runs: int,
         if progress is not None:
             progress()
     return flights, torch.tensor(cases)
-
-
-def _layout_via(layout, k: int):
-    from pafl.worlds.bank import _via
-
-    return _via(layout, layout.cases[k])
 
 
 def summarise(family: str, policy: str, source: str, bank: LayoutBank, flights: list[Flight], cases: torch.Tensor,
@@ -132,13 +125,6 @@ def summarise(family: str, policy: str, source: str, bank: LayoutBank, flights: 
                time_over_pmm=sum(ratios) / len(ratios) if ratios else None,
                crash_rate=sum(f.crashed for f in flights) / n, source=str(source),
                no_plan_rate=sum(f.outcome == "no_plan" for f in flights) / n)
-
-
-def case_bounds(bank: LayoutBank, quad: QuadParams) -> torch.Tensor:
-    """``(C,)`` s: each test case's straight-line point-mass bound."""
-    from pafl.eval.pmm import pmm_bound_for_case
-
-    return torch.tensor([pmm_bound_for_case(bank, c, quad) for c in bank.cases])
 
 
 def write(rows: list[Row], out: Path) -> None:

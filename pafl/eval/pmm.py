@@ -60,6 +60,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
+import torch
 
 from pafl.dynamics.base import GRAVITY
 
@@ -107,6 +108,11 @@ def pmm_bound_for_case(world: World, case: Case, quad: QuadParams) -> float:
     points = [case.start, *case.waypoints, case.goal]
     _check_hover(world, case, quad)
     return pmm_min_time(points, quad.a_max)
+
+
+def case_bounds(world: World, quad: QuadParams) -> torch.Tensor:
+    """``(C,)`` s: :func:`pmm_bound_for_case` of every case of ``world`` (a drawn world's bank: every test case)."""
+    return torch.tensor([pmm_bound_for_case(world, c, quad) for c in world.cases])
 
 
 def _check_hover(world: World, case: Case, quad: QuadParams) -> None:

@@ -74,17 +74,20 @@ class RangeRing:
         self._rays_b = cfg.rays_b(geometry.device)
         self._scene = None
 
-    def measure(self, pos: torch.Tensor, quat: torch.Tensor, layout: torch.Tensor | None = None) -> torch.Tensor:
+    def measure(self, pos: torch.Tensor, quat: torch.Tensor, layout: torch.Tensor | None = None,
+                rot: torch.Tensor | None = None) -> torch.Tensor:
         """Ranges of a batch of poses.
 
         Args:
             pos: ``(N, 3)`` world positions, m. quat: ``(N, 4)`` body -> world ``(w, x, y, z)``.
             layout: ``(N,)`` long, each vehicle's layout (a bank of layouts only).
+            rot: ``(N, 3, 3)`` R(q) where the caller has it already (else computed from ``quat``).
 
         Returns:
             ``(N, K)`` float32 metres in ``[0, max_range]``, rays as :meth:`RingConfig.rays_b` orders them.
         """
-        dirs = (quat_to_matrix(quat) @ self._rays_b.T).transpose(1, 2)  # (N, K, 3) world frame
+        rot = quat_to_matrix(quat) if rot is None else rot
+        dirs = (rot @ self._rays_b.T).transpose(1, 2)  # (N, K, 3) world frame
         if self.backend == "numba":
             return self._numba(pos, dirs, layout)
         return self._trace(pos, dirs, layout)

@@ -98,7 +98,7 @@ def check_splits(splits: Any) -> dict[str, tuple[int, int]]:
     return out
 
 
-def _via(world: World, case: Case) -> tuple[tuple[float, float, float], ...]:
+def doorway_via(world: World, case: Case) -> tuple[tuple[float, float, float], ...]:
     """The doorway centres a case's guiding path passes (a world with rooms; the first simple route), at the height
     of the case, inside the opening."""
     if not world.rooms:
@@ -121,7 +121,7 @@ def _draw(name: str, params: dict, seed: int, prm: dict, max_redraws: int) -> tu
         try:
             world = fn(rng, **params)
             world.name = f"{name}-{seed}"
-            paths = [cached_path(world, c, PRMConfig(**prm, via=_via(world, c))) for c in world.cases]
+            paths = [cached_path(world, c, PRMConfig(**prm, via=doorway_via(world, c))) for c in world.cases]
         except (NoRoom, PathError) as e:
             why = str(e)
             continue
