@@ -112,7 +112,7 @@ def _sync(device: str) -> None:
 @BENCHMARKS.register("device")
 def bench_device(args: BenchArgs) -> None:
     """The teacher env, one PPO iteration and the torch depth camera on ``--device`` at ``--num-envs``."""
-    from pafl.cli.common import compose
+    from pafl.compose import compose
     from pafl.experiment import build_env
     from pafl.runner import PaflRunner, runner_config
     from pafl.sensors.depth import CameraConfig, DepthCamera

@@ -25,7 +25,7 @@ def classical_config(cfg: Mapping[str, Any], time_scale: float | None = None) ->
     where the config has none, ``policy.time_scale`` where given, the paper's SB-MPC column, no logger."""
     out = copy.deepcopy(dict(cfg))
     if not out.get("policy"):
-        from pafl.cli.common import config_dir  # the configs folder (no Hydra import)
+        from pafl.compose import config_dir  # the configs folder
 
         out["policy"] = yaml.safe_load((Path(config_dir()) / "policy" / "classical.yaml").read_text())
     if time_scale is not None:

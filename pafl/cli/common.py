@@ -1,8 +1,7 @@
-"""Shared CLI plumbing: where configs live, composing them, and run directories."""
+"""Shared CLI plumbing: the console entry point around Hydra, one-line user errors, and failed run directories."""
 
 from __future__ import annotations
 
-import os
 import shutil
 import sys
 import time
@@ -12,43 +11,11 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-
-def config_dir() -> str:
-    """``$PAFL_CONFIG_DIR``, else the repository's ``configs/`` beside the package."""
-    env = os.environ.get("PAFL_CONFIG_DIR")
-    d = Path(env) if env else Path(__file__).resolve().parents[2] / "configs"
-    if not (d / "config.yaml").is_file():
-        raise FileNotFoundError(f"no configs/config.yaml under {d}; set PAFL_CONFIG_DIR to the configs folder")
-    return str(d)
-
-
-def to_plain(cfg: DictConfig) -> dict[str, Any]:
-    """Resolved plain dict without Hydra's own node."""
-    d = OmegaConf.to_container(cfg, resolve=True)
-    d.pop("hydra", None)
-    return d
-
-
-def compose(overrides: list[str] | None = None) -> dict[str, Any]:
-    """Compose ``configs/config.yaml`` with overrides, outside a Hydra app (tests, tools)."""
-    from hydra import compose as hydra_compose
-    from hydra import initialize_config_dir
-
-    from pafl.cli import plugin_configs
-
-    plugin_configs.register()  # plugins' config groups (reward=<plugin option>, experiment=<plugin experiment>)
-    with initialize_config_dir(config_dir=config_dir(), version_base="1.3"):
-        return to_plain(hydra_compose("config", overrides=list(overrides or [])))
-
-
-def load_run_config(path: str | Path) -> dict[str, Any]:
-    """The resolved config a run saved (``<run dir>/config.yaml``)."""
-    p = Path(path)
-    f = p / "config.yaml" if p.is_dir() else p
-    if not f.is_file():
-        raise FileNotFoundError(f"no resolved config at {f}")
-    return OmegaConf.to_container(OmegaConf.load(f), resolve=True)
-
+# composing lives in the library (pafl.compose); the commands and the tests take it from here as well
+from pafl.compose import compose as compose
+from pafl.compose import config_dir as config_dir
+from pafl.compose import load_run_config as load_run_config
+from pafl.compose import to_plain as to_plain
 
 USER_ERRORS = (KeyError, ValueError, FileNotFoundError, RuntimeError)
 RANK_EXIT_DELAY_S = 5.0  # s a torchrun rank other than 0 waits before leaving on a user error (rank 0 reports it)
@@ -107,7 +74,8 @@ def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callabl
     import hydra
     from hydra.core.hydra_config import HydraConfig
 
-    from pafl.cli import launch, plugin_configs
+    from pafl import plugin_configs
+    from pafl.cli import launch
     from pafl.signals import TrainingInterrupted
 
     started = time.time() - 1.0  # file times are coarse

@@ -19,6 +19,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from pafl.compose import sweep_overrides as sweep_overrides  # a sweep's launcher overrides (library: Table III uses it)
+
 # launcher option -> (module the plugin installs, the PyPI package that has it)
 PLUGINS = {
     "joblib": ("hydra_plugins.hydra_joblib_launcher", "hydra-joblib-launcher"),
@@ -139,19 +141,3 @@ def is_temporary_run_dir(run_dir: str | Path) -> bool:
     """Whether ``run_dir`` is one :func:`torchrun_overrides` made."""
     p = Path(run_dir)
     return p.parent == Path(tempfile.gettempdir()) and p.name.startswith(TEMP_RUN_DIR_PREFIX)
-
-
-def sweep_overrides(launcher: str | None, jobs: int, cpus: int | None = None) -> list[str]:
-    """Hydra overrides that run a sweep of ``jobs`` jobs on ``launcher`` (None or ``basic``: one after another)
-    with at most one job per core and the cores shared out: joblib's ``n_jobs`` and submitit_local's
-    ``cpus_per_task`` set here; ``slurm`` / ``submitit_slurm`` take their own settings (one node per job)."""
-    if launcher in (None, "basic"):
-        return []
-    cpus = cpus or os.cpu_count() or 1
-    parallel = max(1, min(jobs, cpus))
-    over = [f"hydra/launcher={launcher}"]
-    if launcher == "joblib":
-        over.append(f"hydra.launcher.n_jobs={parallel}")
-    elif launcher == "submitit_local":
-        over.append(f"hydra.launcher.cpus_per_task={max(1, cpus // parallel)}")
-    return over

@@ -73,7 +73,7 @@ def fly_policy(run_dir: Path, policy: str, out_dir: Path, runs: int, plots: bool
                overrides: dict[str, Any] | None = None) -> list[dict[str, Any]]:
     """Evaluate one shipped run on every case of its world: the paper column ``policy`` beside it."""
     from pafl.checkpoints import run_checkpoint
-    from pafl.cli.common import load_run_config
+    from pafl.compose import load_run_config
     from pafl.eval.evaluate import evaluate
 
     ckpt = run_checkpoint(run_dir)

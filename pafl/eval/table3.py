@@ -101,9 +101,9 @@ def sweep_command(jobs: list[Job], runs: int, overrides: list[str], launcher: st
 
     Each job becomes an option of a ``study`` config group written under ``<sweep dir>/.study`` (the sweep dir is
     the jobs' common parent), so the multirun sweeps ``+study=<job>,<job>,...`` and each job lands in its own
-    run dir; :func:`pafl.cli.launch.sweep_overrides` shares the cores out on a parallel launcher.
+    run dir; :func:`pafl.compose.sweep_overrides` shares the cores out on a parallel launcher.
     """
-    from pafl.cli.launch import sweep_overrides
+    from pafl.compose import sweep_overrides
 
     worlds = {j.world for j in jobs}
     if len(worlds) != 1:

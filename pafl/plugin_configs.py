@@ -5,8 +5,8 @@ an importable package holding config group folders (``reward/<option>.yaml``, ``
 :class:`PluginConfigs` appends ``pkg://<that package>`` to Hydra's search path for every such entry point, after
 pafl's own ``configs/`` (pafl's files win a name clash), so ``reward=<plugin option>`` and
 ``experiment=<plugin experiment>`` work after ``pip install``. :func:`register` hands the class to Hydra; both
-ways pafl composes (``hydra.main`` in :func:`pafl.cli.common.hydra_main` and :func:`pafl.cli.common.compose`)
-call it first.
+ways pafl composes (``hydra.main`` behind every ``pafl-*`` command, and :func:`pafl.compose.compose`) call it
+first.
 """
 
 from __future__ import annotations
