@@ -11,11 +11,13 @@ whose collision-free plan is slower caps the teacher's flight time (docs/results
 their plan time"); this is how to choose ``path.*`` for a world before training on it.
 
 ``pafl-paths world=office --doorways``: instead, the PMM bound that sees the walls
-(:func:`pafl.eval.pmm.pmm_bound_through_doorways`), one JSON line per case and room route: ``world``, ``case``,
-``route`` (the doorways in order), ``bound_s``, ``crossings`` (where the bound crosses each doorway),
+(:func:`pafl.eval.pmm.pmm_bound_through_doorways`: a certified lower bound, milliseconds per case), one JSON line
+per case and room route: ``world``, ``case``, ``route`` (the doorways in order), ``bound_s`` (from the case start
+to its goal, as Table I takes it), ``flown_bound_s`` (the goal counted within the world's ``waypoint_radius`` and
+the start anywhere in the ``env.start_spread`` cube: a bound on every evaluated flight), ``length_m`` (the
+certified shortest horizontal track), ``crossings_xy`` (where that track crosses each doorway),
 ``straight_bound_s``; then a Markdown table, the fastest route of each case in bold. Needs a map with ``rooms``
-and ``doorways``; the margin is ``env.clearance`` (the contact distance), and the goal counts within the world's
-``waypoint_radius`` (so the bound may sit a little under the straight-line one, which takes the goal exactly).
+and ``doorways``; the margin is ``env.clearance`` (the contact distance).
 """
 
 from __future__ import annotations
@@ -88,11 +90,8 @@ def path_rows(overrides: Sequence[str], settings: Sequence[str], cases: Sequence
     return rows
 
 
-def doorway_rows(overrides: Sequence[str], cases: Sequence[int] | None = None,
-                 progress: bool = True) -> list[dict[str, Any]]:
+def doorway_rows(overrides: Sequence[str], cases: Sequence[int] | None = None) -> list[dict[str, Any]]:
     """One row per (case, room route): the PMM bound through that route's doorways (see the module docstring)."""
-    from tqdm import tqdm
-
     from pafl.cli.common import compose
     from pafl.dynamics import QuadParams
     from pafl.eval.pmm import pmm_bound_for_case, pmm_bound_through_doorways
@@ -106,26 +105,30 @@ def doorway_rows(overrides: Sequence[str], cases: Sequence[int] | None = None,
         raise ValueError(f"pafl-paths --doorways: world '{world.name}' names no rooms and doorways in its map file "
                          "(docs/worlds.md, 'Rooms and doorways')")
     quad, margin = QuadParams.from_dict(dict(cfg["quad"])), float(cfg["env"]["clearance"])
+    spread = float(cfg["env"]["start_spread"])
     rows = []
-    todo = eval_cases(cfg, world)
-    with tqdm(desc="pafl-paths --doorways (routes)", disable=not progress, file=sys.stderr) as bar:
-        for c in todo:
-            case = world.case(c)
-            straight = pmm_bound_for_case(world, case, quad)
-            for r in pmm_bound_through_doorways(world, case, quad, margin, world.waypoint_radius, progress=bar.update):
-                rows.append({"world": world.name, "case": c, "route": list(r.doorways), "bound_s": round(r.time, 4),
-                             "crossings": r.points.round(3).tolist(), "straight_bound_s": round(straight, 4)})
+    for c in eval_cases(cfg, world):
+        case = world.case(c)
+        straight = pmm_bound_for_case(world, case, quad)
+        flown = {r.doorways: r.time for r in pmm_bound_through_doorways(world, case, quad, margin,
+                                                                         world.waypoint_radius, spread)}
+        for r in pmm_bound_through_doorways(world, case, quad, margin):
+            rows.append({"world": world.name, "case": c, "route": list(r.doorways), "bound_s": round(r.time, 4),
+                         "flown_bound_s": round(flown[r.doorways], 4), "length_m": round(r.length_m, 4),
+                         "crossings_xy": r.crossings_xy.round(3).tolist(), "straight_bound_s": round(straight, 4)})
     return rows
 
 
 def doorway_table(rows: Sequence[dict[str, Any]]) -> str:
     """Cases by routes: each route's bound, the fastest of each case in bold, beside the straight-line bound."""
-    lines = ["| case | straight-line bound [s] | bound through the doorways, per route [s] |", "|---|---|---|"]
+    lines = ["| case | straight-line bound [s] | bound through the doorways, per route [s] | "
+             "flown bound, fastest route [s] |", "|---|---|---|---|"]
     for c in sorted({r["case"] for r in rows}):
         mine = sorted((r for r in rows if r["case"] == c), key=lambda r: r["bound_s"])
         cells = [(f"**{'-'.join(r['route']) or 'none'} {r['bound_s']:.3f}**" if i == 0 else
                   f"{'-'.join(r['route']) or 'none'} {r['bound_s']:.3f}") for i, r in enumerate(mine)]
-        lines.append(f"| {c} | {mine[0]['straight_bound_s']:.3f} | " + ", ".join(cells) + " |")
+        lines.append(f"| {c} | {mine[0]['straight_bound_s']:.3f} | " + ", ".join(cells)
+                     + f" | {min(r['flown_bound_s'] for r in mine):.3f} |")
     return "\n".join(lines)
 
 

@@ -60,7 +60,7 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     ``summary()`` method adds its dict to each case's row (the classical policy: its plan's time).
     """
     from pafl.eval.plots import plot_trajectories
-    from pafl.eval.pmm import pmm_bound_for_case
+    from pafl.eval.pmm import doorway_bound_for_case, pmm_bound_for_case
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -89,6 +89,8 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
         s["start"] = ev.start  # None: around the case start; else the point of the path every flight started at
         s.update(getattr(policy, "summary", dict)())  # a non-learned policy's own fields (plan_time_s, ...)
         s["pmm_bound_s"] = pmm_bound_for_case(world, world.case(c), quad)
+        if world.doorways:  # a walled map (Office): the bound through its doorways, which Table I judges against
+            s["doorway_bound_s"] = doorway_bound_for_case(world, world.case(c), quad, float(cfg["env"]["clearance"]))
         s["path_length_m"] = env.path.length
         ref = paper.get((world.name, c))
         col = str(ev.paper)

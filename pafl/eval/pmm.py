@@ -47,15 +47,16 @@ nominal start, and obstacles are ignored (which only lowers the bound).
 
 Walls. In a walled world the straight line may pass through a wall, and the bound says nothing of the doors a
 flight must take. :func:`pmm_bound_through_doorways` bounds the same point mass through the doorways of every
-room route the map names (``rooms``, ``doorways`` in the map file), with the crossing points free inside the
-doorways: still a lower bound of every collision-free flight, and a much closer one on Office.
+room route the map names (``rooms``, ``doorways`` in the map file), by a relaxation whose minimum over the
+crossing points is certified (a convex problem): a true lower bound of every collision-free flight, in
+milliseconds, though blind to the speed a turn costs.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -122,40 +123,54 @@ def _check_hover(world: World, case: Case, quad: QuadParams) -> None:
 
 @dataclass(frozen=True)
 class RouteBound:
-    """The PMM bound along one room route: ``doorways`` crossed in order, at ``points`` ``(n, 3)`` m."""
+    """The bound along one room route.
+
+    Attributes:
+        doorways: the doorways crossed, in order. time: the bound, s.
+        length_m: a certified lower bound on the horizontal length of any path through them, m.
+        crossings_xy: ``(n, 2)`` m, where the shortest horizontal path crosses each doorway (and waypoint).
+    """
 
     doorways: tuple[str, ...]
     time: float
-    points: np.ndarray
+    length_m: float
+    crossings_xy: np.ndarray
 
 
 def pmm_bound_through_doorways(world: World, case: Case, quad: QuadParams, margin: float, target_radius: float = 0.0,
-                               progress: Callable[[], None] | None = None) -> list[RouteBound]:
+                               start_spread: float = 0.0) -> list[RouteBound]:
     """The PMM bound of ``case`` that sees the walls: per simple room route, fastest first.
 
-    In a world with ``rooms`` and ``doorways`` (Office) every collision-free flight crosses, between each pair of
-    consecutive targets, the doorways of one simple room route in order (:meth:`World.routes`), each at a point
-    where its centre keeps ``margin`` (the contact distance) from the jambs, sill and lintel
-    (:meth:`Doorway.region`). So its time is at least the PMM optimum through those crossing points, which is at
-    least :func:`pmm_min_time` of them; the minimum of that over the crossing points and the routes bounds the
-    flight from below, where the straight-line :func:`pmm_bound_for_case` ignores the walls. A target without a
-    gate (the goal, a sphere waypoint) counts as reached within ``target_radius`` (the world's
-    ``waypoint_radius``), so its point is free in the cube of that half-size around it (a gate's waypoint stays
-    a point, as in :func:`pmm_bound_for_case`). The minimum over the free points is found by a pattern search
-    (each coordinate of each point in its region, from three starting fractions of the regions, the step halved
-    to 1/256 of the region), so it is a local minimum: it may sit a little above the global one. Each route's time
-    is at least the bound with no doorways (both bound its flights: the relaxation through an extra point on the
-    line may come out a little below it). Furniture is ignored (which only lowers it). Without rooms: one route
-    with no doorways.
+    Why it is a lower bound. In a world with ``rooms`` and ``doorways`` (Office) every collision-free flight
+    crosses, between consecutive targets, the doorways of one simple room route in order (:meth:`World.routes`),
+    each where its centre keeps ``margin`` from the jambs, sill and lintel (:meth:`Doorway.region`). Take such a
+    flight of the point mass (``p'' = u + g_w``, ``||u|| <= a``) from rest, of duration T, and its gravity-free
+    image ``q(t) = p(t) - g_w t^2 / 2``: ``q'' = u``, ``q'(0) = 0``, so ``||q'(t)|| <= a t`` and q's length is
+    at most ``a T^2 / 2``. q has p's horizontal track, whose length is at least ``L``, the shortest horizontal
+    polyline from the start through each doorway's horizontal footprint in order to the goal's disc (every
+    other constraint dropped: a relaxation). Its height rises by ``dz + g T^2 / 2`` (``dz`` = end height minus
+    start height); and a curve is at least as long as the hypotenuse of its horizontal length and its net rise
+    (the triangle inequality on the integral of the 2-vector (horizontal speed, vertical speed)). So::
 
-    Args:
-        progress: called once per route searched (a progress bar's update).
+        a T^2 / 2 >= sqrt(L^2 + (dz + g T^2 / 2)^2),
+
+    a second-order cone in ``(dz, T^2)``: for fixed dz its least ``T^2`` is the positive root of a quadratic
+    (:func:`_least_time`), a convex function of dz, least at ``dz = -g L / a`` (falling freely), so over dz's
+    interval (the goal's ``target_radius`` and the start's ``start_spread`` each way) the least is at the
+    clipped point. The bound is that least T, minimised over the routes. ``L`` comes from a convex problem (a sum
+    of distances over boxes) solved by projected gradient descent and certified from below by the convexity
+    inequality ``f(y) >= f(x) + s.(y - x)`` over the boxes (:func:`_shortest_track`), so no local search can
+    leave it above the optimum. In a straight corridor whose doorway spans the line (``target_radius`` and
+    ``start_spread`` 0) it is exactly the straight-line bound ``sqrt(2 d / sqrt(a^2 - g^2))``.
+
+    What it leaves out (each only lowers it): turning (the speed a corner costs: the bound lets the vehicle keep
+    ``||q'|| = a t`` round it), the doorways' heights, furniture. A waypoint without a gate counts within the
+    square of half-size ``target_radius`` about it (its disc's bounding square), the goal within its disc; the
+    start may lie anywhere in the cube of half-size ``start_spread`` (the evaluation's ``env.start_spread``),
+    from rest. Without rooms: one route with no doorways (the straight line to the goal's disc).
     """
     _check_hover(world, case, quad)
     stops = [case.start, *case.targets]
-    cube = lambda p, r: np.array([np.subtract(p, r), np.add(p, r)], dtype=float)  # noqa: E731
-    boxes = [cube(case.start, 0.0), *(cube(p, 0.0 if g is not None else target_radius)
-                                      for p, g in zip(case.targets, case.target_gates))]
     if not world.rooms:
         legs = [[()] for _ in stops[1:]]
     else:
@@ -163,57 +178,85 @@ def pmm_bound_through_doorways(world: World, case: Case, quad: QuadParams, margi
         if any(r is None for r in rooms):
             raise ValueError(f"{world.name}/{case.name}: a start, waypoint or goal lies in no room")
         legs = [world.routes(a.name, b.name) for a, b in zip(rooms, rooms[1:])]
-    a_max = float(quad.a_max)
-    no_doors = _search_regions(np.stack(boxes), a_max)[0] if world.rooms else None
+    square = lambda p, r: (np.subtract(p[:2], r), np.add(p[:2], r))  # noqa: E731
+    a, r = float(quad.a_max), float(target_radius)
+    dz = float(case.goal[2] - case.start[2])
     out = []
     for combo in itertools.product(*legs):
-        regions, doors, is_door = [boxes[0]], [], [False]
+        boxes, doors = [square(case.start, start_spread)], []
         for k, route in enumerate(combo):
             for d in route:
-                regions.append(np.array(d.region(margin), dtype=float))
+                lo, hi = d.region(margin)
+                boxes.append((np.array(lo[:2]), np.array(hi[:2])))
                 doors.append(d.name)
-                is_door.append(True)
-            regions.append(boxes[k + 1])
-            is_door.append(False)
-        t, pts = _search_regions(np.stack(regions), a_max)
-        out.append(RouteBound(tuple(doors), t if no_doors is None else max(t, no_doors),
-                              pts[np.array(is_door)].reshape(-1, 3)))
-        if progress is not None:
-            progress()
-    return sorted(out, key=lambda r: r.time)
+            if k + 1 < len(combo):  # an inner target: its gate's point, or the square round it
+                gated = case.target_gates[k] is not None
+                boxes.append(square(case.targets[k], 0.0 if gated else r))
+        length, pts = _shortest_track(np.array([b[0] for b in boxes]), np.array([b[1] for b in boxes]),
+                                      np.asarray(case.goal[:2], dtype=float), r)
+        time = math.sqrt(_least_time(length, (dz - r - start_spread, dz + r + start_spread), a))
+        out.append(RouteBound(tuple(doors), time, length, pts[1:]))
+    return sorted(out, key=lambda b: b.time)
 
 
-def _search_regions(regions: np.ndarray, a_max: float) -> tuple[float, np.ndarray]:
-    """Pattern search of :func:`pmm_min_time` over one point per ``(K, 2, 3)`` box (lo, hi; a point where equal)."""
-    lo, span = regions[:, 0], regions[:, 1] - regions[:, 0]
-    free = np.argwhere(span > 0)  # (n, 2): (box, axis) pairs searched
-    if len(free) == 0:
-        return pmm_min_time(lo, a_max), lo.copy()
+def doorway_bound_for_case(world: World, case: Case, quad: QuadParams, margin: float, target_radius: float = 0.0,
+                           start_spread: float = 0.0) -> float | None:
+    """s: the fastest route's :func:`pmm_bound_through_doorways` (None: the map names no doorways). With the
+    defaults it bounds the case as :func:`pmm_bound_for_case` does (from its start to its goal exactly), and is
+    never below that straight-line bound on a level case without waypoints."""
+    if not world.doorways:
+        return None
+    return pmm_bound_through_doorways(world, case, quad, margin, target_radius, start_spread)[0].time
 
-    def f(u: np.ndarray) -> float:
-        p = lo.copy()
-        p[free[:, 0], free[:, 1]] += u * span[free[:, 0], free[:, 1]]
-        return pmm_min_time(p, a_max)
 
-    best_t, best_u = math.inf, None
-    for u0 in (0.25, 0.5, 0.75):
-        u = np.full(len(free), u0)
-        t, step = f(u), 0.25
-        while step >= 1 / 256:
-            improved = False
-            for i in range(len(u)):
-                for sign in (1.0, -1.0):
-                    v = u.copy()
-                    v[i] = min(1.0, max(0.0, v[i] + sign * step))
-                    if v[i] != u[i] and (tv := f(v)) < t - 1e-9:
-                        u, t, improved = v, tv, True
-            if not improved:
-                step /= 2
-        if t < best_t:
-            best_t, best_u = t, u
-    p = lo.copy()
-    p[free[:, 0], free[:, 1]] += best_u * span[free[:, 0], free[:, 1]]
-    return best_t, p
+def _least_time(length: float, dz: tuple[float, float], a: float, g: float = GRAVITY) -> float:
+    """s^2: the least ``tau = T^2`` with ``a tau / 2 >= sqrt(L^2 + (dz + g tau / 2)^2)`` over dz in ``[lo, hi]``.
+
+    For fixed dz the condition is ``c tau^2 - g dz tau - (L^2 + dz^2) >= 0`` with ``c = (a^2 - g^2) / 4``; its
+    positive root is convex in dz, with its minimum ``2 L / a`` at ``dz = -g L / a``.
+    """
+    z = min(max(-g * length / a, dz[0]), dz[1])
+    c4 = a * a - g * g
+    return 2.0 * (g * z + math.sqrt((g * z) ** 2 + c4 * (length * length + z * z))) / c4
+
+
+def _track_length(x: np.ndarray, goal: np.ndarray, r: float) -> tuple[float, np.ndarray]:
+    """Length of the polyline through ``x`` ``(n, 2)`` then to the disc ``(goal, r)``, and a subgradient ``(n, 2)``."""
+    d = np.diff(x, axis=0)
+    n = np.linalg.norm(d, axis=1)
+    u = d / np.where(n > 0, n, 1.0)[:, None]  # a zero-length step's subgradient: 0
+    grad = np.zeros_like(x)
+    grad[1:] += u
+    grad[:-1] -= u
+    e = goal - x[-1]
+    ne = float(np.linalg.norm(e))
+    if ne > r:
+        grad[-1] -= e / ne
+    return float(n.sum()) + max(ne - r, 0.0), grad
+
+
+def _shortest_track(lo: np.ndarray, hi: np.ndarray, goal: np.ndarray, r: float,
+                    tol: float = 1e-9) -> tuple[float, np.ndarray]:
+    """A lower bound (m) on the shortest polyline through one point per box ``lo..hi`` ``(n, 2)`` in order, then to
+    the disc ``(goal, r)``; and the near-shortest points ``(n, 2)``.
+
+    The length is convex in the points (a sum of norms and a distance to a convex set), so at the points ``x``
+    that projected gradient descent stops at, with subgradient ``s``, every ``y`` in the boxes has
+    ``f(y) >= f(x) + sum min(s (lo - x), s (hi - x))``: that right-hand side is returned, never above the optimum.
+    """
+    x = 0.5 * (lo + hi)
+    f, grad = _track_length(x, goal, r)
+    step = 1.0
+    for _ in range(20000):
+        y = np.clip(x - step * grad, lo, hi)
+        fy, gy = _track_length(y, goal, r)
+        if fy < f:
+            x, f, grad, step = y, fy, gy, 1.5 * step
+        else:
+            step *= 0.5
+        if step < tol:
+            break
+    return max(f + float(np.minimum(grad * (lo - x), grad * (hi - x)).sum()), 0.0), x
 
 
 def pmm_solve(points: Sequence, a_max: float, v0: Sequence[float] = (0.0, 0.0, 0.0),

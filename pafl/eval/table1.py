@@ -4,6 +4,10 @@ The shipped policies are listed in ``assets/table1.yaml`` (world -> policy -> ru
 its resolved ``config.yaml`` and checkpoint (the selected one where ``selection.json`` says). Policy names
 are the paper's CSV columns: ``state_nonpa``, ``teacher_pa``, ``student_pa``, ``student_nonpa``;
 non-learned rows (``classical``) come from a registered policy loader instead of a checkpoint.
+
+Each case's time is judged against its point-mass bound (:mod:`pafl.eval.pmm`): the straight line, or, where the
+map names rooms and doorways (Office, whose straight lines pass through walls), the bound through the doorways
+(``doorway_bound_s``), with the straight-line bound beside it.
 """
 
 from __future__ import annotations
@@ -58,11 +62,17 @@ def table_rows(world: str, policy: str, summaries: list[dict[str, Any]]) -> list
                      "success_rate": s["success_rate"], "runs": n, "success_ci95": [round(lo, 3), round(hi, 3)],
                      "time_mean_s": s["time_mean_s"], "time_std_s": s["time_std_s"],
                      "pmm_bound_s": s["pmm_bound_s"],
-                     "time_over_pmm": (s["time_mean_s"] / s["pmm_bound_s"]) if s["time_mean_s"] else None,
+                     **({"doorway_bound_s": s["doorway_bound_s"]} if s.get("doorway_bound_s") is not None else {}),
+                     "time_over_pmm": (s["time_mean_s"] / judged_bound(s)) if s["time_mean_s"] else None,
                      "paper_success_pct": _num(s.get("paper_success_pct")),
                      "paper_time_s": _num(s.get("paper_time_s")),
                      **{k: s[k] for k in ("plan_time_s", "time_scale") if k in s}})
     return rows
+
+
+def judged_bound(r: dict[str, Any]) -> float | None:
+    """s: the bound a row's time is judged against: through the doorways where it has one, else the straight line."""
+    return r["doorway_bound_s"] if r.get("doorway_bound_s") is not None else r["pmm_bound_s"]
 
 
 def _num(v: Any) -> float | None:
@@ -121,16 +131,24 @@ def markdown(rows: list[dict[str, Any]], runs: int) -> str:
     for r in rows:
         cells.setdefault((r["world"], r["case"]), {})[r["policy"]] = r
     plans = case_plan_times(rows)
-    head = "| World | Case | PMM bound [s] | " + ("PMM plan [s] | " if plans else "") + " | ".join(policies) + " |"
+    doors = any(r.get("doorway_bound_s") is not None for r in rows)
+    head = ("| World | Case | PMM bound [s] | " + ("straight-line bound [s] | " if doors else "")
+            + ("PMM plan [s] | " if plans else "") + " | ".join(policies) + " |")
     lines = [f"Table I as flown by pafl: {runs} runs per case from uniform starts. Each cell: success % "
              "[95 % Wilson interval], flight time mean ± std (s) and its ratio to the case's PMM bound; below, "
              "the paper's (success %, time s)."
              + (" PMM plan: the classical row's collision-free point-mass plan from the case start (a feasible "
-                "point-mass time that sees the obstacles, where the bound does not)." if plans else ""), "",
-             head, "|" + "---|" * (3 + bool(plans) + len(policies))]
+                "point-mass time that sees the obstacles, where the bound does not)." if plans else "")
+             + (" PMM bound: through the doorways where the map names them (a lower bound that sees the walls, "
+                "pafl.eval.pmm.pmm_bound_through_doorways), else the straight line; the straight-line bound "
+                "beside it." if doors else ""), "",
+             head, "|" + "---|" * (3 + doors + bool(plans) + len(policies))]
     for (world, case), by_policy in cells.items():
-        bound = next((r["pmm_bound_s"] for r in by_policy.values() if r["pmm_bound_s"] is not None), None)
+        bound = next((judged_bound(r) for r in by_policy.values() if judged_bound(r) is not None), None)
         row = [WORLD_TITLES.get(world, world), str(case), f"{bound:.2f}" if bound is not None else "–"]
+        if doors:
+            line = next((r["pmm_bound_s"] for r in by_policy.values() if r["pmm_bound_s"] is not None), None)
+            row.append(f"{line:.2f}" if line is not None else "–")
         if plans:
             plan = plans.get((world, case))
             row.append(f"{plan:.2f}" if plan is not None else "–")

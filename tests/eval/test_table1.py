@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from pafl.eval.table1 import bar_summary, markdown
+from pafl.eval.table1 import bar_summary, markdown, table_rows
 
 
 def _row(world, case, policy, success, time_s, bound):
@@ -41,3 +41,19 @@ def test_the_classical_plan_time_is_a_column_and_slow_cells_are_read_against_it(
     assert "| Office | 2 | 1.00 | – |" in md  # no classical row for case 2: no plan
     assert "Office 1 teacher_pa (2.60×; 1.30× plan)" in bar_summary(rows, {("office", 1): 2.0})
     assert "PMM plan" not in markdown(rows[1:], runs=20)  # without a classical row the column is left out
+
+
+def test_office_is_judged_against_its_doorway_bound_with_the_straight_line_beside_it():
+    """A row with a doorway bound (Office): the PMM bound column shows it, the straight-line bound sits beside it,
+    and the cell's ratio and the bar read the time against the doorway bound."""
+    office = table_rows("office", "teacher_pa", [{"case": 0, "runs": 20, "success_rate": 1.0, "time_mean_s": 1.50,
+                                                  "time_std_s": 0.01, "pmm_bound_s": 1.00, "doorway_bound_s": 1.25}])
+    columns = table_rows("columns", "teacher_pa", [{"case": 0, "runs": 20, "success_rate": 1.0, "time_mean_s": 1.10,
+                                                    "time_std_s": 0.01, "pmm_bound_s": 1.00}])
+    assert office[0]["time_over_pmm"] == 1.2 and "doorway_bound_s" not in columns[0]
+    md = markdown(office + columns, runs=20)
+    assert "| PMM bound [s] | straight-line bound [s] |" in md
+    assert "| Office | 0 | 1.25 | 1.00 | 100 [84–100], 1.50 ± 0.01 (1.20×)" in md
+    assert "| Columns | 0 | 1.00 | 1.00 |" in md
+    assert "2 of 2 cells" in bar_summary(office + columns)  # 1.5 s is 1.5 x the straight line, 1.2 x the doorways
+    assert "straight-line bound" not in markdown(columns, runs=20)

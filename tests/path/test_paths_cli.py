@@ -48,7 +48,7 @@ def test_a_bad_setting_is_one_line_on_stderr(capsys):
 
 def test_doorways_mode_rows_and_table(tmp_path, capsys):
     """--doorways on a one-door map: one row per route with the bound and where it crosses the doorway, above the
-    straight-line bound; the table marks the fastest route."""
+    straight-line bound, and the bound on the flights as evaluated; the table marks the fastest route."""
     import yaml
 
     from tests.worlds.test_rooms import _corridor
@@ -61,8 +61,10 @@ def test_doorways_mode_rows_and_table(tmp_path, capsys):
     main(["world=office", f"world.file={f}", "--doorways", "--out", str(out)])
     (row,) = [json.loads(line) for line in out.read_text().splitlines()]
     assert row["route"] == ["door"] and row["case"] == 0 and row["bound_s"] > row["straight_bound_s"]
-    assert row["crossings"] == [[0.0, 2.15, 1.0]]
-    assert f"| 0 | {row['straight_bound_s']:.3f} | **door {row['bound_s']:.3f}** |" in capsys.readouterr().out
+    assert row["crossings_xy"] == [[0.0, 2.15]]
+    assert row["flown_bound_s"] < row["bound_s"]  # the goal within waypoint_radius, the start in its spread cube
+    assert (f"| 0 | {row['straight_bound_s']:.3f} | **door {row['bound_s']:.3f}** | {row['flown_bound_s']:.3f} |"
+            in capsys.readouterr().out)
 
 
 def test_doorways_mode_on_a_world_without_rooms_is_one_line(capsys):
