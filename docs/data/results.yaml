@@ -15,8 +15,11 @@ table1:
       Wilson interval of 84-100 % for 20/20, so "at least 95 %" is what the sample can claim, not more.
     - >-
       The time bar (at most 1.25 x the point-mass bound) is met on every Columns, Racing and Racing MW case and on
-      Office case 2; not on Office cases 0, 1, 3. The bound there is the straight line, blind to Office's walls;
-      the bound through the doorways (`pafl-paths world=office --doorways`) is 1.164 / 1.222 / 1.032 / 1.211 s.
+      Office case 2; not on Office cases 0, 1, 3. Office's bound is the one through its doorways (a certified lower
+      bound that sees the walls, docs/worlds.md "Rooms and doorways"; `pafl-paths world=office --doorways`), 1.15 /
+      1.13 / 1.05 / 1.05 s beside the straight line's 1.13 / 1.12 / 1.04 / 0.99 s. It ignores the speed a turn
+      costs, so it sits well under what Office's turning routes allow: against the PMM plan (a feasible
+      collision-free point-mass time) the state policies fly at 0.83-1.06 x.
     - >-
       Columns case 0 is the only case whose layout the paper published; the other Columns and Racing cases are
       pafl's own, and Office is a stand-in map (docs/worlds.md).

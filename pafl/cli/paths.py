@@ -122,7 +122,7 @@ def doorway_rows(overrides: Sequence[str], cases: Sequence[int] | None = None) -
 def doorway_table(rows: Sequence[dict[str, Any]]) -> str:
     """Cases by routes: each route's bound, the fastest of each case in bold, beside the straight-line bound."""
     lines = ["| case | straight-line bound [s] | bound through the doorways, per route [s] | "
-             "flown bound, fastest route [s] |", "|---|---|---|---|"]
+             "flown bound (every route) [s] |", "|---|---|---|---|"]
     for c in sorted({r["case"] for r in rows}):
         mine = sorted((r for r in rows if r["case"] == c), key=lambda r: r["bound_s"])
         cells = [(f"**{'-'.join(r['route']) or 'none'} {r['bound_s']:.3f}**" if i == 0 else
