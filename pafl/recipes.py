@@ -5,7 +5,7 @@ its stages in order. Each stage adds its own Hydra overrides to those of the sta
 the stage before), sets its stopping rule (``train.stop_when``) and how many times it runs; a stage after the
 first starts from the kept checkpoint (``selection.json``'s choice, else the newest) of the stage it resumes,
 and a stage run several times starts each run from the run before. ``pafl-train recipe=<world>/<row>`` runs it
-(:mod:`pafl.cli.recipe`); docs/configs.md, "Recipes".
+(the ``pafl-train`` command); docs/configs.md, "Recipes".
 
 This module reads and checks recipe files and says which overrides each stage composes; it composes nothing
 itself (no Hydra here) and trains nothing.
@@ -22,11 +22,13 @@ import yaml
 
 from pafl.registry import check_keys
 
-RECIPE_KEYS = ("experiment", "overrides", "stages")
+RECIPE_KEYS = ("experiment", "overrides", "stages", "command")
+# the command that runs a recipe: PPO stages (pafl-train), or one distillation by the vision pipeline (pafl-vision)
+COMMANDS = ("pafl-train", "pafl-vision")
 STAGE_KEYS = ("name", "overrides", "stop_when", "runs", "resume")
 # keys a recipe sets through its own fields, never as an override: the stage chain owns resume and the rule
 RESERVED_KEYS = ("train.resume", "train.stop_when", "experiment", "run_name", "hydra")
-STAGE_FILE = "stage.json"  # written into a stage run's dir when it has finished (pafl.cli.recipe)
+STAGE_FILE = "stage.json"  # written into a stage run's dir when it has finished (by pafl-train recipe=...)
 
 
 class RecipeError(ValueError):
@@ -66,6 +68,7 @@ class Recipe:
     experiment: tuple[str, ...]
     overrides: tuple[str, ...]
     stages: tuple[Stage, ...]
+    command: str = "pafl-train"
 
     def stage(self, name: str) -> Stage:
         return next(s for s in self.stages if s.name == name)
@@ -172,5 +175,12 @@ def load_recipe(path: str | Path, name: str | None = None) -> Recipe:
     stages: list[Stage] = []
     for k, s in enumerate(stages_raw):
         stages.append(_stage(s, k, stages, where))
+    command = raw.get("command", COMMANDS[0])
+    if command not in COMMANDS:
+        raise RecipeError(f"{where}: command: one of {list(COMMANDS)}, not {command!r}")
+    if command == "pafl-vision" and (len(stages) != 1 or stages[0].stop_when is not None or stages[0].runs != 1):
+        raise RecipeError(f"{where}: stages: a pafl-vision recipe is one distillation, one stage run once with "
+                          "stop_when: null (the teacher it distils is named by student.teacher)")
     return Recipe(name or path.stem, path, tuple(experiment), check_overrides(raw.get("overrides"),
-                                                                             f"{where}: overrides"), tuple(stages))
+                                                                             f"{where}: overrides"), tuple(stages),
+                  command)

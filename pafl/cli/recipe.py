@@ -49,6 +49,8 @@ def stage_configs(recipe: Recipe, extra: Sequence[str] = ()) -> dict[str, dict[s
     from pafl.experiment import validate
     from pafl.training import make_stop_when
 
+    from pafl.vision.pipeline import check_vision_config
+
     out = {}
     for k, stage in enumerate(recipe.stages):
         where = f"{recipe.path}: stages[{k}] ({stage.name})"
@@ -59,9 +61,12 @@ def stage_configs(recipe: Recipe, extra: Sequence[str] = ()) -> dict[str, dict[s
         cfg["train"]["stop_when"] = copy.deepcopy(stage.stop_when)
         cfg["run_name"] = f"{recipe.name.replace('/', '_')}_{stage.name}"
         try:
-            make_stop_when(cfg)
-            validate(cfg)
-        except (KeyError, ValueError) as e:
+            if recipe.command == "pafl-vision":
+                check_vision_config(cfg)
+            else:
+                make_stop_when(cfg)
+                validate(cfg)
+        except (KeyError, ValueError, FileNotFoundError) as e:
             msg = e.args[0] if type(e) is KeyError and e.args else str(e)
             raise RecipeError(f"{where}: {' '.join(str(msg).split())}") from None
         out[stage.name] = cfg
@@ -96,6 +101,15 @@ def train_in_process(cfg: dict[str, Any], run_dir: Path) -> None:
         raise SystemExit(proc.exitcode if proc.exitcode and proc.exitcode > 0 else 1)
 
 
+def distil_stage(cfg: dict[str, Any], run_dir: Path) -> Path:
+    """A pafl-vision recipe's stage: the vision pipeline into ``run_dir``; returns the student's checkpoint."""
+    from pafl.vision.pipeline import run_pipeline
+
+    results = run_pipeline(cfg, run_dir)
+    print((run_dir / "table.md").read_text(), flush=True)
+    return Path(results["student_checkpoint"])
+
+
 def _finished(run_dir: Path, record: dict[str, Any], where: str) -> Path | None:
     """The kept checkpoint of a run that finished with these settings; None when the run has not started."""
     from pafl.checkpoints import run_checkpoints
@@ -114,11 +128,15 @@ def _finished(run_dir: Path, record: dict[str, Any], where: str) -> Path | None:
 
 
 def run_recipe(recipe: Recipe, run_dir: Path, extra: Sequence[str] = (),
-               train_stage: Callable[[dict[str, Any], Path], None] = train_in_process,
+               train_stage: Callable[[dict[str, Any], Path], Path | None] | None = None,
                configs: dict[str, dict[str, Any]] | None = None) -> Path:
     """Train every stage run of ``recipe`` not yet finished in ``run_dir``; returns the last run's dir.
 
+    ``train_stage(cfg, run dir)`` runs one stage (default: a PPO run in a process of its own, or the vision pipeline
+    for a pafl-vision recipe) and may return its kept checkpoint (None: the run dir's, as PPO keeps it).
     ``configs``: :func:`stage_configs`' result when the caller already composed and checked them."""
+    if train_stage is None:
+        train_stage = distil_stage if recipe.command == "pafl-vision" else train_in_process
     from pafl.checkpoints import run_checkpoint
 
     configs = configs if configs is not None else stage_configs(recipe, extra)
@@ -134,29 +152,34 @@ def run_recipe(recipe: Recipe, run_dir: Path, extra: Sequence[str] = (),
                       "resume": str(start) if start is not None else None}
             done = _finished(last, record, where)
             if done is not None:
-                print(f"{PROG}: {recipe.name}: {run} finished before ({done}); skipped", flush=True)
+                print(f"{recipe.command}: {recipe.name}: {run} finished before ({done}); skipped", flush=True)
                 start = done
                 continue
             cfg = copy.deepcopy(configs[stage.name])
             cfg["train"]["resume"] = record["resume"]
-            print(f"{PROG}: {recipe.name}: {run} into {last}" + (f", from {start}" if start else ", from scratch"),
+            print(f"{recipe.command}: {recipe.name}: {run} into {last}" + (f", from {start}" if start else ", from scratch"),
                   flush=True)
-            train_stage(cfg, last)
-            start = run_checkpoint(last)
-            (last / STAGE_FILE).write_text(json.dumps({**record, "checkpoint": start.name}, indent=2))
+            start = train_stage(cfg, last) or run_checkpoint(last)
+            (last / STAGE_FILE).write_text(json.dumps({**record, "checkpoint": str(start.relative_to(last))},
+                                                      indent=2))
         kept[stage.name] = start
     return last
 
 
-def main(argv: Sequence[str]) -> None:
+def main(argv: Sequence[str], prog: str = PROG) -> None:
+    """``<prog> recipe=<name> ...``: ``prog`` is the command the user ran (pafl-train, pafl-vision); a recipe of the
+    other command is refused, naming the one to run."""
     from pafl.cli.common import USER_ERRORS, config_dir, report_error
 
     try:
         name, run_dir, extra = parse_args(argv)
         recipe = load_recipe(recipe_file(name, config_dir()), name)
+        if recipe.command != prog:
+            raise RecipeError(f"recipe={name}: {recipe.path} is a {recipe.command} recipe (its command key): run "
+                              f"`{recipe.command} recipe={name}`")
         run_dir = run_dir or Path(DEFAULT_DIR) / name
         last = run_recipe(recipe, run_dir, extra)
     except USER_ERRORS as e:
-        raise report_error(PROG, e) from None
-    print(f"{PROG}: recipe {name} done; its last run is {last}")
+        raise report_error(prog, e) from None
+    print(f"{prog}: recipe {name} done; its last run is {last}")
 

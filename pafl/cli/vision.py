@@ -1,11 +1,15 @@
 """``pafl-vision experiment=<name> [overrides]``: the vision pipeline, teacher checkpoint to evaluated student.
 
+``pafl-vision recipe=<family>/<row> [overrides]``: a student's recipe (``command: pafl-vision``), into
+``runs/recipe/<family>/<row>/<stage>`` (the recipe runner of ``pafl-train``).
+
 Collects teacher-flown depth frames, trains the autoencoder, distils the student (``distill=bc|dagger|
 rsl_distillation``) and evaluates teacher and student; the run dir is Hydra's (``runs/<run_name>/<time>``).
 """
 
 from __future__ import annotations
 
+import sys
 from typing import Any
 
 from pafl.cli.common import hydra_main
@@ -25,7 +29,17 @@ def _vision(cfg: dict[str, Any], run_dir: str) -> None:
           f"student in {run_dir}/student")
 
 
-main = hydra_main("pafl-vision", _vision)
+_vision_main = hydra_main("pafl-vision", _vision)
+
+
+def main() -> None:
+    if any(a.startswith("recipe=") for a in sys.argv[1:]):
+        from pafl.cli.recipe import main as recipe_main
+
+        recipe_main(sys.argv[1:], prog="pafl-vision")
+    else:
+        _vision_main()
+
 
 if __name__ == "__main__":
     main()

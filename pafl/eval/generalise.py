@@ -48,26 +48,31 @@ class Row:
     no_plan_rate: float = 0.0  # the classical planner: share of flights whose case it found no trajectory for
 
 
-def heldout_bank(world_section: Mapping[str, Any], device: str = "cpu", count: int | None = None) -> LayoutBank:
-    """The test split of a drawn world section (``count`` of its layouts, from its first seed, if given)."""
+def heldout_bank(world_section: Mapping[str, Any], device: str = "cpu", count: int | None = None,
+                 split: str = "test") -> LayoutBank:
+    """A held-out split of a drawn world section (``test``, or ``val`` for a training run's checks): ``count`` of
+    its layouts, from its first seed, if given."""
+    if split not in ("val", "test"):
+        raise ValueError(f"split={split!r}: a held-out split is 'val' or 'test' (world.splits)")
     sec = copy.deepcopy(dict(world_section))
-    sec["split"] = "test"
+    sec["split"] = split
     if count is not None:
-        first, have = sec["splits"]["test"]
+        first, have = sec["splits"][split]
         if not 1 <= count <= have:
-            raise ValueError(f"--layouts {count}: the test split holds {have} layouts (world.splits.test)")
-        sec["splits"] = {**sec["splits"], "test": [first, count]}
+            raise ValueError(f"--layouts {count}: the {split} split holds {have} layouts (world.splits.{split})")
+        sec["splits"] = {**sec["splits"], split: [first, count]}
     bank = bank_of(build_world({"world": sec}, device))
     if bank is None:
         raise ValueError(f"world '{sec.get('name')}' is not a drawn world (world=drawn_forest, drawn_rooms)")
     return bank
 
 
-def flight_config(run_cfg: Mapping[str, Any], world_section: Mapping[str, Any], runs: int) -> dict[str, Any]:
-    """A policy's own run config, flown on the test split: its world replaced, the planner's per-case settings of
-    its map dropped (a drawn layout plans its own paths), no guard."""
+def flight_config(run_cfg: Mapping[str, Any], world_section: Mapping[str, Any], runs: int,
+                  split: str = "test") -> dict[str, Any]:
+    """A policy's own run config, flown on a held-out split (``test``; ``val``): its world replaced, the planner's
+    per-case settings of its map dropped (a drawn layout plans its own paths), no guard."""
     cfg = copy.deepcopy(dict(run_cfg))
-    cfg["world"] = {**copy.deepcopy(dict(world_section)), "split": "test"}
+    cfg["world"] = {**copy.deepcopy(dict(world_section)), "split": split}
     cfg["path"] = {k: v for k, v in (cfg.get("path") or {}).items() if k not in (PER_CASE_KEY, "via")}
     cfg["eval"] = {**(cfg.get("eval") or {}), "runs_per_case": runs, "start": None}
     cfg.pop("guard", None)

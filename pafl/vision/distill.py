@@ -51,6 +51,8 @@ class DistillContext:
         encoder_spec, image_hw: what :func:`save_student` needs.
         seed: base seed. progress: tqdm bars.
         action_noise: std of the noise on the teacher's flown actions in every collection (``student.collect``).
+        validation_env: ``(runs, seed) -> env`` the student is validated in, alone, one episode per vehicle (None:
+            ``make_env``): on a drawn world, the validation layouts (``world.splits.val``), never the training ones.
     """
 
     teacher: Callable[[TensorDict], torch.Tensor]
@@ -66,6 +68,7 @@ class DistillContext:
     seed: int = 0
     progress: bool = True
     action_noise: float = 0.0
+    validation_env: Callable[[int, int], Any] | None = None
     _z: dict[str, torch.Tensor] = field(default_factory=dict)
 
     def embeddings(self, batch_size: int = 2048) -> torch.Tensor:
@@ -81,13 +84,14 @@ class DistillContext:
         return torch.cat(out)
 
 
-def validate(ctx: DistillContext, runs: int, seed: int) -> float:
+def validate(ctx: DistillContext, runs: int, seed: int) -> tuple[float, int]:
     """Success rate of the student flying alone, one episode each of ``runs`` vehicles from the case start
-    (its own seed, apart from the evaluation's; the same seed gives the same starts)."""
+    (its own seed, apart from the evaluation's; the same seed gives the same starts), and the flights flown
+    (``ctx.validation_env`` may fly every case of its layouts: ``runs`` or a few more)."""
     from pafl.eval.flights import fly_case
 
-    flights = fly_case(ctx.make_env(runs, seed), ctx.student.actor())
-    return sum(f.success for f in flights) / max(1, len(flights))
+    flights = fly_case((ctx.validation_env or ctx.make_env)(runs, seed), ctx.student.actor())
+    return sum(f.success for f in flights) / max(1, len(flights)), len(flights)
 
 
 def wilson95(successes: float, n: int) -> list[float]:
@@ -186,9 +190,9 @@ class DAgger:
         fit = _fit(ctx, self.fit, ctx.seed + i)
         row = {"round": i, **stats, "aggregate_records": len(ctx.store), "action_mse": fit["train_mse"], **fit}
         if self.validate_runs > 0:
-            rate = validate(ctx, self.validate_runs, ctx.seed + 500)
-            row |= {"validation_success": rate, "validation_runs": self.validate_runs,
-                    "validation_ci95": wilson95(rate * self.validate_runs, self.validate_runs)}
+            rate, flown = validate(ctx, self.validate_runs, ctx.seed + 500)
+            row |= {"validation_success": rate, "validation_runs": flown,
+                    "validation_ci95": wilson95(rate * flown, flown)}
         return row
 
     def run(self, ctx: DistillContext) -> list[dict[str, Any]]:
@@ -201,7 +205,7 @@ class DAgger:
                    + (f", mixture rollouts {row['success_rate']:.2f} success over {row['episodes']} episodes"
                       if i > 0 else ""))
             if "validation_success" in row:
-                msg += f", student alone {row['validation_success']:.2f} over {self.validate_runs} runs"
+                msg += f", student alone {row['validation_success']:.2f} over {row['validation_runs']} runs"
                 if best is None or row["validation_success"] >= best[0]:
                     best = (row["validation_success"], i, copy.deepcopy(ctx.student.state_dict()))
             history.append(row)

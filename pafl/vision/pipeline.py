@@ -24,6 +24,7 @@ import yaml
 
 from pafl.experiment import build_world, check_root
 from pafl.registry import DISTILLERS, STUDENTS, RegistryError, check_keys, from_section, split_section
+from pafl.worlds.bank import bank_of
 
 # student.*: the pipeline's keys; the rest are the registered model's parameters
 PIPELINE_KEYS = {"name", "teacher", "collect", "threads", "from_run", "init_checkpoint"}
@@ -141,7 +142,7 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
         raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
     run = yaml.safe_load(f.read_text())
     _check_drawn_worlds(run.get("world") or {}, cfg.get("world") or {}, checkpoint)
-    differ = [k for k in TEACHER_MUST_MATCH if run.get(k) != cfg.get(k)]
+    differ = [k for k in TEACHER_MUST_MATCH if _compared(run, k) != _compared(cfg, k)]
     if differ:
         k = differ[0]
         what = {"world": lambda c: (c.get("world") or {}).get("file") or (c.get("world") or {}).get("name")
@@ -163,7 +164,20 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     # flown, on the paths of its run's path.* settings (path.per_case included), whatever this experiment's are
     if run.get("path") is not None:
         out["path"] = copy.deepcopy(run["path"])
+    # ... and it labels right only from the observation it learnt on (a drawn-world teacher's: perceive)
+    if (run.get("env") or {}).get("observation") is not None:
+        out["env"]["observation"] = copy.deepcopy(run["env"]["observation"])
     return out
+
+
+def _compared(cfg: dict[str, Any], key: str) -> Any:
+    """What of ``cfg[key]`` a student must share with its teacher: everything, but of a drawn world its family and
+    generator settings, not which seeds its splits hold (the student may distil on fewer or other training
+    layouts; the splits' disjointness is checked where the bank is built)."""
+    sec = cfg.get(key)
+    if key == "world" and isinstance(sec, dict) and sec.get("name") == "drawn":
+        return {k: v for k, v in sec.items() if k not in ("splits", "split", "max_redraws")}
+    return sec
 
 
 def _check_drawn_worlds(teacher: dict[str, Any], student: dict[str, Any], checkpoint: Path) -> None:
@@ -213,7 +227,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     st = cfg["student"]
     ckpt = resolve_path(st["teacher"])
     tcfg = teacher_config(cfg, ckpt)
-    cfg = {**cfg, "path": tcfg["path"]}  # every env of the run on the teacher's guiding paths (teacher_config)
+    # every env of the run on the teacher's guiding paths, with its observation (teacher_config)
+    cfg = {**cfg, "path": tcfg["path"], "env": tcfg["env"]}
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / "config.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
@@ -233,6 +248,7 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
         return vision_env(c, num_envs, env_seed, world=world, camera=camera)
 
     env = make_env(n, seed)
+    drawn = bank_of(world) is not None  # a drawn world: validated and evaluated on its validation layouts
     # The student trains on student.threads torch threads (1: no oversubscription on a shared CPU).
     torch.set_num_threads(int(st["threads"]))
     teacher = load_teacher(ckpt, tcfg["algo"]["actor"], env.get_observations())
@@ -274,7 +290,8 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
     ctx = DistillContext(teacher=teacher, teacher_checkpoint=ckpt, teacher_actor=tcfg["algo"]["actor"],
                          student=student, store=store, make_env=make_env, num_envs=n, run_dir=run_dir,
                          encoder_spec=enc_spec, image_hw=(h, w), seed=seed, progress=progress,
-                         action_noise=float(col.action_noise or 0.0))
+                         action_noise=float(col.action_noise or 0.0),
+                         validation_env=bank_validation_env(cfg) if drawn else None)
     first = store.collections()[0].size  # the normaliser's statistics: the teacher-flown round 0
     student.fit_normaliser(ctx.embeddings()[:first], torch.from_numpy(store.load("student")[:first]))
     if st.get("init_checkpoint"):  # start from a saved student's weights and normaliser (same kind and shape)
@@ -292,14 +309,19 @@ def run_pipeline(cfg: dict[str, Any], run_dir: str | Path, progress: bool = True
 
     # 4. evaluation: teacher and student on the same starts
     t = time.time()
-    rows = evaluate_both(cfg, tcfg, ckpt, student_ckpt, run_dir, progress)
+    if drawn:
+        rows = evaluate_bank(cfg, tcfg, ckpt, student_ckpt, run_dir)
+        bar = bank_bar(rows)
+    else:
+        rows = evaluate_both(cfg, tcfg, ckpt, student_ckpt, run_dir, progress)
+        bar = bar_check(rows)
     timings["eval_s"] = time.time() - t
     timings["total_s"] = time.time() - t0
     results = {"teacher_checkpoint": str(ckpt), "student_checkpoint": str(student_ckpt),
                "camera": {"height": h, "width": w, "max_range": max_range}, "teacher_collection": flown,
                "records": len(store), "data_bytes": sum(f.stat().st_size for f in (run_dir / "data").rglob("*.npy")),
                "autoencoder": ae_metrics, "distill": {"name": name, "history": history}, "eval": rows,
-               "bar": bar_check(rows), "timings_s": timings}
+               "bar": bar, "timings_s": timings}
     (run_dir / "results.json").write_text(json.dumps(results, indent=2, default=str))
     return results
 
@@ -351,6 +373,67 @@ def evaluate_both(cfg, tcfg, teacher_ckpt: Path, student_ckpt: Path, run_dir: Pa
     rows = [r for pair in zip(t_rows, s_rows) for r in pair]
     (run_dir / "table.md").write_text(markdown_table(rows))
     return rows
+
+
+def bank_validation_env(cfg: dict[str, Any]):
+    """``(runs, seed) -> env`` for DAgger's validation on a drawn world: every case of the first
+    ``ceil(runs / cases per layout)`` validation layouts (``world.splits.val``) once, with the camera attached."""
+    from pafl.eval.flights import bank_env
+    from pafl.eval.generalise import flight_config, heldout_bank
+    from pafl.vision.data import attach_camera
+
+    vcfg = flight_config(cfg, cfg["world"], 1, split="val")
+    per_layout = max(1, len(heldout_bank(cfg["world"], count=1, split="val").cases))
+
+    def make(runs: int, seed: int):
+        count = min(int(cfg["world"]["splits"]["val"][1]), -(-int(runs) // per_layout))
+        bank = heldout_bank(cfg["world"], count=count, split="val")
+        env = bank_env(vcfg, bank, 1, seed_offset=int(seed) - int(cfg["seed"]))
+        attach_camera(env, vcfg)
+        return env
+
+    return make
+
+
+def evaluate_bank(cfg: dict[str, Any], tcfg: dict[str, Any], teacher_ckpt: Path, student_ckpt: Path,
+                  run_dir: Path) -> list[dict[str, Any]]:
+    """Teacher and student on every case of the validation layouts (``world.splits.val``), ``eval.runs_per_case``
+    flights each, as ``pafl-generalise`` flies the test layouts; writes ``table.md`` (teacher row, then student).
+    The test layouts are left to ``pafl-generalise``."""
+    from dataclasses import asdict
+
+    from pafl.dynamics import QuadParams
+    from pafl.eval import generalise as gen
+    from pafl.eval.evaluate import load_policy
+    from pafl.eval.pmm import case_bounds
+    from pafl.vision.student import student_policy_loader
+
+    runs = int(cfg["eval"]["runs_per_case"])
+    bank = gen.heldout_bank(cfg["world"], split="val")
+    bounds = case_bounds(bank, QuadParams.from_dict(dict(cfg["quad"])))
+    family = (cfg["world"].get("family") or {}).get("name", "drawn")
+    rows = []
+    for label, run_cfg, ckpt, loader in (("teacher", tcfg, teacher_ckpt, load_policy),
+                                         ("student", {**cfg, "eval": {**cfg["eval"], "paper": student_paper(tcfg)}},
+                                          student_ckpt, student_policy_loader)):
+        fcfg = gen.flight_config(run_cfg, cfg["world"], runs, split="val")
+        flights, cases = gen.fly_policy(fcfg, bank, ckpt, loader, runs)
+        rows.append(asdict(gen.summarise(family, label, str(ckpt), bank, flights, cases, bounds)))
+        gen.log(f"  {label} on {bank.count} validation layouts: {100 * rows[-1]['success_rate']:.1f} % of "
+                f"{rows[-1]['flights']} flights")
+    (run_dir / "table.md").write_text(gen.markdown(rows))
+    return rows
+
+
+def bank_bar(rows: list[dict], min_success: float = 0.90, max_time_ratio: float = 0.10) -> list[dict]:
+    """The student's bar on a drawn world's validation layouts: success >= ``min_success`` and mean flight time
+    within ``max_time_ratio`` of the teacher's (issue "Perceive, don't memorise (2 of 2)")."""
+    t, s = rows
+    ratio = (s["time_mean_s"] / t["time_mean_s"] - 1.0) if s["time_mean_s"] and t["time_mean_s"] else None
+    met = s["success_rate"] >= min_success and ratio is not None and abs(ratio) <= max_time_ratio
+    return [{"world": s["family"], "case": f"all {s['layouts']} validation layouts",
+             "student_success": s["success_rate"], "teacher_success": t["success_rate"],
+             "time_ratio_minus_1": ratio, "met": bool(met)}]
 
 
 def bar_check(rows: list[dict], min_success: float = 0.95, max_time_ratio: float = 0.10) -> list[dict]:

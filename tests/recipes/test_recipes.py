@@ -51,6 +51,12 @@ def test_a_stage_that_resumes_from_nothing_names_the_file_and_key(tmp_path):
      r": stages\[0\] \(a\).overrides: 'train.resume=assets/x' sets train.resume"),
     ("experiment: x\nstages:\n  - {name: a, stop_when: null}\n  - {name: a, stop_when: null}\n",
      r": stages\[1\] \(a\).name: another stage is named 'a'"),
+    ("experiment: x\ncommand: pafl-eval\nstages:\n  - {name: a, stop_when: null}\n",
+     r": command: one of \['pafl-train', 'pafl-vision'\], not 'pafl-eval'"),
+    ("experiment: x\ncommand: pafl-vision\nstages:\n  - {name: a, stop_when: null}\n  - {name: b, stop_when: null}\n",
+     r": stages: a pafl-vision recipe is one distillation, one stage run once with stop_when: null"),
+    ("experiment: x\ncommand: pafl-vision\nstages:\n  - {name: a, stop_when: {success: 0.9}}\n",
+     r": stages: a pafl-vision recipe is one distillation"),
 ])
 def test_other_bad_recipes_name_the_file_and_key(tmp_path, text, match):
     f = write(tmp_path, text)
@@ -158,3 +164,32 @@ def test_table1_retrain_runs_each_teacher_rows_recipe_and_reads_its_last_run(tmp
     assert fresh == {"racing": {"teacher_pa": train / "teacher_pa" / "pa",
                                 "state_nonpa": train / "state_nonpa" / "fast",
                                 "student_pa": "assets/c"}}  # students are not retrained here
+
+
+def test_each_command_runs_its_own_recipes_and_names_the_other(tmp_path, capsys):
+    from pafl.cli.recipe import main
+
+    with pytest.raises(SystemExit):
+        main(["recipe=rooms/student_pa"])  # pafl-train on a student's recipe
+    assert "is a pafl-vision recipe (its command key): run `pafl-vision recipe=rooms/student_pa`" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["recipe=rooms/teacher_pa"], prog="pafl-vision")
+    assert "is a pafl-train recipe (its command key): run `pafl-train recipe=rooms/teacher_pa`" in capsys.readouterr().err
+
+
+def test_a_vision_recipe_keeps_the_students_checkpoint(tmp_path):
+    """A pafl-vision stage returns the student's checkpoint (under student/): stage.json names it, a rerun skips."""
+    f = write(tmp_path, "experiment: drawn_student\ncommand: pafl-vision\nstages:\n  - {name: distill, stop_when: null}\n")
+    recipe, seen = load_recipe(f, "rooms/s"), []
+
+    def distil(cfg, run_dir):
+        seen.append(cfg["student"]["teacher"])
+        (run_dir / "student").mkdir(parents=True)
+        (run_dir / "student" / "model_9.pt").write_bytes(b"")
+        return run_dir / "student" / "model_9.pt"
+
+    small = ["world.splits.train=[0,2]", "world.splits.val=[100000,1]", "world.splits.test=[200000,1]"]
+    run_recipe(recipe, tmp_path / "run", small, train_stage=distil)
+    assert json.loads((tmp_path / "run" / "distill" / "stage.json").read_text())["checkpoint"] == "student/model_9.pt"
+    run_recipe(recipe, tmp_path / "run", small, train_stage=distil)
+    assert len(seen) == 1

@@ -34,3 +34,46 @@ def test_a_student_of_the_same_family_passes(tmp_path):
     cfg = copy.deepcopy(composed("world=drawn_forest"))
     out = teacher_config(cfg, _teacher(tmp_path, "drawn_forest"))
     assert out["world"]["family"]["name"] == "columns_forest"
+
+
+SMALL = ("world.splits.train=[0,2]", "world.splits.val=[100000,2]", "world.splits.test=[200000,1]")
+TOY = ("student.collect.num_envs=8", "student.collect.steps=30", "student.hidden_dims=[32,32]", "encoder.latent_dim=16",
+       "encoder.channels=[4,8,8]", "encoder.decoder_hidden=[32,64]", "encoder.train.epochs=1",
+       "encoder.train.batch_size=64", "distill.rounds=1", "distill.steps_per_round=10", "distill.epochs=2",
+       "distill.batch_size=64", "distill.validate_runs=3")
+
+
+def test_a_drawn_student_validates_and_is_evaluated_on_the_validation_layouts(tmp_path):
+    """The shipped rooms teacher distilled at toy budgets on 2 training layouts: DAgger's validation flies every case
+    of the first validation layouts that hold ``validate_runs`` flights, the final check every validation case."""
+    from pafl.vision.pipeline import run_pipeline
+
+    cfg = composed("experiment=drawn_student", *SMALL, *TOY)
+    res = run_pipeline(cfg, tmp_path / "run", progress=False)
+    rounds = [h for h in res["distill"]["history"] if "kept_round" not in h]
+    assert [h["validation_runs"] for h in rounds] == [4, 4]  # 3 flights asked: both cases of 2 layouts
+    teacher, student = res["eval"]
+    assert (teacher["policy"], student["policy"]) == ("teacher", "student")
+    assert teacher["layouts"] == 2 and teacher["seeds"] == "seeds 100000-100001" and teacher["flights"] == 4
+    assert teacher["success_rate"] >= 0.75  # the shipped teacher (94 % on the 100 validation layouts)
+    assert res["bar"][0]["world"] == "office_rooms" and res["bar"][0]["teacher_success"] == teacher["success_rate"]
+    assert "seeds 100000-100001" in (tmp_path / "run" / "table.md").read_text()
+
+
+def test_a_student_takes_the_teachers_observation(tmp_path):
+    """A drawn-world teacher labels from the observation it learnt on (perceive): the student's env observes so."""
+    run = copy.deepcopy(composed("experiment=drawn_teacher", "world=drawn_rooms"))
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
+    cfg = copy.deepcopy(composed("experiment=drawn_student", "env.observation.name=state"))
+    out = teacher_config(cfg, tmp_path / "model_0.pt")
+    assert out["env"]["observation"] == run["env"]["observation"] and out["env"]["observation"]["name"] == "perceive"
+
+
+def test_a_student_may_distil_on_fewer_training_layouts_than_its_teacher(tmp_path):
+    run = copy.deepcopy(composed("experiment=drawn_teacher", "world=drawn_rooms"))
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
+    cfg = copy.deepcopy(composed("experiment=drawn_student", "world.splits.train=[0,64]"))
+    teacher_config(cfg, tmp_path / "model_0.pt")  # the family's settings match; the seeds need not
+    other = copy.deepcopy(composed("experiment=drawn_student", "world.family.rooms=4"))
+    with pytest.raises(ValueError, match=r"trained with other \['world'\]"):
+        teacher_config(other, tmp_path / "model_0.pt")
