@@ -48,7 +48,6 @@ def stage_configs(recipe: Recipe, extra: Sequence[str] = ()) -> dict[str, dict[s
     from pafl.cli.common import compose
     from pafl.experiment import validate
     from pafl.training import make_stop_when
-
     from pafl.vision.pipeline import check_vision_config
 
     out = {}
@@ -157,8 +156,8 @@ def run_recipe(recipe: Recipe, run_dir: Path, extra: Sequence[str] = (),
                 continue
             cfg = copy.deepcopy(configs[stage.name])
             cfg["train"]["resume"] = record["resume"]
-            print(f"{recipe.command}: {recipe.name}: {run} into {last}" + (f", from {start}" if start else ", from scratch"),
-                  flush=True)
+            print(f"{recipe.command}: {recipe.name}: {run} into {last}"
+                  + (f", from {start}" if start else ", from scratch"), flush=True)
             start = train_stage(cfg, last) or run_checkpoint(last)
             (last / STAGE_FILE).write_text(json.dumps({**record, "checkpoint": str(start.relative_to(last))},
                                                       indent=2))

@@ -171,15 +171,18 @@ def test_each_command_runs_its_own_recipes_and_names_the_other(tmp_path, capsys)
 
     with pytest.raises(SystemExit):
         main(["recipe=rooms/student_pa"])  # pafl-train on a student's recipe
-    assert "is a pafl-vision recipe (its command key): run `pafl-vision recipe=rooms/student_pa`" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "is a pafl-vision recipe (its command key): run `pafl-vision recipe=rooms/student_pa`" in err
     with pytest.raises(SystemExit):
         main(["recipe=rooms/teacher_pa"], prog="pafl-vision")
-    assert "is a pafl-train recipe (its command key): run `pafl-train recipe=rooms/teacher_pa`" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "is a pafl-train recipe (its command key): run `pafl-train recipe=rooms/teacher_pa`" in err
 
 
 def test_a_vision_recipe_keeps_the_students_checkpoint(tmp_path):
     """A pafl-vision stage returns the student's checkpoint (under student/): stage.json names it, a rerun skips."""
-    f = write(tmp_path, "experiment: drawn_student\ncommand: pafl-vision\nstages:\n  - {name: distill, stop_when: null}\n")
+    f = write(tmp_path, "experiment: drawn_student\ncommand: pafl-vision\n"
+                        "stages:\n  - {name: distill, stop_when: null}\n")
     recipe, seen = load_recipe(f, "rooms/s"), []
 
     def distil(cfg, run_dir):
