@@ -3,7 +3,7 @@
 A policy's manifest names its checkpoint with its sha256, how it was trained (the recipe, or the command), the
 commit that added the checkpoint and its evaluation summary; a study's names its files with their sha256.
 ``assets/table1.yaml`` (what ``pafl-table1`` flies) is generated from the policies' manifests
-(``python -m pafl.cli.assets``, ``make manifests``). docs/assets.md has the layout and where removed runs live.
+(``make manifests``). docs/assets.md has the layout and where removed runs live.
 """
 
 from __future__ import annotations

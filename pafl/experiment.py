@@ -1,7 +1,10 @@
 """Build an experiment's components from a plain config dict (what Hydra composed, resolved).
 
 The library below the CLI does not import Hydra: give it a dict shaped like ``configs/config.yaml``.
-Every component is looked up by registry name and its parameters are checked before anything runs.
+Every component is looked up by registry name and its parameters are checked before anything runs. The builder
+loads what it builds from first: the modules that register the built-in worlds, dynamics, curricula, case
+samplers, rewards, observations and loggers are imported here, and every plugin (:func:`pafl.registry.load_plugins`)
+before the first check.
 """
 
 from __future__ import annotations
@@ -12,7 +15,9 @@ from typing import Any
 
 import torch
 
+from pafl import logging as _loggers  # noqa: F401  (registers the loggers check_root checks)
 from pafl.dynamics import QuadParams
+from pafl.dynamics import pybullet_backend as _pybullet  # noqa: F401  (registers "pybullet"; imports it only when built)
 from pafl.env import EnvConfig, FlightEnv
 from pafl.path import GuidingPath, PathError
 from pafl.path.guide import GammaConfig
@@ -27,10 +32,12 @@ from pafl.registry import (
     check_keys,
     field_names,
     from_section,
+    load_plugins,
 )
 from pafl.rewards import RewardComposer
 from pafl.validation import check_values
 from pafl.worlds import World
+from pafl.worlds import forest as _forest  # noqa: F401  (registers the "forest" world)
 from pafl.worlds.bank import bank_of
 
 _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
@@ -79,6 +86,7 @@ def eval_settings(cfg: Mapping[str, Any]) -> EvalConfig:
 def check_root(cfg: Mapping[str, Any]) -> None:
     """Reject unknown keys at the top level and in the sections that no registry or dataclass checks, and values of
     the wrong type or out of range anywhere (:func:`pafl.validation.check_values`)."""
+    load_plugins()  # plugins' entries (reward terms, world families...) before any name is checked
     check_keys(cfg, _ROOT_KEYS, "config")
     check_keys(cfg.get("train"), field_names(TrainConfig), "train")
     check_keys(cfg.get("eval"), field_names(EvalConfig), "eval")
@@ -122,6 +130,7 @@ def resolve_device(device: str) -> str:
 
 
 def build_world(cfg: Mapping[str, Any], device: str = "cpu") -> World:
+    load_plugins()  # a plugin's world family
     return WORLDS.build_section(cfg["world"], "world", device=device)
 
 

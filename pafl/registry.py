@@ -4,8 +4,13 @@ Components are chosen by name from YAML (``dynamics: analytic``); their paramete
 name and are checked against the signature of the registered callable before anything runs, so a
 typo fails at construction time with a message that names the key and the allowed ones.
 
-External packages add entries by declaring the entry-point group ``pafl.plugins``; importing the
-entry point runs their ``register`` decorators (see ``docs/plugins.md``).
+A module's entries register when it is imported; this module imports none of them (it is the ground floor every
+component stands on). Whoever builds from a registry loads what it builds first: a module that builds a kind of
+component imports the modules that register its built-ins (``pafl.experiment`` imports the worlds, dynamics,
+curricula... it builds), :mod:`pafl.components` imports every built-in (``pafl-list``, ``pafl-bench``, the tests),
+and :func:`load_plugins` imports the plugins: external packages that declare the entry-point group
+``pafl.plugins``, whose import runs their ``register`` decorators (see ``docs/plugins.md``). The experiment
+builder and every ``pafl-*`` command call it before they build.
 """
 
 from __future__ import annotations
@@ -18,7 +23,7 @@ from importlib.metadata import entry_points
 from typing import Any
 
 PLUGIN_GROUP = "pafl.plugins"  # entry points whose import registers components
-CONFIG_GROUP = "pafl.configs"  # entry points naming a package of config group folders (pafl.cli.plugin_configs)
+CONFIG_GROUP = "pafl.configs"  # entry points naming a package of config group folders (pafl.plugin_configs)
 
 
 class RegistryError(KeyError):
@@ -52,7 +57,6 @@ class Registry:
 
     def get(self, name: str) -> Callable[..., Any]:
         """The callable registered under ``name``; the error lists the registered names."""
-        load_plugins()
         if name not in self._entries:
             raise RegistryError(
                 f"unknown {self.kind} '{name}'; registered: {', '.join(sorted(self._entries)) or '(none)'}"
@@ -104,11 +108,9 @@ class Registry:
         return {k: p.default for k, p in sig.parameters.items() if k != "self"}
 
     def names(self) -> list[str]:
-        load_plugins()
         return sorted(self._entries)
 
     def __contains__(self, name: str) -> bool:
-        load_plugins()
         return name in self._entries
 
     def __iter__(self) -> Iterator[str]:
@@ -151,13 +153,12 @@ _plugins_loaded = False
 
 
 def load_plugins() -> None:
-    """Import every entry point of the group ``pafl.plugins`` once (runs their decorators)."""
+    """Import every entry point of the group ``pafl.plugins`` once (runs their decorators). A plugin imports the
+    pafl modules it extends itself, so the built-ins it stands on register before its own entries."""
     global _plugins_loaded
     if _plugins_loaded:
         return
     _plugins_loaded = True
-    import pafl.components  # noqa: F401  (built-ins first, so plugins can extend them)
-
     for ep in entry_points(group=PLUGIN_GROUP):
         try:
             ep.load()

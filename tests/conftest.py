@@ -9,8 +9,12 @@ from pathlib import Path
 import pytest
 import torch
 
+import pafl.components  # noqa: F401  (the tests build from every registry: every built-in first, as pafl-list does)
 from pafl.path.prm import cached_path
+from pafl.registry import load_plugins
 from tests.helpers import prm_config, shipped_world
+
+load_plugins()  # and the installed plugins' entries, whatever order the tests run in
 
 if os.environ.get("PYTEST_XDIST_WORKER"):
     # `make test` runs one pytest worker per core (pytest -n 2): each worker, and the CLI subprocesses its tests

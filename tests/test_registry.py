@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 
 from pafl.registry import ALL, DYNAMICS, Registry, RegistryError
@@ -92,6 +95,31 @@ def test_all_registries_are_populated_where_the_package_registers():
     assert {"progress", "perception_aware", "obstacle"} <= set(ALL["reward term"].names())
     assert {"none", "path_starts"} <= set(ALL["curriculum"].names())
     assert {"map", "forest"} <= set(ALL["world"].names())
+
+
+def _fresh(code: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+
+
+def test_the_registry_imports_no_component():
+    """The ground floor: importing pafl.registry and asking it for names loads no component module, and a name no
+    module registered yet is unknown (whoever builds imports the built-ins and plugins first)."""
+    r = _fresh("import sys; from pafl.registry import DYNAMICS, REWARDS\n"
+               "assert DYNAMICS.names() == [] and 'progress' not in REWARDS, (DYNAMICS.names(), REWARDS.names())\n"
+               "print(*sorted(m for m in sys.modules if m.startswith('pafl')))")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["pafl", "pafl.registry"], r.stdout
+
+
+def test_the_experiment_builder_loads_the_built_ins_and_plugins_it_builds_from():
+    """In a fresh process, pafl.experiment alone builds a plugin's experiment (plugin reward terms) on a
+    forest world with the pybullet name checked: the builder imported what it builds from."""
+    r = _fresh("from pafl.compose import compose\nfrom pafl.experiment import build_env\n"
+               "from pafl.registry import DYNAMICS, WORLDS\n"
+               "env = build_env(compose(['experiment=altitude_hold', 'num_envs=2']))\n"
+               "assert 'altitude' in [t[0] for t in env.rewards.terms]\n"
+               "assert {'analytic', 'pybullet'} <= set(DYNAMICS.names()) and 'forest' in WORLDS\n")
+    assert r.returncode == 0, r.stderr
 
 
 

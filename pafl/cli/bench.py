@@ -9,14 +9,15 @@ from __future__ import annotations
 
 import argparse
 
-import pafl.bench  # noqa: F401  (registers the built-in benchmarks)
+import pafl.components  # noqa: F401  (registers the built-in benchmarks: env, train, depth, layouts, ...)
 from pafl.bench import BenchArgs
 from pafl.cli.common import compose
-from pafl.registry import BENCHMARKS
+from pafl.registry import BENCHMARKS, load_plugins
 from pafl.scaling_bench import OPT_IN  # also registers `launcher` and `device`
 
 
 def main(argv: list[str] | None = None) -> None:
+    load_plugins()  # a plugin's benchmarks beside the built-ins
     ap = argparse.ArgumentParser(prog="pafl-bench", description="pafl throughput benchmarks (JSON lines)")
     ap.add_argument("--num-envs", type=int, default=4096)
     ap.add_argument("--steps", type=int, default=50, help="steps per timed block")

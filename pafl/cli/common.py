@@ -16,6 +16,7 @@ from pafl.compose import compose as compose
 from pafl.compose import config_dir as config_dir
 from pafl.compose import load_run_config as load_run_config
 from pafl.compose import to_plain as to_plain
+from pafl.registry import load_plugins
 
 USER_ERRORS = (KeyError, ValueError, FileNotFoundError, RuntimeError)
 RANK_EXIT_DELAY_S = 5.0  # s a torchrun rank other than 0 waits before leaving on a user error (rank 0 reports it)
@@ -109,6 +110,7 @@ def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callabl
             launch.check_launcher(launch.launcher_choice(sys.argv[1:]), config_dir())
             sys.argv += launch.torchrun_overrides(sys.argv[1:])
             plugin_configs.register()  # plugins' config groups on the search path
+            load_plugins()  # plugins' components, before anything is built (a broken plugin: one line)
         except (ValueError, KeyError) as e:
             print(f"{prog}: error: {e}", file=sys.stderr)
             raise SystemExit(2) from None

@@ -5,10 +5,11 @@ from __future__ import annotations
 import inspect
 
 import pafl.components  # noqa: F401  (registers the built-in entries)
-from pafl.registry import ALL
+from pafl.registry import ALL, load_plugins
 
 
 def describe() -> str:
+    load_plugins()  # the installed plugins' entries beside the built-ins
     lines = []
     for kind, reg in ALL.items():
         lines.append(f"{kind}:")
