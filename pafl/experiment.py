@@ -10,7 +10,6 @@ before the first check.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
 
 import torch
@@ -35,6 +34,7 @@ from pafl.registry import (
     load_plugins,
 )
 from pafl.rewards import RewardComposer
+from pafl.settings import EvalConfig, TrainConfig
 from pafl.validation import check_values
 from pafl.worlds import World
 from pafl.worlds import forest as _forest  # noqa: F401  (registers the "forest" world)
@@ -43,34 +43,6 @@ from pafl.worlds.bank import bank_of
 _ROOT_KEYS = {"world", "quad", "dynamics", "reward", "curriculum", "algo", "logger", "path", "run_name", "seed",
               "device", "num_envs", "env", "train", "eval", "transfer", "guard", "sensor", "encoder", "distill",
               "student", "policy"}
-
-
-@dataclass(frozen=True)
-class TrainConfig:
-    """The ``train`` section; ``configs/config.yaml`` documents each key (and shows these defaults)."""
-
-    max_iterations: int = 1500
-    resume: str | None = None
-    resume_state: bool = True
-    init_at_random_ep_len: bool = False
-    select_from: int | None = None
-    validate_runs: int | None = 20
-    anneal: dict[str, Any] | None = None
-    stop_when: dict[str, Any] | None = None
-    evaluate: bool = False
-    label: str | None = "teacher"  # None (runs saved before this default): the run's name
-
-
-@dataclass(frozen=True)
-class EvalConfig:
-    """The ``eval`` section; ``configs/config.yaml`` documents each key (and shows these defaults)."""
-
-    runs_per_case: int = 20
-    cases: Any = "all"
-    out_dir: str | None = None
-    plots: bool = True
-    paper: str = "teacher_pa"
-    start: Any = None
 
 
 def train_settings(cfg: Mapping[str, Any]) -> TrainConfig:

@@ -1,10 +1,13 @@
 """One pass over every numeric and enumerated config value before anything runs: type, sign and range.
 
 :func:`check_values` reads a plain config dict (what Hydra composed) and raises :class:`ConfigValueError`
-naming each key that is wrong, e.g. ``num_envs=0: an integer >= 1``. Two sources of rules:
+naming each key that is wrong, e.g. ``num_envs=0: an integer >= 1``. Three sources of rules:
 
-- :data:`RULES`, the keys pafl itself reads (``num_envs``, ``train.*``, ``eval.*``, ``algo.*``, ``env.*``,
-  ``path.*``, ``quad.*``, every reward term's ``weight``), with their ranges;
+- the dataclasses of config sections, whose fields carry their rules (:func:`pafl.schema.ranged`): ``train.*`` and
+  ``eval.*`` (:mod:`pafl.settings`), ``quad.*`` (:class:`pafl.dynamics.QuadParams`);
+- :data:`TABLE`, the keys pafl reads that have no dataclass of their own (the root keys, ``algo.*``: rsl-rl's dict,
+  ``logger.*``, ``dynamics.*``) or whose dataclass does not carry its rules yet (``env.*``, ``env.gamma.*``,
+  ``path.*``, ``student.*``: see the comment there);
 - the registry: a registered component's parameter whose default is a number, a bool or a string takes only
   that type (``dynamics.substeps=abc`` fails here; ranges beyond sign are the component's own to check).
 
@@ -15,120 +18,41 @@ Keys that are absent are not checked (sections an experiment does not use); unkn
 from __future__ import annotations
 
 import inspect
-import math
-import re
 from collections.abc import Mapping
-from dataclasses import dataclass
 from typing import Any
+
+import pafl.registry as registries
+from pafl.dynamics.base import QuadParams
+from pafl.registry import LOGGERS
+from pafl.schema import BOOL, COUNT, INDEX, INT, NONNEG, NUM, POS, STR, UNIT, Rule, field_rules, optional
+from pafl.settings import EvalConfig, TrainConfig
 
 
 class ConfigValueError(ValueError):
     """One or more config values of the wrong type or out of range; the message names every key."""
 
 
-@dataclass(frozen=True)
-class Rule:
-    """What one key takes.
-
-    Args:
-        kind: ``"int"``, ``"num"`` (int or float, finite), ``"bool"``, ``"str"``, ``"enum"``, ``"ints"``
-            (a non-empty list of integers) or ``"points"`` (a list, maybe empty, of [x, y, z] finite numbers).
-        lo, hi: inclusive bounds (numbers only); ``lo_open``: the lower bound itself is excluded.
-        null: None is allowed.
-        choices: the allowed values of an ``"enum"``; ``pattern``: a regex a ``"str"`` must match whole.
-    """
-
-    kind: str
-    lo: float | None = None
-    hi: float | None = None
-    lo_open: bool = False
-    null: bool = False
-    choices: tuple = ()
-    pattern: str | None = None
-
-    def describe(self) -> str:
-        if self.kind == "enum":
-            what = "one of " + ", ".join(map(str, self.choices))
-        elif self.kind == "str":
-            what = f"a string matching {self.pattern}" if self.pattern else "a string"
-        else:
-            what = {"int": "an integer", "num": "a finite number", "bool": "true or false",
-                    "ints": "a non-empty list of integers", "points": "a list of [x, y, z] points"}[self.kind]
-            if self.lo is not None and self.hi is not None:
-                what += f" in {'(' if self.lo_open else '['}{_fmt(self.lo)}, {_fmt(self.hi)}]"
-            elif self.lo is not None:
-                what += f" {'>' if self.lo_open else '>='} {_fmt(self.lo)}"
-        return what + (" or null" if self.null else "")
-
-    def accepts(self, v: Any) -> bool:
-        if v is None:
-            return self.null
-        if self.kind == "bool":
-            return isinstance(v, bool)
-        if self.kind == "enum":
-            return v in self.choices
-        if self.kind == "str":
-            return isinstance(v, str) and (self.pattern is None or re.fullmatch(self.pattern, v) is not None)
-        if self.kind == "ints":
-            return isinstance(v, (list, tuple)) and len(v) > 0 and all(self._number(x, True) for x in v)
-        if self.kind == "points":
-            return isinstance(v, (list, tuple)) and all(
-                isinstance(p, (list, tuple)) and len(p) == 3 and all(self._number(x, False) for x in p) for p in v)
-        return self._number(v, self.kind == "int")
-
-    def _number(self, v: Any, integer: bool) -> bool:
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or (integer and not isinstance(v, int)):
-            return False
-        if not math.isfinite(v):
-            return False
-        if self.lo is not None and (v < self.lo or (self.lo_open and v == self.lo)):
-            return False
-        return self.hi is None or v <= self.hi
-
-
-def _fmt(x: float) -> str:
-    return str(int(x)) if float(x).is_integer() else str(x)
-
-
-INT, COUNT, INDEX = Rule("int"), Rule("int", lo=1), Rule("int", lo=0)
-NUM, POS, NONNEG, UNIT = Rule("num"), Rule("num", lo=0, lo_open=True), Rule("num", lo=0), Rule("num", lo=0, hi=1)
-BOOL = Rule("bool")
-
-
-def _optional(r: Rule) -> Rule:
-    return Rule(r.kind, r.lo, r.hi, r.lo_open, True, r.choices, r.pattern)
-
-
-PAPER_POLICIES = ("teacher_pa", "state_nonpa", "student_pa", "student_nonpa", "classical")  # classical: SB-MPC
-
-RULES: dict[str, Rule] = {
-    "seed": INT, "num_envs": COUNT, "device": Rule("str", pattern=r"cpu|cuda(:\d+)?|mps"), "run_name": Rule("str"),
+# Keys without a dataclass that carries their rules. EnvConfig (pafl.env.flight_env), GammaConfig (pafl.path.guide),
+# PRMConfig (pafl.path.prm) and the vision's student section are dataclasses whose fields could carry these with
+# pafl.schema.ranged as TrainConfig does; until they do, their rules are listed here (issue 33, part 4).
+TABLE: dict[str, Rule] = {
+    "seed": INT, "num_envs": COUNT, "device": Rule("str", pattern=r"cpu|cuda(:\d+)?|mps"), "run_name": STR,
     # env (EnvConfig, GammaConfig)
-    "env.case": INDEX, "env.start_spread": NONNEG, "env.clearance": NONNEG, "env.episode_time_s": _optional(POS),
-    "env.action_repeat_prob": UNIT, "env.miss_margin": _optional(NONNEG),
+    "env.case": INDEX, "env.start_spread": NONNEG, "env.clearance": NONNEG, "env.episode_time_s": optional(POS),
+    "env.action_repeat_prob": UNIT, "env.miss_margin": optional(NONNEG),
     "env.gamma.clearance": NONNEG, "env.gamma.start": NUM, "env.gamma.step": POS, "env.gamma.max_dist": POS,
-    # train / eval
-    "train.max_iterations": COUNT, "train.init_at_random_ep_len": BOOL, "train.resume_state": BOOL,
-    "train.select_from": _optional(INDEX),
-    "train.validate_runs": _optional(INDEX), "train.evaluate": BOOL, "train.label": _optional(Rule("str")),
-    "train.anneal.iterations": _optional(COUNT), "train.anneal.desired_kl": _optional(POS),
-    "train.anneal.entropy_coef": _optional(NONNEG), "train.anneal.restart": BOOL,
-    "train.stop_when.success": Rule("num", lo=0, lo_open=True, hi=1), "train.stop_when.checkpoints": COUNT,
-    "eval.runs_per_case": COUNT, "eval.plots": BOOL, "eval.paper": Rule("enum", choices=PAPER_POLICIES),
-    "logger.mode": Rule("enum", choices=("offline", "online", "disabled")), "logger.project": Rule("str"),
+    "logger.mode": Rule("enum", choices=("offline", "online", "disabled")), "logger.project": STR,
     # rsl-rl runner and PPO
     "algo.num_steps_per_env": COUNT, "algo.save_interval": COUNT,
     "algo.algorithm.learning_rate": POS, "algo.algorithm.num_learning_epochs": COUNT,
     "algo.algorithm.num_mini_batches": COUNT, "algo.algorithm.schedule": Rule("enum", choices=("adaptive", "fixed")),
-    "algo.algorithm.desired_kl": _optional(POS), "algo.algorithm.clip_param": POS, "algo.algorithm.gamma": UNIT,
+    "algo.algorithm.desired_kl": optional(POS), "algo.algorithm.clip_param": POS, "algo.algorithm.gamma": UNIT,
     "algo.algorithm.lam": UNIT, "algo.algorithm.entropy_coef": NONNEG, "algo.algorithm.value_loss_coef": NONNEG,
     "algo.algorithm.max_grad_norm": POS,
     "algo.actor.hidden_dims": Rule("ints", lo=1), "algo.critic.hidden_dims": Rule("ints", lo=1),
     "algo.actor.obs_normalization": BOOL, "algo.critic.obs_normalization": BOOL,
     "algo.actor.distribution_cfg.init_std": POS,
-    # the vehicle (QuadParams) and its simulation step
-    "quad.mass": POS, "quad.arm_length": POS, "quad.thrust_min": NONNEG, "quad.thrust_max": POS,
-    "quad.torque_coeff": POS, "quad.motor_tau": POS, "quad.drag": NONNEG,
+    # the simulation step (the dynamics entries' parameters)
     "dynamics.dt": POS, "dynamics.substeps": COUNT,
     # the guiding-path planner (PRMConfig)
     "path.clearance": NONNEG, "path.samples": COUNT, "path.neighbours": COUNT,
@@ -138,7 +62,10 @@ RULES: dict[str, Rule] = {
     # the vision pipeline's own keys
     "student.collect.num_envs": COUNT, "student.collect.steps": COUNT, "student.threads": COUNT,
 }
-VECTOR_RULES: dict[str, Rule] = {"quad.inertia": POS, "quad.omega_max": POS, "quad.rate_gain": POS}
+SECTIONS = (("train", TrainConfig), ("eval", EvalConfig), ("quad", QuadParams))
+"""Config sections read by a dataclass whose fields carry their rules: (section path, dataclass)."""
+RULES: dict[str, Rule] = {**TABLE, **{k: r for where, cls in SECTIONS for k, r in field_rules(cls, where).items()}}
+"""Every dotted key pafl itself reads -> its rule."""
 
 # Sections built from a registry by ``name``: (section path, registry attribute of pafl.registry).
 REGISTRY_SECTIONS = (("dynamics", "DYNAMICS"), ("curriculum", "CURRICULA"), ("world", "WORLDS"), ("guard", "GUARDS"),
@@ -160,10 +87,6 @@ def get(cfg: Mapping[str, Any], key: str) -> Any:
 def check_values(cfg: Mapping[str, Any]) -> None:
     """Raise :class:`ConfigValueError` naming every key whose value has the wrong type or is out of range."""
     errors = [_problem(k, v, r) for k, r in RULES.items() if (v := get(cfg, k)) is not _MISSING and not r.accepts(v)]
-    for key, rule in VECTOR_RULES.items():
-        v = get(cfg, key)
-        if v is not _MISSING and not (isinstance(v, (list, tuple)) and len(v) == 3 and all(map(rule.accepts, v))):
-            errors.append(f"{key}={v!r}: three numbers, each {rule.describe()}")
     errors += _reward_weights(cfg) + _logger(cfg) + _registry_types(cfg) + _batch(cfg) + _path_per_case(cfg)
     if errors:
         raise ConfigValueError("config: " + "; ".join(errors))
@@ -205,8 +128,6 @@ def _path_per_case(cfg: Mapping[str, Any]) -> list[str]:
 
 def _logger(cfg: Mapping[str, Any]) -> list[str]:
     """``logger.type``: a registered logger (:data:`pafl.registry.LOGGERS`, plugins' included)."""
-    from pafl.registry import LOGGERS
-
     v = get(cfg, "logger.type")
     if v is _MISSING or (isinstance(v, str) and v in LOGGERS):
         return []
@@ -225,8 +146,6 @@ def _registry_types(cfg: Mapping[str, Any]) -> list[str]:
 
 def _typed_params(where: str, registry: str, name: str, params: Mapping[str, Any]) -> list[str]:
     """A registered callable's parameters whose default is a bool, int, float or str take only that type."""
-    import pafl.registry as registries
-
     reg = getattr(registries, registry)
     if name not in reg:
         return []  # the registry's own error names it
@@ -249,7 +168,7 @@ def _rule_for(default: Any) -> Rule | None:
     if isinstance(default, float):
         return NUM
     if isinstance(default, str):
-        return Rule("str")
+        return STR
     return None
 
 

@@ -1,15 +1,22 @@
-"""Every experiment and every world option composes and builds an env that steps without NaN."""
+"""Every experiment and every world option composes and builds an env that steps without NaN; configs/config.yaml's
+defaults are the dataclasses' and validation's rules are theirs."""
 
 from __future__ import annotations
 
 import copy
+import dataclasses
+from collections.abc import Mapping
 
 import pytest
 import torch
 
-from pafl.env.flight_env import OBS_GROUP
+from pafl import schema, validation
+from pafl.env.flight_env import OBS_GROUP, EnvConfig
 from pafl.experiment import build_env, check_root
+from pafl.path.guide import GammaConfig
+from pafl.path.prm import PER_CASE_KEY, PRMConfig
 from pafl.registry import RegistryError
+from pafl.settings import EvalConfig, TrainConfig
 from tests.helpers import CONFIGS, composed
 
 EXPERIMENTS = sorted(p.stem for p in (CONFIGS / "experiment").glob("*.yaml"))
@@ -33,9 +40,14 @@ def test_there_are_experiments_and_worlds():
     assert {"columns", "office", "racing", "racing_mw", "forest"} <= set(WORLDS)
 
 
+# a drawn world's first layouts per split: the shipped splits plan hundreds of layouts on a fresh machine (minutes)
+SMALL_SPLITS = ("world.splits.train=[0,2]", "world.splits.val=[100000,1]", "world.splits.test=[200000,1]")
+
+
 @pytest.mark.parametrize("name", EXPERIMENTS)
 def test_experiment_composes_and_builds(name):
-    cfg = composed(f"experiment={name}")
+    drawn = composed(f"experiment={name}")["world"]["name"] == "drawn"
+    cfg = composed(f"experiment={name}", *(SMALL_SPLITS if drawn else ()))
     check_root(cfg)
     assert cfg["run_name"] == name
     _build_and_step(cfg)
@@ -44,9 +56,7 @@ def test_experiment_composes_and_builds(name):
 @pytest.mark.parametrize("name", WORLDS)
 def test_world_option_composes_and_builds(name):
     drawn = composed(f"world={name}")["world"]["name"] == "drawn"
-    # a drawn world: its first 2 layouts per split (the shipped splits plan hundreds of layouts on a fresh machine)
-    small = ("world.splits.train=[0,2]", "world.splits.val=[100000,1]", "world.splits.test=[200000,1]")
-    cfg = composed(f"world={name}", *(small if drawn else ()))
+    cfg = composed(f"world={name}", *(SMALL_SPLITS if drawn else ()))
     env = _build_and_step(cfg)
     if drawn:
         assert env.world.count == 2 and env.world.family == cfg["world"]["family"]["name"]
@@ -125,3 +135,45 @@ def test_no_experiment_or_recipe_inherits_more_than_two_levels():
         if depth > 2:
             deep[str(f.relative_to(CONFIGS))] = depth
     assert not deep, f"inherit more than 2 levels: {deep}"
+
+
+def _plain(v):
+    """Dataclasses as dicts and tuples as lists, as YAML holds them."""
+    if dataclasses.is_dataclass(v):
+        return _plain(dataclasses.asdict(v))
+    if isinstance(v, Mapping):
+        return {k: _plain(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    return v
+
+
+# (section of the composed default config, its dataclass, the fields pafl passes in rather than the section)
+SECTION_CLASSES = (("train", TrainConfig, ()), ("eval", EvalConfig, ()), ("env", EnvConfig, ("num_envs", "seed")),
+                   ("env.gamma", GammaConfig, ()), ("path", PRMConfig, ()))
+
+
+@pytest.mark.parametrize(("where", "cls", "provided"), SECTION_CLASSES, ids=[s[0] for s in SECTION_CLASSES])
+def test_config_yaml_defaults_are_the_dataclasses_defaults(where, cls, provided):
+    """configs/config.yaml keeps the defaults Hydra composes; each equals the default of its dataclass field, and
+    the section and the dataclass name the same keys (a new field needs its line in the YAML, and back)."""
+    section = composed()
+    for part in where.split("."):
+        section = section[part]
+    fields = schema.defaults(cls)
+    assert set(section) - {PER_CASE_KEY} == set(fields) - set(provided), where
+    assert {k: _plain(section[k]) for k in fields if k in section} == {
+        k: _plain(v) for k, v in fields.items() if k in section}, where
+
+
+def test_validation_reads_the_rules_from_the_dataclasses():
+    """Every rule a dataclass field carries is what pafl.validation checks, and its table lists none of them again;
+    every default is one its own rule accepts."""
+    for where, cls in validation.SECTIONS:
+        rules = schema.field_rules(cls, where)
+        assert rules and all(validation.RULES[k] is r for k, r in rules.items()), where
+        assert not set(validation.TABLE) & set(rules), where
+        for f in dataclasses.fields(cls):
+            rule = f.metadata.get(schema.RULE_KEY)
+            if rule is not None and f.default is not dataclasses.MISSING:
+                assert rule.accepts(f.default), f"{where}.{f.name}={f.default!r}: {rule.describe()}"

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, fields
 import torch
 
 from pafl.registry import from_section
+from pafl.schema import NONNEG, POS, ranged, triple
 
 GRAVITY = 9.81  # m/s^2, along world -z
 
@@ -32,16 +33,16 @@ class QuadParams:
         drag: linear drag, N per m/s (isotropic, world frame).
     """
 
-    mass: float
-    arm_length: float
-    inertia: tuple[float, float, float]
-    thrust_min: float
-    thrust_max: float
-    torque_coeff: float
-    motor_tau: float
-    omega_max: tuple[float, float, float]
-    rate_gain: tuple[float, float, float] = (20.0, 20.0, 10.0)
-    drag: float = 0.0
+    mass: float = ranged(rule=POS)
+    arm_length: float = ranged(rule=POS)
+    inertia: tuple[float, float, float] = ranged(rule=triple(POS))
+    thrust_min: float = ranged(rule=NONNEG)
+    thrust_max: float = ranged(rule=POS)
+    torque_coeff: float = ranged(rule=POS)
+    motor_tau: float = ranged(rule=POS)
+    omega_max: tuple[float, float, float] = ranged(rule=triple(POS))
+    rate_gain: tuple[float, float, float] = ranged((20.0, 20.0, 10.0), triple(POS))
+    drag: float = ranged(0.0, NONNEG)
     name: str = field(default="quad", compare=False)
 
     @classmethod
