@@ -34,6 +34,8 @@ env:
                               # obs_frame), or perceive (no world position: body-frame path vectors and a ring of
                               # ranges to the obstacles: {name: perceive, azimuths: 16, elevations_deg: [-25, 0, 25],
                               # max_range: 5.0})
+  action: {name: ctbr}   # how the policy's body rates reach the vehicle (pafl.env.actions): ctbr (as commanded), or
+                         # yaw_to_velocity (yaw hard-wired to the direction of flight: {gain: 4.0, min_speed: 0.5})
   case_sampler: {name: uniform}  # how a multi-case env draws cases: uniform, or balanced (more of the failing)
   start_spread: 0.25     # m, starts drawn uniformly in a cube of this half-width around the case start
   clearance: 0.15        # m, contact distance from an obstacle surface (ends the episode)

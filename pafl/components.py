@@ -19,6 +19,6 @@ from pafl import (  # noqa: F401
     worlds,
 )
 from pafl.dynamics import pybullet_backend  # noqa: F401  (imports pybullet only when built)
-from pafl.env import observations  # noqa: F401  (the teacher's observation sets)
+from pafl.env import actions, observations  # noqa: F401  (action maps; the teacher's observation sets)
 from pafl.vision import recurrent, student  # noqa: F401  (students mlp, gru)
 from pafl.worlds import bank, bench_layouts, families, forest  # noqa: F401  (drawn worlds, their families, bench)

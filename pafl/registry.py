@@ -183,8 +183,9 @@ POLICIES = Registry("policy")  # non-learned policies flown like a checkpoint (p
 CONTROLLERS = Registry("controller")  # tracking controllers of those policies
 GENERATORS = Registry("world generator")  # procedural layout families of drawn worlds (pafl.worlds.families)
 OBSERVATIONS = Registry("observation")  # the teacher's observation sets (env.observation; pafl.env.observations)
+ACTIONS = Registry("action")  # how the policy's commands reach the vehicle (env.action; pafl.env.actions)
 
 ALL: dict[str, Registry] = {
     r.kind: r for r in (DYNAMICS, REWARDS, CURRICULA, ENCODERS, DISTILLERS, WORLDS, GUARDS, SENSORS, BENCHMARKS,
-                        CASE_SAMPLERS, STUDENTS, LOGGERS, POLICIES, CONTROLLERS, GENERATORS, OBSERVATIONS)
+                        CASE_SAMPLERS, STUDENTS, LOGGERS, POLICIES, CONTROLLERS, GENERATORS, OBSERVATIONS, ACTIONS)
 }

@@ -28,11 +28,12 @@ from tensordict import TensorDict
 from pafl.curricula import CaseSampler, Curriculum, UniformCases
 from pafl.dynamics import Dynamics
 from pafl.dynamics.base import Dynamics as _BaseDynamics
+from pafl.env.actions import BodyRates
 from pafl.env.observations import ObsState
 from pafl.math3d import quat_from_yaw, quat_to_matrix, yaw_of
 from pafl.path import GuidingPath
 from pafl.path.guide import GammaConfig
-from pafl.registry import OBSERVATIONS
+from pafl.registry import ACTIONS, OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
 from pafl.worlds import World
 from pafl.worlds.bank import bank_of
@@ -78,6 +79,9 @@ class EnvConfig:
         observation: the teacher's observation set, ``{"name": <registered>, **params}``
             (:mod:`pafl.env.observations`): ``state`` (the 35 above, in ``obs_frame``) or ``perceive`` (no world
             position; body-frame path vectors and a ring of ranges to the obstacles).
+        action: how the policy's body rates reach the vehicle, ``{"name": <registered>, **params}``
+            (:mod:`pafl.env.actions`): ``ctbr`` (as commanded) or ``yaw_to_velocity`` (yaw hard-wired to the
+            direction of flight).
     """
 
     num_envs: int = 1024
@@ -93,6 +97,7 @@ class EnvConfig:
     miss_margin: float | None = 1.0
     obs_frame: str = "world"
     observation: dict = field(default_factory=lambda: {"name": "state"})
+    action: dict = field(default_factory=lambda: {"name": "ctbr"})
 
     def __post_init__(self) -> None:
         if self.obs_frame not in ("world", "body", "case", "case_rel"):
@@ -154,6 +159,8 @@ class FlightEnv(VecEnv):
         self.observation = OBSERVATIONS.build_section(cfg.observation, "env.observation", geometry=world.geometry,
                                                       frame=cfg.obs_frame)
         self.num_obs = int(self.observation.num_obs)
+        self.action_map = ACTIONS.build_section(cfg.action, "env.action", omega_max=dynamics.quad.omega_max)
+        self._map_rates = not isinstance(self.action_map, BodyRates)
         if world.geometry.num_layouts > 1 and type(dynamics).load_obstacles is not _BaseDynamics.load_obstacles:
             raise ValueError(f"world '{world.name}' draws a layout per env; dynamics '{type(dynamics).__name__}' "
                              "has its own collision engine, which holds one layout (use dynamics=analytic)")
@@ -185,6 +192,8 @@ class FlightEnv(VecEnv):
             actions = torch.where(repeat[:, None], self.last_action, actions)
         p_prev = st.pos.clone()
         thrust, rates = self.dyn.action_to_ctbr(actions)
+        if self._map_rates:  # env.action: e.g. the yaw hard-wired to the direction of flight
+            rates = self.action_map(rates, quat_to_matrix(st.quat), st.vel)
         self.dyn.step(thrust, rates)
         st = self.dyn.state
         bad = bad_action | ~(torch.isfinite(st.pos).all(-1) & torch.isfinite(st.vel).all(-1)
