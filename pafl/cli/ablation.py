@@ -19,6 +19,10 @@ shipped PA and k_pa = 0 teachers of each world (``assets/table1.yaml``), N disti
 and its teacher flown R times per case (default 50), then ``comparison.json`` / ``comparison.md`` with the mean
 success over seeds and its t interval, the pooled flights' Wilson interval, flight time and yaw error, and the same
 tables as a wandb (offline) run grouped by the study's folder. Finished seeds are kept: the same ``--out`` resumes.
+On a drawn family (``--worlds rooms`` or ``forest``: the shipped teachers of its ``kind: generalise`` manifests) the
+students distil by their recipes and fly the family's unseen test layouts (``--runs`` flights per test case, default
+1); ``--rows`` may add ``teacher_yaw`` (the hard-wired yaw baseline) and ``--hfov 60 90`` adds a camera per
+horizontal field of view beside the recipe's.
 """
 
 from __future__ import annotations
@@ -114,10 +118,16 @@ def main(argv: list[str] | None = None) -> None:
                     help="Table III with statistics: N distillation seeds per shipped teacher (see above)")
     ap.add_argument("--worlds", nargs="+", default=["racing_mw"], metavar="WORLD",
                     help="with --seeds: the worlds (columns, office, racing, racing_mw)")
-    ap.add_argument("--runs", type=int, default=50, help="with --seeds: evaluation flights per case and policy")
+    ap.add_argument("--runs", type=int, default=None, help="with --seeds: evaluation flights per case and policy "
+                                                           "(default 50 on a Table I world, 1 per test case of a "
+                                                           "drawn family)")
     ap.add_argument("--rows", nargs="+", default=["state_nonpa", "teacher_pa"], metavar="ROW",
-                    help="with --seeds: the teacher rows to distil from (state_nonpa, teacher_pa); two processes "
-                         "with one row each and the same --out split a study, a last call with both aggregates it")
+                    help="with --seeds: the teacher rows to distil from (state_nonpa, teacher_pa; on a drawn family "
+                         "also teacher_yaw); two processes with one row each and the same --out split a study, a "
+                         "last call with both aggregates it")
+    ap.add_argument("--hfov", nargs="+", type=float, default=None, metavar="DEG",
+                    help="with --seeds: also a student per horizontal field of view (degrees, in (0, 180)), beside "
+                         "the current camera")
     ap.add_argument("--out", type=Path, default=None, help="with --seeds: the study's folder (default "
                                                             "runs/ablation/seeds_<worlds>)")
     ap.add_argument("--manifest", type=Path, default=Path("assets/table1.yaml"),
@@ -165,16 +175,23 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
     from pafl.eval import table3
     from pafl.eval.table1 import load_manifest
 
-    if args.seeds < 1 or args.runs < 1:
-        raise SystemExit(f"pafl-ablation: error: --seeds and --runs must be >= 1 (got {args.seeds}, {args.runs})")
+    drawn = [w for w in args.worlds if w in table3.DRAWN_FAMILIES]
+    if drawn and len(drawn) != len(args.worlds):
+        raise SystemExit(f"pafl-ablation: error: --worlds: drawn families ({', '.join(drawn)}) and Table I worlds fly "
+                         "different layouts; study them in two calls")
+    runs = args.runs if args.runs is not None else (1 if drawn else 50)
+    if args.seeds < 1 or runs < 1:
+        raise SystemExit(f"pafl-ablation: error: --seeds and --runs must be >= 1 (got {args.seeds}, {runs})")
     out = args.out or Path("runs/ablation") / f"seeds_{'_'.join(args.worlds)}"
     try:
-        jobs = table3.plan_jobs(load_manifest(args.manifest), args.worlds, range(args.seeds), out, args.rows)
+        cameras = camera_variants(args.hfov, config_dir()) if args.hfov else None
+        manifest = shipped_generalise(Path("assets")) if drawn else load_manifest(args.manifest)
+        jobs = table3.plan_jobs(manifest, args.worlds, range(args.seeds), out, args.rows, cameras)
         check_launcher(args.launcher, config_dir())
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-ablation: error: {e}") from None
     print(f"pafl-ablation: the study in {out}", flush=True)
-    rows, per_seed = table3.run_study(jobs, args.runs, [*profile["vision"], *args.overrides], "pafl-ablation",
+    rows, per_seed = table3.run_study(jobs, runs, [*profile["vision"], *args.overrides], "pafl-ablation",
                                       args.launcher)
     summary = table3.world_summary(rows)
     (out / "comparison.json").write_text(json.dumps({"rows": rows, "per_seed": per_seed, "summary": summary},
@@ -185,6 +202,30 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
     run_id = table3.log_wandb(out, rows, per_seed, summary)
     print(table)
     print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")
+
+
+def shipped_generalise(root: Path) -> dict[str, dict[str, Path]]:
+    """family -> teacher row -> run dir of the shipped drawn-world policies (``kind: generalise`` manifests)."""
+    from pafl.assets import generalise
+
+    return {fam: {row: Path(d) for row, d in rows.items()} for fam, rows in generalise(root).items()}
+
+
+def camera_variants(hfovs: list[float], configs: str | Path) -> dict[str, tuple[str, ...]]:
+    """``--hfov``: the current camera (variant ``""``) and one per horizontal field of view, each as the
+    ``sensor.camera.vfov_deg`` that gives it at the default camera's image size; a field of view outside (0, 180)
+    degrees stops the study before any work, naming ``--hfov``."""
+    import yaml
+
+    from pafl.eval.camera_study import vfov_for
+
+    cam = (yaml.safe_load((Path(configs) / "sensor" / "depth.yaml").read_text()) or {})["camera"]
+    out: dict[str, tuple[str, ...]] = {"": ()}
+    for h in hfovs:
+        if not 0.0 < h < 180.0:
+            raise ValueError(f"--hfov {h:g}: a horizontal field of view lies in (0, 180) degrees")
+        out[f"hfov{h:g}"] = (f"sensor.camera.vfov_deg={vfov_for(h, int(cam['width']), int(cam['height'])):.4f}",)
+    return out
 
 
 if __name__ == "__main__":

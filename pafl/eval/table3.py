@@ -6,6 +6,13 @@ evaluates teacher and student on the same starts (``<out>/<world>/<row>_s<seed>/
 Runs already complete (with the asked number of evaluation runs) are kept, so a stopped study resumes.
 :func:`aggregate` turns them into one row per world, case and policy: the mean success over seeds with a
 t interval over seeds, the Wilson interval of the pooled flights, each seed's rate, flight time and yaw error.
+
+On a drawn family (``forest``, ``rooms``: the teachers of its ``kind: generalise`` manifests) the question is asked
+where it can be answered, on layouts no policy has seen: each student distils as its recipe says
+(``configs/recipe/<family>/student_<row>.yaml``), then it and its teacher fly every case of the family's test
+layouts (``world.splits.test``) ``runs`` times, one pooled "case" (``test``) per policy
+(:func:`fly_test_layouts`). Beside PA and k_pa = 0, the hard-wired yaw row (``teacher_yaw``: yaw set to the
+direction of flight, ``env.action=yaw_to_velocity``) where its teacher is shipped.
 """
 
 from __future__ import annotations
@@ -28,9 +35,14 @@ from pafl.eval.stats import difference_interval, t_interval, wilson_interval
 STUDENT_EXPERIMENTS = {"columns": "columns_student_all", "office": "office_student_all",
                        "racing": "racing_student_all", "racing_mw": "racing_mw_student"}
 TEACHER_ROWS = ("state_nonpa", "teacher_pa")
-STUDENT_OF = {"state_nonpa": "student_nonpa", "teacher_pa": "student_pa"}
+# drawn families (assets/generalise.yaml): their students distil by the recipe configs/recipe/<family>/<student>.yaml
+DRAWN_FAMILIES = ("forest", "rooms")
+DRAWN_ROWS = (*TEACHER_ROWS, "teacher_yaw")  # the hard-wired yaw baseline's teacher, where shipped
+STUDENT_OF = {"state_nonpa": "student_nonpa", "teacher_pa": "student_pa", "teacher_yaw": "student_yaw"}
 PAPER_NAMES = {"state_nonpa": "non-PA state (teacher)", "student_nonpa": "non-PA vision (student)",
-               "teacher_pa": "PA state (teacher)", "student_pa": "PA vision (student)"}
+               "teacher_pa": "PA state (teacher)", "student_pa": "PA vision (student)",
+               "teacher_yaw": "hard-wired yaw state (teacher)", "student_yaw": "hard-wired yaw vision (student)"}
+POLICY_ORDER = ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa", "teacher_yaw", "student_yaw")
 
 
 @dataclass(frozen=True)
@@ -59,28 +71,52 @@ class Job:
 
 
 def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds: Iterable[int],
-              out: Path, rows: Iterable[str] = TEACHER_ROWS) -> list[Job]:
+              out: Path, rows: Iterable[str] = TEACHER_ROWS, cameras: dict[str, tuple[str, ...]] | None = None,
+              config_dir: Path | None = None) -> list[Job]:
     """Every (world, teacher row, seed) of the study (``rows``: both teacher rows, or one, e.g. to split a
-    study over two processes); fails naming the world whose teacher is not shipped."""
+    study over two processes; on a drawn family also ``teacher_yaw``) and, with ``cameras`` (variant -> pafl-vision
+    overrides, e.g. a field of view), every camera; fails naming the world whose teacher is not shipped. A drawn
+    family's jobs carry its student recipe's settings (``config_dir``/recipe/<family>/student_<row>.yaml)."""
     from pafl.checkpoints import run_checkpoint
 
     rows = tuple(rows)
-    unknown = [r for r in rows if r not in TEACHER_ROWS]
+    unknown = [r for r in rows if r not in DRAWN_ROWS]
     if unknown or not rows:
-        raise ValueError(f"table3: rows {unknown or '[]'}: choose from {', '.join(TEACHER_ROWS)}")
+        raise ValueError(f"table3: rows {unknown or '[]'}: choose from {', '.join(DRAWN_ROWS)}")
     jobs = []
     for world in worlds:
-        if world not in STUDENT_EXPERIMENTS:
+        drawn = world in DRAWN_FAMILIES
+        if world not in STUDENT_EXPERIMENTS and not drawn:
             raise ValueError(f"table3: world {world!r} has no student experiment; choose from "
-                             f"{', '.join(STUDENT_EXPERIMENTS)}")
+                             f"{', '.join((*STUDENT_EXPERIMENTS, *DRAWN_FAMILIES))}")
+        if not drawn and set(rows) - set(TEACHER_ROWS):
+            raise ValueError(f"table3: {world}: the hard-wired yaw row (teacher_yaw) is a drawn family's "
+                             f"({', '.join(DRAWN_FAMILIES)})")
         shipped = manifest.get(world, {})
-        missing = [r for r in TEACHER_ROWS if r not in shipped]
+        missing = [r for r in (*TEACHER_ROWS, *rows) if r not in shipped]
         if missing:
-            raise ValueError(f"table3: {world}: no shipped {' and '.join(missing)} teacher in the manifest")
+            raise ValueError(f"table3: {world}: no shipped {' and '.join(dict.fromkeys(missing))} teacher in the "
+                             "manifest")
         for row in rows:
             ckpt = run_checkpoint(shipped[row]).resolve()
-            jobs += [Job(world, row, int(s), ckpt, out / world / f"{row}_s{int(s)}") for s in seeds]
+            base = student_recipe_overrides(world, row, config_dir) if drawn else ()
+            for variant, cam in (cameras or {"": ()}).items():
+                sub = f"{variant}/" if variant else ""
+                jobs += [Job(world, row, int(s), ckpt, out / world / f"{sub}{row}_s{int(s)}", variant,
+                             (*base, *cam)) for s in seeds]
     return jobs
+
+
+def student_recipe_overrides(family: str, row: str, config_dir: Path | None = None) -> tuple[str, ...]:
+    """The overrides a drawn family's student of teacher ``row`` distils with: its recipe's
+    (``configs/recipe/<family>/student_<...>.yaml``), less the teacher it names (the study's is the shipped one)."""
+    from pafl.compose import config_dir as configs
+    from pafl.recipes import load_recipe, recipe_file
+
+    name = f"{family}/{STUDENT_OF[row]}"
+    recipe = load_recipe(recipe_file(name, config_dir or configs()), name)
+    overrides = [*recipe.overrides, *(o for st in recipe.stages for o in st.overrides)]
+    return tuple(o for o in overrides if not o.startswith("student.teacher="))
 
 
 def _job_config(job: Job, runs: int, subdir: str) -> str:
@@ -90,9 +126,15 @@ def _job_config(job: Job, runs: int, subdir: str) -> str:
 
     cfg = OmegaConf.from_dotlist([f"student.teacher={job.teacher}", f"seed={job.seed}",
                                   f"run_name={job.world}_{STUDENT_OF[job.row]}_s{job.seed}",
-                                  f"eval.runs_per_case={runs}", "eval.plots=false", *job.overrides])
+                                  *([] if job.world in DRAWN_FAMILIES else [f"eval.runs_per_case={runs}"]),
+                                  "eval.plots=false", *(o for o in job.overrides if not _group(o))])
     cfg.hydra = {"sweep": {"subdir": subdir}}
     return "# @package _global_\n" + OmegaConf.to_yaml(cfg)
+
+
+def _group(override: str) -> bool:
+    """A config group choice (``world=drawn_rooms``): a job's config cannot hold one, the sweep's command line does."""
+    return "." not in override.split("=", 1)[0]
 
 
 def sweep_command(jobs: list[Job], runs: int, overrides: list[str], launcher: str | None = None
@@ -117,7 +159,10 @@ def sweep_command(jobs: list[Job], runs: int, overrides: list[str], launcher: st
         rel = d.relative_to(root).as_posix()
         names.append(re.sub(r"[^A-Za-z0-9_-]", "_", rel.replace("/", "__")))
         (group / f"{names[-1]}.yaml").write_text(_job_config(job, runs, rel))
-    cmd = [str(Path(sys.executable).with_name("pafl-vision")), "-m", f"experiment={STUDENT_EXPERIMENTS[worlds.pop()]}",
+    world = worlds.pop()
+    groups = list(dict.fromkeys(o for j in jobs for o in j.overrides if _group(o)))
+    cmd = [str(Path(sys.executable).with_name("pafl-vision")), "-m",
+           f"experiment={STUDENT_EXPERIMENTS.get(world, 'drawn_student')}", *groups,
            "+study=" + ",".join(names), f"hydra.searchpath=[file://{group.parent}]", f"hydra.sweep.dir={root}",
            *sweep_overrides(launcher, len(jobs)), *overrides]
     return cmd, root
@@ -142,7 +187,46 @@ def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str, launc
         print(f"{prog}:", " ".join(cmd), f"\n{prog}: its output: {log}", flush=True)
         with open(log, "a") as f:
             subprocess.run(cmd, check=True, stdout=f, stderr=subprocess.STDOUT)
+    for j in todo:
+        if j.world in DRAWN_FAMILIES:
+            fly_test_layouts(j, runs)
+            print(f"{prog}: {j.run_dir}: teacher and student flown on the test layouts", flush=True)
     return aggregate(jobs)
+
+
+def fly_test_layouts(job: Job, runs: int) -> None:
+    """A drawn family's job: its teacher and student on every case of the test layouts, ``runs`` flights each;
+    written as one pooled case (``test``) per policy to ``eval/<teacher|student>/results.json``."""
+    import statistics
+
+    import yaml
+
+    from pafl.dynamics import QuadParams
+    from pafl.eval import generalise as gen
+    from pafl.eval.evaluate import load_policy
+    from pafl.eval.pmm import case_bounds
+    from pafl.vision.pipeline import teacher_config
+    from pafl.vision.student import student_policy_loader
+
+    cfg = yaml.safe_load((job.run_dir / "config.yaml").read_text())
+    world = cfg["world"]
+    bank = gen.heldout_bank(world)
+    bounds = case_bounds(bank, QuadParams.from_dict(dict(cfg["quad"])))
+    student = sorted((job.run_dir / "student").glob("model_*.pt"))[-1]
+    for who, run_cfg, ckpt, loader in (("teacher", teacher_config(cfg, job.teacher), job.teacher, load_policy),
+                                       ("student", cfg, student, student_policy_loader)):
+        flights, cases = gen.fly_policy(gen.flight_config(run_cfg, world, runs), bank, ckpt, loader, runs)
+        row = gen.summarise(job.world, who, str(ckpt), bank, flights, cases, bounds)
+        times = [f.time_s for f in flights if f.success]
+        yaws = [f.yaw_error_deg for f in flights if f.yaw_error_deg is not None]
+        out = job.run_dir / "eval" / who
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "results.json").write_text(json.dumps({"split": "test", "cases": [{
+            "case": "test", "success_rate": row.success_rate, "runs": runs, "flights": row.flights,
+            "layouts": row.layouts, "seeds": row.seeds, "time_mean_s": row.time_mean_s,
+            "time_std_s": statistics.pstdev(times) if times else None, "time_over_pmm": row.time_over_pmm,
+            "yaw_error_deg_median": statistics.median(yaws) if yaws else None, "pmm_bound_s": None,
+            "crash_rate": row.crash_rate}]}, indent=1))
 
 
 def _cases(job: Job, who: str) -> list[dict[str, Any]]:
@@ -166,15 +250,16 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
         spread = json.loads(distill.read_text()).get("last3_spread_points") if distill.is_file() else None
         for who, policy in (("teacher", job.row), ("student", STUDENT_OF[job.row])):
             for c in _cases(job, who):
-                per_seed.append({"variant": job.variant, "world": job.world, "case": int(c["case"]),
+                case = c["case"] if job.world in DRAWN_FAMILIES else int(c["case"])  # drawn: "test", pooled
+                per_seed.append({"variant": job.variant, "world": job.world, "case": case,
                                  "policy": policy, "seed": job.seed,
-                                 "success_rate": c["success_rate"], "runs": int(c["runs"]),
+                                 "success_rate": c["success_rate"], "runs": int(c.get("flights", c["runs"])),
                                  "time_mean_s": c["time_mean_s"], "time_std_s": c["time_std_s"],
                                  "yaw_error_deg": c.get("yaw_error_deg_median"), "pmm_bound_s": c["pmm_bound_s"],
                                  "paper_success_pct": c.get("paper_success_pct"),
                                  "paper_time_s": c.get("paper_time_s"), "run_dir": str(job.run_dir),
                                  "last3_spread_points": spread if who == "student" else None})
-    order = {p: i for i, p in enumerate(("state_nonpa", "student_nonpa", "teacher_pa", "student_pa"))}
+    order = {p: i for i, p in enumerate(POLICY_ORDER)}
     variants = list(dict.fromkeys(j.variant for j in jobs))  # the study's order
     keys = sorted({(r["variant"], r["world"], r["case"], r["policy"]) for r in per_seed},
                   key=lambda k: (variants.index(k[0]), k[1], k[2], order[k[3]]))
@@ -237,10 +322,9 @@ def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     interval (flights treated as independent, which seeds only approximate)."""
     out = []
     groups = list(dict.fromkeys((r["variant"], r["world"]) for r in rows))
-    order = ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa")
     for variant, world in groups:
         pooled: dict[str, dict[str, Any]] = {}
-        for policy in order:
+        for policy in POLICY_ORDER:
             rs = [r for r in rows if (r["variant"], r["world"], r["policy"]) == (variant, world, policy)]
             if not rs:
                 continue
@@ -253,16 +337,21 @@ def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
                               "cases": len(rs), "seeds": seeds, "success_per_seed": per_seed, "success_mean": mean,
                               "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,
                               "success_ci95_pooled": [round(wl, 4), round(wh, 4)]}
-        pa, nonpa = pooled.get("student_pa"), pooled.get("student_nonpa")
+        pa, nonpa, yaw = pooled.get("student_pa"), pooled.get("student_nonpa"), pooled.get("student_yaw")
         if pa and nonpa:
             pa["pa_minus_nonpa"] = list(difference_interval(pa["successes"], pa["flights"],
                                                             nonpa["successes"], nonpa["flights"]))
+        if pa and yaw:  # learnt against hard-wired perception awareness
+            pa["pa_minus_yaw"] = list(difference_interval(pa["successes"], pa["flights"],
+                                                          yaw["successes"], yaw["flights"]))
         out += pooled.values()
     return out
 
 
 def summary_markdown(summary: list[dict[str, Any]]) -> str:
-    """The per-world pooled table (:func:`world_summary`) and, per world, one sentence on the PA question."""
+    """The per-world pooled table (:func:`world_summary`) and, per world, one sentence on the PA question (the paper's
+    claim, PA student better than k_pa = 0: reproduced, refuted or not distinguishable) and, where the hard-wired
+    yaw row flew, one on learnt against hard-wired perception awareness."""
     lines = ["| World | Policy | Cases | Success per seed, mean over cases [%] | Mean [%] (95 % t, seeds) | "
              "Pooled [%] (95 % Wilson, flights) | PA − non-PA student [points] (95 % Newcombe) |",
              "|---|---|---|---|---|---|---|"]
@@ -271,13 +360,19 @@ def summary_markdown(summary: list[dict[str, Any]]) -> str:
         lo, hi = r["success_ci95_seeds"]
         wl, wh = r["success_ci95_pooled"]
         diff = "–"
+        where = f"{r['world']}{' (' + r['variant'] + ')' if r['variant'] else ''}"
         if "pa_minus_nonpa" in r:
             d, dl, dh = (100 * v for v in r["pa_minus_nonpa"])
             diff = f"{d:+.1f} [{dl:+.1f}, {dh:+.1f}]"
-            verdict = ("PA better" if dl > 0 else "non-PA better" if dh < 0 else "not distinguishable")
-            verdicts.append(f"{r['world']}{' (' + r['variant'] + ')' if r['variant'] else ''}: PA student "
-                            f"{100 * r['successes'] / r['flights']:.1f} % vs non-PA, {diff} points: {verdict} "
-                            f"at {r['flights']} flights each.")
+            verdict = ("PA better: reproduced" if dl > 0 else "non-PA better: refuted" if dh < 0
+                       else "not distinguishable")
+            verdicts.append(f"{where}: PA student {100 * r['successes'] / r['flights']:.1f} % vs non-PA, {diff} "
+                            f"points: {verdict} at {r['flights']} flights each.")
+        if "pa_minus_yaw" in r:
+            d, dl, dh = (100 * v for v in r["pa_minus_yaw"])
+            verdict = ("learnt better" if dl > 0 else "hard-wired better" if dh < 0 else "not distinguishable")
+            verdicts.append(f"{where}: learnt PA vs hard-wired yaw student, {d:+.1f} [{dl:+.1f}, {dh:+.1f}] "
+                            f"points: {verdict}.")
         world = r["world"] + (f" ({r['variant']})" if r["variant"] else "")
         seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
         lines.append(f"| {world} | {r['name']} | {r['cases']} | {seeds} | {100 * r['success_mean']:.1f} "

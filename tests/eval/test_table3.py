@@ -140,7 +140,8 @@ def test_world_summary_pools_cases_and_compares_the_students(tmp_path):
     assert pa["successes"] == 199 and "pa_minus_nonpa" not in nonpa
     assert pa["pa_minus_nonpa"] == pytest.approx(list(difference_interval(199, 200, 180, 200)))
     md = summary_markdown(summary)
-    assert "| office | PA vision (student) | 2 |" in md and "+9.5 [" in md and "PA better at 200 flights" in md
+    assert "| office | PA vision (student) | 2 |" in md and "+9.5 [" in md
+    assert "PA better: reproduced at 200 flights" in md
 
 
 def test_run_study_clears_an_unfinished_run_dir_before_running_it_again(tmp_path, monkeypatch):
@@ -167,3 +168,65 @@ def test_run_study_clears_an_unfinished_run_dir_before_running_it_again(tmp_path
     kept = json.loads((done.run_dir / "eval" / "student" / "results.json").read_text())
     assert kept["cases"][0]["success_rate"] == 1.0
     assert [r["success_per_seed"] for r in rows] == [[1.0, 0.5], [1.0, 0.5]]  # teacher, student: seeds 0, 1
+
+
+def _drawn_manifest(tmp_path):
+    """A family's shipped teachers: one checkpoint per row."""
+    out = {}
+    for row in ("state_nonpa", "teacher_pa", "teacher_yaw"):
+        d = tmp_path / "assets" / row
+        d.mkdir(parents=True)
+        (d / "model_10.pt").write_bytes(b"")
+        out[row] = d
+    return {"rooms": out}
+
+
+def test_a_drawn_familys_students_distil_by_their_recipe_and_its_cameras(tmp_path):
+    """Table III on unseen layouts: every row's student distils with its recipe's settings (the world on the sweep's
+    command line, the rest in the job) and once more per asked field of view."""
+    from pafl.cli.ablation import camera_variants
+    from pafl.compose import config_dir
+
+    cameras = camera_variants([60.0, 90.0], config_dir())
+    assert list(cameras) == ["", "hfov60", "hfov90"]
+    assert cameras["hfov90"] == ("sensor.camera.vfov_deg=73.7398",)  # 2 atan(tan 45° · 48 / 64)
+    jobs = plan_jobs(_drawn_manifest(tmp_path), ["rooms"], [0, 1, 2], tmp_path / "out",
+                     ["teacher_pa", "state_nonpa"], cameras)
+    assert len(jobs) == 2 * 3 * 3
+    yaw = next(j for j in jobs if j.row == "state_nonpa" and j.variant == "hfov60" and j.seed == 2)
+    assert yaw.run_dir == tmp_path / "out" / "rooms" / "hfov60" / "state_nonpa_s2"
+    assert "world=drawn_rooms" in yaw.overrides and "sensor.camera.mount_pitch_deg=15.0" in yaw.overrides
+    assert not any(o.startswith("student.teacher=") for o in yaw.overrides)  # the study's teacher is the shipped one
+    cmd, root = sweep_command([j for j in jobs if j.variant == ""], 1, [])
+    assert "experiment=drawn_student" in cmd and "world=drawn_rooms" in cmd
+    job_cfg = next((root / ".study" / "study").glob("state_nonpa_s0.yaml")).read_text()
+    assert "world" not in job_cfg and "mount_pitch_deg: 15.0" in job_cfg and "runs_per_case" not in job_cfg
+
+
+def test_bad_study_input_is_named_before_work(tmp_path):
+    from pafl.cli.ablation import camera_variants
+    from pafl.compose import config_dir
+
+    with pytest.raises(ValueError, match=r"--hfov 180: a horizontal field of view lies in \(0, 180\) degrees"):
+        camera_variants([60.0, 180.0], config_dir())
+    with pytest.raises(ValueError, match="the hard-wired yaw row .* is a drawn family's"):
+        plan_jobs({}, ["office"], [0], tmp_path, ["teacher_yaw"])
+
+
+def test_a_drawn_familys_pooled_case_aggregates_with_the_yaw_row(tmp_path):
+    jobs = [Job("rooms", row, s, Path("t.pt"), tmp_path / f"{row}_s{s}") for row in ("teacher_pa", "teacher_yaw")
+            for s in (0, 1, 2)]
+    for job in jobs:
+        for who, rate in (("teacher", 0.95), ("student", 0.9 if job.row == "teacher_pa" else 0.5)):
+            d = job.run_dir / "eval" / who
+            d.mkdir(parents=True, exist_ok=True)
+            (d / "results.json").write_text(json.dumps({"split": "test", "cases": [{
+                "case": "test", "success_rate": rate, "runs": 1, "flights": 200, "time_mean_s": 2.0, "time_std_s": 0.1,
+                "yaw_error_deg_median": 10.0, "pmm_bound_s": None}]}))
+    rows, _ = aggregate(jobs)
+    assert [r["policy"] for r in rows] == ["teacher_pa", "student_pa", "teacher_yaw", "student_yaw"]
+    assert {r["case"] for r in rows} == {"test"}
+    summary = world_summary(rows)
+    pa = next(r for r in summary if r["policy"] == "student_pa")
+    assert pa["pa_minus_yaw"][0] == pytest.approx(0.4)
+    assert "learnt PA vs hard-wired yaw student, +40.0 [" in summary_markdown(summary)
