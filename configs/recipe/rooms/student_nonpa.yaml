@@ -2,7 +2,7 @@
 # teacher (configs/recipe/rooms/state_nonpa.yaml); `pafl-vision recipe=rooms/student_nonpa`.
 experiment: drawn_student
 command: pafl-vision
-overrides: [world=drawn_rooms, student.teacher=assets/generalise/rooms/state_nonpa/model_350.pt]
+overrides: [world=drawn_rooms, sensor.camera.mount_pitch_deg=15.0, student.teacher=assets/generalise/rooms/state_nonpa/model_350.pt]
 stages:
   - name: distill
     stop_when: null
