@@ -118,3 +118,75 @@ def generalise(root: str | Path) -> dict[str, dict[str, str]]:
 def table1_text(root: str | Path) -> str:
     """The text of ``assets/table1.yaml``, generated from the manifests."""
     return TABLE1_HEADER + yaml.safe_dump(table1(root), sort_keys=False)
+
+
+GENERALISE_HEADER = ("# A drawn-world policy (docs/worlds.md, 'Drawn worlds'): how it was trained, its checkpoint "
+                     "and what it flew.\n")
+
+
+def ship_generalise(run_dir: str | Path, family: str, policy: str, recipe: str, root: str | Path,
+                    commit: str) -> Path:
+    """Copy a finished recipe stage's kept checkpoint into ``<root>/generalise/<family>/<policy>/`` with its manifest
+    (``kind: generalise``; its evaluation: the run's own validation, until :func:`attach_test_evaluation`).
+
+    ``run_dir``: the last stage's run dir (its ``stage.json`` names the kept checkpoint): a PPO teacher's
+    (``model_<i>.pt``, ``config.yaml``, ``validation.json``) or a student's (``student/model_<round>.pt`` with
+    ``student/config.yaml``, DAgger's ``distill/validation.json``, ``table.md``)."""
+    import json
+    import shutil
+
+    run, dst = Path(run_dir), Path(root) / "generalise" / family / policy
+    stage_file = run / "stage.json"
+    if not stage_file.is_file():
+        raise FileNotFoundError(f"{run}: no stage.json (a finished recipe stage's run dir)")
+    stage = json.loads(stage_file.read_text())
+    ckpt = run / stage["checkpoint"]
+    student = ckpt.parent.name == "student"
+    if dst.exists():
+        shutil.rmtree(dst)
+    dst.mkdir(parents=True)
+    copies = {ckpt: ckpt.name, ckpt.parent / "config.yaml": "config.yaml", stage_file: "stage.json"}
+    copies |= ({run / "distill" / "validation.json": "distill_validation.json", run / "table.md": "table.md"} if student
+               else {run / "validation.json": "validation.json", run / "stopped.json": "stopped.json"})
+    for src, name in copies.items():
+        if src.is_file():
+            shutil.copy2(src, dst / name)
+    if student:
+        val = json.loads((run / "results.json").read_text())["eval"][1]
+        evaluation = {"source": "table.md", "split": "val", "layouts": val["layouts"], "flights": val["flights"],
+                      "success_rate": round(val["success_rate"], 4)}
+    else:
+        rows = [r for r in json.loads((run / "validation.json").read_text()) if r["checkpoint"] == ckpt.name]
+        evaluation = {"source": "validation.json", "split": "val",
+                      **{k: rows[0][k] for k in ("iteration", "success_rate", "runs", "layouts", "case_time_over_pmm")
+                         if rows and k in rows[0]}}
+    command = "pafl-vision" if student else "pafl-train"
+    m = {"kind": "generalise", "world": family, "policy": policy, "recipe": recipe,
+         "trained_by": f"{command} recipe={recipe}", "commit": commit, "was": str(run), "checkpoint": ckpt.name,
+         "sha256": sha256(dst / ckpt.name), "evaluation": evaluation}
+    (dst / MANIFEST_FILE).write_text(GENERALISE_HEADER + yaml.safe_dump(m, sort_keys=False))
+    return dst
+
+
+def attach_test_evaluation(root: str | Path, rows: list[Mapping[str, Any]], source: str) -> list[Path]:
+    """Every ``kind: generalise`` manifest under ``root`` with a row of ``rows`` (``generalise.json``: family and
+    policy) gets that row as its evaluation on the unseen test layouts; its validation figures move under
+    ``evaluation.validation``. Returns the manifests rewritten."""
+    by = {(r["family"], r["policy"]): r for r in rows}
+    done = []
+    for f in manifests(root):
+        m = load_manifest(f)
+        row = by.get((m.get("world"), m.get("policy")))
+        if m["kind"] != "generalise" or row is None:
+            continue
+        ev = dict(m.get("evaluation") or {})
+        val = ev.get("validation") or (ev if ev.get("split") == "val" else None)
+        m["evaluation"] = {"source": source, "split": "test", "seeds": row["seeds"], "layouts": row["layouts"],
+                           "flights": row["flights"], "success_rate": round(row["success_rate"], 4),
+                           "wilson_95": [round(row["success_lo"], 4), round(row["success_hi"], 4)],
+                           "time_mean_s": None if row["time_mean_s"] is None else round(row["time_mean_s"], 3),
+                           "time_over_pmm": None if row["time_over_pmm"] is None else round(row["time_over_pmm"], 3),
+                           **({"validation": val} if val else {})}
+        f.write_text(GENERALISE_HEADER + yaml.safe_dump(m, sort_keys=False))
+        done.append(f)
+    return done

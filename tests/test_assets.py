@@ -73,3 +73,43 @@ def test_shipped_config_passes_the_evaluation_checks(run_dir):
     check_values(cfg)
     train_settings(cfg), eval_settings(cfg)  # the strict reads of the train and eval sections
     assert (run_dir / load_manifest(run_dir)["checkpoint"]).is_file()
+
+
+def _stage_run(d: Path, checkpoint: str, **files: str) -> Path:
+    (d / checkpoint).parent.mkdir(parents=True, exist_ok=True)
+    (d / checkpoint).write_bytes(b"weights")
+    (d / checkpoint).with_name("config.yaml").write_text("seed: 0\n")
+    (d / "stage.json").write_text(f'{{"checkpoint": "{checkpoint}"}}')
+    for name, text in files.items():
+        (d / name).parent.mkdir(parents=True, exist_ok=True)
+        (d / name).write_text(text)
+    return d
+
+
+def test_a_drawn_world_policy_ships_with_its_manifest_and_takes_its_test_evaluation(tmp_path):
+    from pafl.assets import attach_test_evaluation, ship_generalise
+
+    teacher = _stage_run(tmp_path / "runs" / "fast", "model_5.pt", **{"validation.json": (
+        '[{"iteration": 5, "checkpoint": "model_5.pt", "success_rate": 0.9, "runs": 200, "layouts": 100}]')})
+    student = _stage_run(tmp_path / "runs" / "distill", "student/model_9.pt", **{
+        "table.md": "|", "distill/validation.json": "{}",
+        "results.json": '{"eval": [{}, {"layouts": 100, "flights": 200, "success_rate": 0.875}]}'})
+    root = tmp_path / "assets"
+    t = ship_generalise(teacher, "forest", "teacher_pa", "forest/teacher_pa", root, "abc1234")
+    s = ship_generalise(student, "forest", "student_pa", "forest/student_pa", root, "abc1234")
+    assert sorted(p.name for p in s.iterdir()) == ["config.yaml", "distill_validation.json", "manifest.yaml",
+                                                  "model_9.pt", "stage.json", "table.md"]
+    for d in (t, s):
+        verify(d / "manifest.yaml")
+    assert load_manifest(s)["trained_by"] == "pafl-vision recipe=forest/student_pa"
+    assert load_manifest(t)["evaluation"] == {"source": "validation.json", "split": "val", "iteration": 5,
+                                              "success_rate": 0.9, "runs": 200, "layouts": 100}
+    row = {"family": "forest", "policy": "student_pa", "seeds": "seeds 200000-200127", "layouts": 128,
+           "flights": 256, "success_rate": 0.9, "success_lo": 0.857, "success_hi": 0.93, "time_mean_s": 1.5,
+           "time_over_pmm": 1.6}
+    assert attach_test_evaluation(root, [row], "generalise.json") == [s / "manifest.yaml"]
+    ev = load_manifest(s)["evaluation"]
+    assert ev["split"] == "test" and ev["wilson_95"] == [0.857, 0.93] and ev["validation"]["success_rate"] == 0.875
+    verify(s / "manifest.yaml")
+    with pytest.raises(FileNotFoundError, match="no stage.json"):
+        ship_generalise(tmp_path, "forest", "x", "forest/x", root, "abc1234")

@@ -3,7 +3,7 @@
 # round (the best round kept); `pafl-vision recipe=forest/student_pa`, then pafl-generalise on the test layouts.
 experiment: drawn_student
 command: pafl-vision
-overrides: [world=drawn_forest, student.teacher=assets/generalise/forest/teacher_pa/model_685.pt]
+overrides: [world=drawn_forest, student.teacher=assets/generalise/forest/teacher_pa/model_1084.pt]
 stages:
   - name: distill
     stop_when: null

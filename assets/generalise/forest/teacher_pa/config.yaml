@@ -174,7 +174,7 @@ distill:
   name: none
 student:
   name: none
-run_name: forest_teacher_pa_fast
+run_name: forest_teacher_pa_polish
 seed: 0
 device: cpu
 num_envs: 2048
@@ -203,8 +203,8 @@ env:
     step: 0.2
     max_dist: 4.5
 train:
-  max_iterations: 800
-  resume: runs/recipe/forest/teacher_pa/perceive/model_400.pt
+  max_iterations: 400
+  resume: runs/recipe/forest/teacher_pa/fast/model_685.pt
   resume_state: true
   init_at_random_ep_len: false
   select_from: null
@@ -212,7 +212,8 @@ train:
   anneal:
     desired_kl: 0.002
     entropy_coef: 0.0
-    restart: true
+    restart: false
+    iterations: 800
   stop_when:
     success: 0.95
     checkpoints: 5

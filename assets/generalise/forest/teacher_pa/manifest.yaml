@@ -4,22 +4,17 @@ world: forest
 policy: teacher_pa
 recipe: forest/teacher_pa
 trained_by: pafl-train recipe=forest/teacher_pa
-commit: 7054297
-was: runs/recipe/forest/teacher_pa/fast
-checkpoint: model_685.pt
-sha256: e20e2a9c2c759a1e543dd35a0926439bca961b7c8bde4ac224d722b5e663421a
+commit: d105369
+was: runs/recipe/forest/teacher_pa/polish
+checkpoint: model_1084.pt
+sha256: 23ce7cc54617d2cf531c6fb03b2930697af35c102c2fab2c15da7a7e57447dd0
 evaluation:
-  source: docs/data/generalise.json (make generalise)
-  split: test
-  seeds: seeds 200000-200127
-  layouts: 128
-  flights: 256
-  success_rate: 0.8281
-  wilson_95:
-  - 0.7771
-  - 0.8694
-  time_mean_s: 1.453
-  time_over_pmm: 1.536
-  validation:
-    source: validation.json
-    split: val
+  source: validation.json
+  split: val
+  iteration: 1084
+  success_rate: 0.93
+  runs: 200
+  layouts: 100
+  case_time_over_pmm:
+    '0': 1.5587314585142769
+    '1': 1.5887735855489344

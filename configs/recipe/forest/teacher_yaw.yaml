@@ -1,0 +1,18 @@
+# Drawn forests (world=drawn_forest), the hard-wired yaw baseline: the k_pa = 0 teacher's recipe (its stages
+# unchanged), then a stage with the yaw rate about the vertical set to point the camera along the direction of
+# flight (env.action=yaw_to_velocity, pafl.env.actions) until 3 validations in a row fly >= 85 %; its student:
+# configs/recipe/forest/student_yaw.yaml.
+experiment: drawn_teacher
+overrides: [reward.terms.perception_aware.weight=0.0, eval.paper=state_nonpa]
+stages:
+  - name: perceive
+    stop_when: {success: 0.85, checkpoints: 3}
+  - name: fast
+    overrides: [algo.save_interval=25, train.max_iterations=287, "+algo.actor.distribution_cfg.std_range=[1.0e-3, 1.0]",
+                reward.terms.reached_distance.weight=0.0, +reward.terms.time.weight=-1.5,
+                +reward.terms.perception_aware.params.baseline=1.0,
+                "train.anneal={desired_kl: 0.002, entropy_coef: 0.0, restart: true, iterations: 800}"]
+    stop_when: {success: 0.95, checkpoints: 5, time_over_pmm: 1.3}
+  - name: yaw
+    overrides: [env.action.name=yaw_to_velocity, train.max_iterations=300, train.anneal.restart=false]
+    stop_when: {success: 0.85, checkpoints: 3}
