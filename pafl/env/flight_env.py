@@ -36,7 +36,7 @@ from pafl.path.guide import GammaConfig
 from pafl.registry import ACTIONS, OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
 from pafl.worlds import World
-from pafl.worlds.bank import bank_of
+from pafl.worlds.bank import bank_of, doorway_via
 from pafl.worlds.gates import Openings
 
 OBS_GROUP = "teacher"
@@ -307,6 +307,38 @@ class FlightEnv(VecEnv):
         self._starts = torch.tensor([c.start for c in cases], device=dev)
         self._start_yaws = torch.tensor([c.start_yaw for c in cases], device=dev)
         self._case_frames = quat_to_matrix(quat_from_yaw(self._start_yaws))  # (C, 3, 3) case start frame -> world
+        self._set_route(bank, path)
+
+    def _set_route(self, bank, path: GuidingPath) -> None:
+        """What a navigation stack tells a student of a drawn world with rooms (:meth:`next_route`): each case's
+        doorway centres in the order its guiding path passes them, then the goal, with their arc lengths along the
+        path. None elsewhere: there the next target is the route (waypoints, gates, the goal)."""
+        self._route = None
+        if bank is None:
+            return
+        routes = [doorway_via(bank.layouts[bank.case_layout[c]], bank.cases[c]) for c in self.cases]
+        if not any(routes):
+            return
+        dev, k = self.device, 1 + max(len(r) for r in routes)
+        pts = torch.zeros(len(routes), k, 3, device=dev)
+        arc = torch.full((len(routes), k), float("inf"), device=dev)
+        for i, (via, case_path) in enumerate(zip(routes, path.paths)):
+            if via:
+                v = torch.tensor(via, dtype=torch.float32, device=dev)
+                pts[i, : len(via)] = v
+                arc[i, : len(via)] = case_path.project(v)[0]
+            pts[i, len(via)] = self._targets_flat[self._target_off[i] + self._n_targets[i] - 1]  # the goal
+        self._route, self._route_s, self._n_route = pts, arc, torch.tensor([len(r) + 1 for r in routes], device=dev)
+
+    def next_route(self) -> torch.Tensor:
+        """``(N, 3)`` the next point a navigation stack gives each env's vehicle: on a drawn world with rooms the
+        next doorway its guiding path passes (the goal once the last is behind it: progress s(p) beyond it), else
+        :meth:`next_target`."""
+        if self._route is None:
+            return self.next_target()
+        passed = (self._route_s[self.slot] <= self.s[:, None]).sum(-1)
+        idx = torch.minimum(passed, self._n_route[self.slot] - 1)
+        return self._route[self.slot, idx]
 
     def _target_flat_idx(self) -> torch.Tensor:
         """``(N,)`` row of each env's next target in the flat target table (the goal once all are passed)."""
@@ -416,14 +448,15 @@ class FlightEnv(VecEnv):
         """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 22)``: what a vehicle
         knows without a map: v (world frame, m/s), R(q) row-major, omega (body frame, rad/s), last action, and
         what a navigation stack gives it: the next waypoint/gate (the goal once all are passed) relative to the
-        vehicle, world frame, m (never the obstacles or the guiding path)."""
+        vehicle, world frame, m (never the obstacles or the guiding path; in drawn rooms the next doorway,
+        :meth:`next_route`)."""
         st = self.dyn.state
         # a bank's vehicles each see their own layout (a sensor of one map is called as it always was)
         frames = (self.sensor.render(st.pos, st.quat) if self._slot_layout is None
                   else self.sensor.render(st.pos, st.quat, layout=self.layout))
         depth = torch.as_tensor(frames, device=self.device, dtype=torch.float32)
         own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action,
-                         self.next_target() - st.pos), -1)
+                         self.next_route() - st.pos), -1)
         return {"depth": depth.unsqueeze(1), "student": own}
 
     def _episode_stats(self, ids, success, crashed, out, missed, time_out) -> dict[str, torch.Tensor]:

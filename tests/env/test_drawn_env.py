@@ -77,3 +77,32 @@ def test_a_bank_refuses_a_backend_with_its_own_collision_engine():
 def test_path_per_case_is_refused_on_a_bank():
     with pytest.raises(KeyError, match="path.per_case: world 'columns_forest-train' draws its layouts"):
         build_env(_cfg("path.per_case={0: {samples: 600}}"), num_envs=2)
+
+
+def test_a_student_in_drawn_rooms_is_told_the_next_doorway_then_the_goal():
+    """The student's next target in drawn rooms is what a navigation stack gives: the next doorway the case's guiding
+    path passes, the goal once the last is behind (progress beyond it); the teacher's observation is unchanged."""
+    from pafl.worlds.bank import doorway_via
+
+    env = build_env(_cfg("world=drawn_rooms"), num_envs=4)
+    env.reset()
+    bank = env.world
+    for i in range(4):
+        c = env.cases[int(env.slot[i])]
+        via = doorway_via(bank.layouts[bank.case_layout[c]], bank.cases[c])
+        assert len(via) == 2  # three rooms in a row: two walls
+        torch.testing.assert_close(env.next_route()[i], torch.tensor(via[0]))
+    env.s = env._route_s[env.slot, 0] + 0.01  # past the first doorway
+    for i in range(4):
+        c = env.cases[int(env.slot[i])]
+        torch.testing.assert_close(env.next_route()[i], torch.tensor(doorway_via(bank.layouts[bank.case_layout[c]],
+                                                                                 bank.cases[c])[1]))
+    env.s = env._route_s[env.slot, 1] + 0.01
+    torch.testing.assert_close(env.next_route(), env.goal())
+    torch.testing.assert_close(env.next_target(), env.goal())  # what the teacher observes: the goal throughout
+
+
+def test_a_forest_has_no_route_but_its_targets():
+    env = build_env(_cfg(), num_envs=3)
+    assert env._route is None
+    torch.testing.assert_close(env.next_route(), env.next_target())
