@@ -202,8 +202,20 @@ def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy
             store.write_shard({k: np.concatenate(v) for k, v in buf.items()}, meta)
             buf = {k: [] for k in store.fields}
         flown_by_student += int(from_student.sum())
+    pitch = nose_down_pitch_deg(torch.from_numpy(np.ascontiguousarray(
+        np.concatenate([store.load("pose", [i]) for i in range(len(store.shards))
+                        if store.shards[i]["collection"] == meta["collection"]])[:, 3:])))
     return {"records": n * steps, "episodes": ended, "success_rate": wins / max(1, ended),
-            "student_share": flown_by_student / max(1, n * steps), "beta": beta}
+            "student_share": flown_by_student / max(1, n * steps), "beta": beta,
+            "pitch_deg_quartiles": [round(float(q), 1) for q in torch.quantile(pitch, torch.tensor([0.25, 0.5, 0.75]))]}
+
+
+def nose_down_pitch_deg(quat: torch.Tensor) -> torch.Tensor:
+    """``(N,)`` degrees the body x axis points below the horizon (``(N, 4)`` quaternions ``w, x, y, z``): what a
+    camera's mount pitch has to make up for to look ahead (``pitch_deg_quartiles`` of a collection)."""
+    from pafl.math3d import quat_to_matrix
+
+    return torch.rad2deg(torch.asin((-quat_to_matrix(quat.float())[:, 2, 0]).clamp(-1.0, 1.0)))
 
 
 def build_camera(cfg: dict[str, Any], world) -> Any:
