@@ -227,9 +227,8 @@ class FlightEnv(VecEnv):
             crashed |= engine_contact
         crashed &= ~success
         missed &= ~crashed & ~success
-        self.gamma_s = self.path.gamma_update(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma, case=case,
-                                              layout=self.layout)
-        gamma = self.path.point_at(self.gamma_s, case)
+        self.gamma_s, gamma = self.path.gamma_step(p, self.s, self.gamma_s, self.world.geometry, self.cfg.gamma,
+                                                   case=case, layout=self.layout)
         d = gamma - p
         rs = RewardState(progress=self.s - s_prev, s=self.s, path_dist=path_dist,
                          path_length=self._path_length(), waypoint=wp_reward,
@@ -435,9 +434,8 @@ class FlightEnv(VecEnv):
         st = self.dyn.state
         p = st.pos
         case = self.case_arg
-        gamma = self.path.point_at(self.gamma_s, case)
-        on_path = self.path.point_at(self.s, case)
-        tangent = self.path.tangent_at(self.s, case)
+        pts, tan = self.path.point_and_tangent_at(torch.stack((self.gamma_s, self.s), 1), case)  # one search, (N, 2, 3)
+        gamma, on_path, tangent = pts[:, 0], pts[:, 1], tan[:, 1]
         rel = torch.stack((self.next_target() - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 4, 3)
         return self.observation(ObsState(
             pos=p, vel=st.vel, quat=st.quat, rot=quat_to_matrix(st.quat), omega=st.omega,

@@ -92,8 +92,15 @@ class GuidingPath:
         """``(n,)`` m: the length of each env's path."""
         return self.lengths[case] if case is not None else self.lengths[0].expand(n)
 
-    def _locate(self, s: torch.Tensor, case: torch.Tensor | None) -> tuple[torch.Tensor, ...]:
-        """Arc lengths ``(N, k)`` (per env) -> (case rows ``(N, k)``, segment index ``(N, k)``, s clamped)."""
+    def _locate(self, s: torch.Tensor, case: torch.Tensor | None) -> tuple[torch.Tensor | None, ...]:
+        """Arc lengths ``(N, k)`` (per env) -> (case rows ``(N, k)``, segment index ``(N, k)``, s clamped).
+
+        One path (``case`` None): no case rows (None), and the search runs on its own 1-D cumulative lengths
+        instead of a per-env copy of them (the same indices and values, a fraction of the work)."""
+        if case is None:
+            s = torch.minimum(s.clamp(min=0.0), self.lengths[0])
+            i = (torch.searchsorted(self.cum, s.contiguous(), right=True) - 1).clamp(0, len(self.seg_len) - 1)
+            return None, i, s
         n = s.shape[0]
         c = case if case is not None else torch.zeros(n, dtype=torch.long, device=s.device)
         s = torch.minimum(s.clamp(min=0.0), self.lengths[c][:, None])
@@ -107,14 +114,24 @@ class GuidingPath:
 
     def point_at(self, s: torch.Tensor, case: torch.Tensor | None = None) -> torch.Tensor:
         """Arc lengths ``(...)`` (``(N, ...)`` with ``case``) -> points ``(..., 3)`` (clamped to the path)."""
-        c, i, s2 = self._locate(self._per_env(s, case), case)
-        pts = self._a[c, i] + (s2 - self._cum[c, i])[..., None] * self._dir[c, i]
-        return pts.reshape(*s.shape, 3)
+        return self.point_and_tangent_at(s, case)[0]
 
     def tangent_at(self, s: torch.Tensor, case: torch.Tensor | None = None) -> torch.Tensor:
         """Arc lengths ``(...)`` (``(N, ...)`` with ``case``) -> unit tangents ``(..., 3)``."""
         c, i, _ = self._locate(self._per_env(s, case), case)
-        return self._dir[c, i].reshape(*s.shape, 3)
+        tan = self.seg_dir[i] if c is None else self._dir[c, i]
+        return tan.reshape(*s.shape, 3)
+
+    def point_and_tangent_at(self, s: torch.Tensor, case: torch.Tensor | None = None
+                             ) -> tuple[torch.Tensor, torch.Tensor]:
+        """:meth:`point_at` and :meth:`tangent_at` of the same arc lengths from one search: ``(..., 3)`` each."""
+        c, i, s2 = self._locate(self._per_env(s, case), case)
+        if c is None:
+            a, cum, tan = self.a[i], self.cum[i], self.seg_dir[i]
+        else:
+            a, cum, tan = self._a[c, i], self._cum[c, i], self._dir[c, i]
+        pts = a + (s2 - cum)[..., None] * tan
+        return pts.reshape(*s.shape, 3), tan.reshape(*s.shape, 3)
 
     def project(self, p: torch.Tensor, s_prev: torch.Tensor | None = None,
                 window: tuple[float, float] = (-2.0, 4.0), case: torch.Tensor | None = None
@@ -174,16 +191,25 @@ class GuidingPath:
         per env instead of a full walk; it reaches the full walk's answer within a few steps because
         it advances ``lookahead * cfg.step`` per call, more than the vehicle travels per control step.
         """
+        return self.gamma_step(p, s, gamma_s, geometry, cfg, lookahead, case, layout)[0]
+
+    def gamma_step(self, p: torch.Tensor, s: torch.Tensor, gamma_s: torch.Tensor, geometry: Geometry,
+                   cfg: GammaConfig, lookahead: int = 2, case: torch.Tensor | None = None,
+                   layout: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+        """:meth:`gamma_update` and the point there, ``(N,)`` m and ``(N, 3)`` (what ``point_at`` of it gives):
+        the fallback ``s + cfg.start`` is looked up beside the candidates, so one search serves both."""
         length = self.length_of(case, len(p))
         first = torch.minimum(s + cfg.start, length)
         base = torch.maximum(gamma_s, first)
         steps = torch.arange(lookahead + 1, device=p.device) * cfg.step
         cand_s = torch.minimum(base[:, None] + steps, length[:, None])
-        cand = self.point_at(cand_s, case)
+        pts = self.point_at(torch.cat((cand_s, first[:, None]), 1), case)  # (N, lookahead + 2, 3)
+        cand = pts[:, :-1]
         ok = geometry.segment_clear(p[:, None, :], cand, cfg.clearance, layout=layout)
         ok &= (cand - p[:, None, :]).norm(dim=-1) <= cfg.max_dist
         ok[:, 0] |= cand_s[:, 0] <= first + 1e-6  # the first candidate counts as visible, as in gamma()
         run = torch.cumprod(ok.to(torch.int32), dim=1)
         n_ok = run.sum(1)
-        ahead = cand_s[torch.arange(len(p), device=p.device), (n_ok - 1).clamp(min=0)]
-        return torch.where(n_ok > 0, ahead, first)
+        rows, last = torch.arange(len(p), device=p.device), (n_ok - 1).clamp(min=0)
+        seen = n_ok > 0
+        return torch.where(seen, cand_s[rows, last], first), torch.where(seen[:, None], cand[rows, last], pts[:, -1])

@@ -145,3 +145,36 @@ def test_gamma_update_matches_gamma_when_the_first_candidate_is_hidden():
     for _ in range(30):
         g = path.gamma_update(p, s, g, geo, cfg)
     torch.testing.assert_close(g, full)
+
+
+def test_one_path_and_its_stacked_lookup_agree_bit_for_bit(guide):
+    """Without ``case`` a query searches the first path's own 1-D cumulative lengths; with ``case`` it gathers
+    per-env rows: the same points and tangents, bit for bit (padded segments included), and
+    ``point_and_tangent_at`` is both at once."""
+    g = torch.Generator().manual_seed(0)
+    for order in ((0, 1), (1, 0), (0, 3), (3, 0)):
+        paths = [guide("columns", c) for c in order]
+        stacked = GuidingPath.stack(paths)
+        s = torch.rand(300, 3, generator=g) * (paths[0].length + 2.0) - 1.0  # past both ends too
+        case = torch.zeros(300, dtype=torch.long)
+        for one in (stacked, paths[0]) if len(paths[0].seg_len) == len(stacked.seg_len) else (stacked,):
+            pts, tan = one.point_and_tangent_at(s)
+            assert pts.shape == tan.shape == (300, 3, 3)
+            assert torch.equal(pts, stacked.point_at(s, case)) and torch.equal(tan, stacked.tangent_at(s, case))
+            assert torch.equal(pts, one.point_at(s)) and torch.equal(tan, one.tangent_at(s))
+            assert torch.equal(pts[:, 1], one.point_at(s[:, 1].contiguous()))  # shape does not change a value
+
+
+def test_gamma_step_gives_the_point_of_gamma_update(guide):
+    """The point gamma_step returns is point_at of the γ it returns (also where it falls back to s + start)."""
+    w = shipped_world("columns")
+    geo, cfg = w.geometry, GammaConfig()
+    for path, case in ((guide("columns", 0), None),
+                       (GuidingPath.stack([guide("columns", 0), guide("columns", 2)]), torch.arange(200) % 2)):
+        p = _near_path(path, geo, 200, seed=2)
+        s, _ = path.project(p, case=case)
+        g = s + 3.0 * torch.rand(200, generator=torch.Generator().manual_seed(3))  # some far, hidden: fall back
+        gamma_s, point = path.gamma_step(p, s, g, geo, cfg, case=case)
+        assert torch.equal(gamma_s, path.gamma_update(p, s, g, geo, cfg, case=case))
+        assert torch.equal(point, path.point_at(gamma_s, case))
+        assert bool((gamma_s == torch.minimum(s + cfg.start, path.length_of(case, 200))).any())  # a fallback
