@@ -98,6 +98,14 @@ def body_rate(state: RewardState) -> torch.Tensor:
     return state.omega.norm(dim=-1)
 
 
+@REWARDS.register("action_rate")
+def action_rate(state: RewardState) -> torch.Tensor:
+    """||a_t - a_(t-1)||²: how far the normalised command moved in one step (a pafl addition, not in the paper; the
+    action-rate penalty of legged-robot RL). With a negative weight it prices chattering: a teacher that dithers its
+    rates step to step flies, but a student that sees only depth and its own state cannot learn the dither."""
+    return (state.action - state.prev_action).square().sum(dim=-1)
+
+
 @REWARDS.register("perception_aware")
 def perception_aware(state: RewardState, baseline: float = 0.0) -> torch.Tensor:
     """r_pa = exp(-|theta_yaw - theta_dir|) - ``baseline``, angle difference wrapped to [-pi, pi).

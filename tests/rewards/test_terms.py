@@ -61,6 +61,12 @@ def test_body_rate_norm():
     torch.testing.assert_close(T.body_rate(st), torch.tensor([5.0, 2.0, 3.0]))
 
 
+def test_action_rate_is_the_squared_step_of_the_command():
+    st = _state(action=[[1.0, 0.5, 0.0, -1.0], [0.2, 0.2, 0.2, 0.2], [0.0, 0.0, 0.0, 1.0]],
+                prev_action=[[1.0, -0.5, 0.0, 1.0], [0.2, 0.2, 0.2, 0.2], [0.0, 0.0, 0.0, -1.0]])
+    torch.testing.assert_close(T.action_rate(st), torch.tensor([1.0 + 4.0, 0.0, 4.0]))
+
+
 def test_perception_aware_wraps_across_pi():
     st = _state(yaw=[0.5, 3.1, -3.0], dir_yaw=[0.5, -3.1, 1.0])
     # aligned: 1; 3.1 vs -3.1 differ by 2 pi - 6.2 = 0.0832 rad, not 6.2; -3 vs 1: |-4 + 2 pi| = 2.2832

@@ -1,6 +1,7 @@
 # Drawn forests (world=drawn_forest), the hard-wired yaw baseline: the k_pa = 0 teacher's recipe (its stages
 # unchanged), then a stage with the yaw rate about the vertical set to point the camera along the direction of
-# flight (env.action=yaw_to_velocity, pafl.env.actions) until 3 validations in a row fly >= 85 %; its student:
+# flight (env.action=yaw_to_velocity, pafl.env.actions) until 3 validations in a row fly >= 85 %, then the smooth
+# stage of the PA and k_pa = 0 recipes (action_rate -0.2, 200 iterations); its student:
 # configs/recipe/forest/student_yaw.yaml.
 experiment: drawn_teacher
 overrides: [reward.terms.perception_aware.weight=0.0, eval.paper=state_nonpa]
@@ -16,3 +17,7 @@ stages:
   - name: yaw
     overrides: [env.action.name=yaw_to_velocity, train.max_iterations=300, train.anneal.restart=false]
     stop_when: {success: 0.85, checkpoints: 3}
+  - name: smooth
+    overrides: [+reward.terms.action_rate.weight=-0.2, train.max_iterations=200, train.anneal.restart=true,
+                train.anneal.iterations=200]
+    stop_when: null
