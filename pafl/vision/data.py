@@ -202,12 +202,24 @@ def collect(env, teacher: Policy, store: FrameStore, steps: int, student: Policy
             store.write_shard({k: np.concatenate(v) for k, v in buf.items()}, meta)
             buf = {k: [] for k in store.fields}
         flown_by_student += int(from_student.sum())
-    pitch = nose_down_pitch_deg(torch.from_numpy(np.ascontiguousarray(
-        np.concatenate([store.load("pose", [i]) for i in range(len(store.shards))
-                        if store.shards[i]["collection"] == meta["collection"]])[:, 3:])))
+    mine = [i for i in range(len(store.shards)) if store.shards[i]["collection"] == meta["collection"]]
+    pose, labels, done = (np.concatenate([store.load(f, [i]) for i in mine])
+                          for f in ("pose", "teacher_action", "done"))
+    pitch = nose_down_pitch_deg(torch.from_numpy(np.ascontiguousarray(pose[:, 3:])))
     return {"records": n * steps, "episodes": ended, "success_rate": wins / max(1, ended),
             "student_share": flown_by_student / max(1, n * steps), "beta": beta,
-            "pitch_deg_quartiles": [round(float(q), 1) for q in torch.quantile(pitch, torch.tensor([0.25, 0.5, 0.75]))]}
+            "pitch_deg_quartiles": [round(float(q), 1) for q in torch.quantile(pitch, torch.tensor([0.25, 0.5, 0.75]))],
+            "label_step_rms": label_step_rms(labels.reshape(steps, n, 4), done.reshape(steps, n))}
+
+
+def label_step_rms(labels: np.ndarray, done: np.ndarray) -> list[float]:
+    """Per action dimension, the rms of the teacher's label step ``a_t - a_(t-1)`` within episodes (``(T, N, 4)``
+    labels clipped to [-1, 1], ``(T, N)`` done flags): how much the teacher dithers, which a student cannot learn
+    from what it sees (docs/vision.md, "Students on drawn worlds")."""
+    a = np.clip(labels.astype(np.float64), -1.0, 1.0)
+    same = ~done[:-1].astype(bool)  # step t -> t + 1 within one episode
+    step = (a[1:] - a[:-1])[same]
+    return [round(float(v), 3) for v in np.sqrt((step ** 2).mean(0))] if len(step) else [0.0] * 4
 
 
 def nose_down_pitch_deg(quat: torch.Tensor) -> torch.Tensor:

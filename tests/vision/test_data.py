@@ -61,3 +61,16 @@ def test_collect_mixes_and_labels_with_the_teacher(tiny_env, tmp_path, capsys):
     assert store.load("depth").shape == (100, 1, 12, 16) and store.load("pose").shape == (100, 7)
     with pytest.raises(ValueError, match="student"):
         collect(tiny_env, teacher, store, 1, beta=0.5)
+
+
+def test_label_step_rms_counts_steps_within_episodes_only():
+    import numpy as np
+
+    from pafl.vision.data import label_step_rms
+
+    a = np.zeros((3, 2, 4))
+    a[1, 0] = a[2, 0] = 1.0  # vehicle 0 steps 0 -> 1 -> 1
+    a[2, 1] = 5.0  # vehicle 1 ends at t = 1: its jump to t = 2 is a new episode (and clipped to 1 anyway)
+    done = np.zeros((3, 2))
+    done[1, 1] = 1
+    assert label_step_rms(a, done) == [round((1 / 3) ** 0.5, 3)] * 4
