@@ -381,8 +381,7 @@ class FlightEnv(VecEnv):
         if along.any():
             s_along = frac[along] * length[along]
             c_along = case[along] if case is not None else None
-            pos[along] = self.path.point_at(s_along, c_along)
-            tan = self.path.tangent_at(s_along, c_along)
+            pos[along], tan = self.path.point_and_tangent_at(s_along, c_along)
             yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
             s0[along] = s_along
             speed = self._along_path_speed(int(along.sum()), group[along])
@@ -462,31 +461,33 @@ class FlightEnv(VecEnv):
         from_start = self.from_case_start[ids]
         slot = self.slot[ids]
         group = self._slot_group[slot]
+        won_ids = success[ids]  # (M,) bool, indexed once for every use below
+        won_from_start = won_ids[from_start]
         if self.multi_case:
-            self.curriculum.update(success[ids][from_start], group[from_start])
+            self.curriculum.update(won_from_start, group[from_start])
         else:
-            self.curriculum.update(success[ids][from_start])
-        self.case_sampler.update(slot[from_start], success[ids][from_start])
+            self.curriculum.update(won_from_start)
+        self.case_sampler.update(slot[from_start], won_from_start)
         ends = getattr(self.curriculum, "episode_ends", None)
         if ends is not None:
             case = slot if self.multi_case else None
-            ends(self.s[ids] / self.path.length_of(case, len(ids)), success[ids], group if self.multi_case else None)
-        stats["Episode/success"] = success[ids].float()
+            ends(self.s[ids] / self.path.length_of(case, len(ids)), won_ids, group if self.multi_case else None)
+        stats["Episode/success"] = won_ids.float()
         stats["Episode/crash"] = crashed[ids].float()
         stats["Episode/out_of_bounds"] = out[ids].float()
         stats["Episode/missed_waypoint"] = missed[ids].float()
         stats["Episode/time_out"] = time_out[ids].float()
-        won = ids[success[ids] & from_start]
+        won = ids[won_ids & from_start]
         if len(won):
             stats["Episode/flight_time_s"] = self.episode_length_buf[won].float() * self.dt
-        if from_start.any():
-            stats["Episode/success_from_case_start"] = success[ids][from_start].float()
+        if len(won_from_start):
+            stats["Episode/success_from_case_start"] = won_from_start.float()
         if self.multi_case:  # per group: a map's world case; a bank's case kind, pooled over its layouts
             names = self.cases if self._slot_layout is None else range(self.num_groups)
             for k, name in enumerate(names):
                 mine = from_start & (group == k)
                 if mine.any():
-                    stats[f"Episode/success_case{name}"] = success[ids][mine].float()
+                    stats[f"Episode/success_case{name}"] = won_ids[mine].float()
         for k, v in {**self.curriculum.state(), **self.case_sampler.state()}.items():
             stats[k] = torch.tensor([v], device=self.device)
         stats["Env/nonfinite_resets"] = torch.tensor([float(self.nonfinite_resets)], device=self.device)
