@@ -58,6 +58,10 @@ class Job:
     variant: str = ""
     overrides: tuple[str, ...] = ()
 
+    def distilled(self) -> bool:
+        """Whether the run's pipeline finished (its student and ``results.json`` written)."""
+        return (self.run_dir / "results.json").is_file() and any((self.run_dir / "student").glob("model_*.pt"))
+
     def done(self, runs: int) -> bool:
         """Whether the run's student and teacher evaluations exist with ``runs`` flights per case."""
         for who in ("teacher", "student"):
@@ -175,6 +179,11 @@ def run_study(jobs: list[Job], runs: int, overrides: list[str], prog: str, launc
     all. The sweep's output goes to ``<sweep dir>/<prog>.log``."""
     todo = [j for j in jobs if not j.done(runs)]
     print(f"{prog}: {len(jobs)} students ({len(jobs) - len(todo)} already done)", flush=True)
+    distilled = [j for j in todo if j.world in DRAWN_FAMILIES and j.distilled()]
+    for j in distilled:  # e.g. a recipe's own student placed in the study as its seed: only its test flights are due
+        fly_test_layouts(j, runs)
+        print(f"{prog}: {j.run_dir}: distilled before; teacher and student flown on the test layouts", flush=True)
+    todo = [j for j in todo if j not in distilled]
     for j in todo:  # a job stopped part-way left frames behind, which a new run into the same dir refuses
         if j.run_dir.exists():
             print(f"{prog}: {j.run_dir} holds an unfinished run (no evaluation with {runs} flights per case): "
