@@ -12,6 +12,8 @@ from typing import Any
 import torch
 
 from pafl.registry import BENCHMARKS
+from pafl.runner import PaflRunner, runner_config
+from pafl.train_profile import COLLECTION_PARTS, UPDATE_PARTS, median_parts, profile_iterations
 
 
 @dataclass(frozen=True)
@@ -150,8 +152,6 @@ def bench_train(args: BenchArgs) -> None:
     alike): ``train_iteration_breakdown`` holds the per-part medians, the update's share, collection env-steps/s
     over env-only env-steps/s and the minor page faults per iteration."""
     from pafl.experiment import build_env
-    from pafl.runner import PaflRunner, runner_config
-    from pafl.train_profile import COLLECTION_PARTS, UPDATE_PARTS, median_parts, profile_iterations
 
     exp = args.experiment or "columns_teacher"
     cfg = args.config([f"experiment={exp}", "logger=none", *args.overrides])

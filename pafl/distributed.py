@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import torch
+import torch.distributed as dist
 
 DISTRIBUTED_FILE = "distributed.json"
 RANK_SEED_STRIDE = 100_003  # rank r seeds with seed + r * stride: far from seed sweeps and eval's +1000/+5000
@@ -102,8 +103,6 @@ def rank_config(cfg: dict[str, Any], world: World) -> dict[str, Any]:
 
 def init_cpu_process_group(world: World) -> None:
     """A gloo process group for CPU ranks (rsl-rl's own path initialises NCCL and needs CUDA)."""
-    import torch.distributed as dist
-
     if not dist.is_initialized():
         dist.init_process_group(backend="gloo", rank=world.rank, world_size=world.world_size)
 
@@ -111,8 +110,6 @@ def init_cpu_process_group(world: World) -> None:
 def parameter_spread(modules: list[torch.nn.Module]) -> float:
     """Largest absolute difference of any parameter or buffer between this rank and rank 0 (collective:
     every rank calls it; 0.0 on every rank when all agree)."""
-    import torch.distributed as dist
-
     spread = torch.zeros((), dtype=torch.float64)
     for module in modules:
         for t in module.state_dict().values():
@@ -135,8 +132,6 @@ def finish(runner, world: World, run_dir: str | Path, seed: int, starts: torch.T
     Returns:
         The record on rank 0, None elsewhere and when not distributed.
     """
-    import torch.distributed as dist
-
     if not world.is_distributed or not dist.is_initialized():
         return None
     alg = runner.alg

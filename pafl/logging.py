@@ -7,6 +7,7 @@ import json
 import os
 from pathlib import Path
 
+import yaml
 from rsl_rl.utils.wandb_log_writer import WandbLogWriter
 
 from pafl.registry import LOGGERS
@@ -46,7 +47,6 @@ class PaflWandbWriter(WandbLogWriter):
         """rsl-rl's ``train_cfg`` and ``env_cfg``, and pafl's whole resolved config (``<run dir>/config.yaml``:
         world, quad, reward weights, curriculum, seed, ...) under ``pafl``."""
         import wandb
-        import yaml
 
         super().store_config(env_cfg, train_cfg)
         f = Path(self.log_dir) / "config.yaml"

@@ -38,6 +38,7 @@ from typing import Any
 from rsl_rl.runners import DistillationRunner, OnPolicyRunner
 
 from pafl.checkpoints import SafeCheckpoints
+from pafl.distributed import init_cpu_process_group, world_from_env
 from pafl.logging import runner_logger_cfg
 from pafl.signals import StopOnSignal, StopRequested, TrainingInterrupted
 from pafl.speed import keep_heap, use_gather_storage
@@ -219,8 +220,6 @@ class PaflRunner(SafeOnPolicyRunner):
     def _configure_multi_gpu(self) -> None:
         """Under torchrun on the CPU: rsl-rl's data-parallel setup on a gloo process group (its own wants
         NCCL on ``cuda:<LOCAL_RANK>``, which it keeps for CUDA devices). See :mod:`pafl.distributed`."""
-        from pafl.distributed import init_cpu_process_group, world_from_env
-
         world = world_from_env()
         if not world.is_distributed or str(self.device).startswith("cuda"):
             super()._configure_multi_gpu()

@@ -18,13 +18,19 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
+import traceback
 from pathlib import Path
 
 import torch
 
 from pafl.bench import BenchArgs, emit, median_rate, ppo_iteration_times
+from pafl.compose import compose
+from pafl.experiment import build_env
 from pafl.registry import BENCHMARKS
+from pafl.runner import PaflRunner, runner_config
+from pafl.sensors.depth import CameraConfig, DepthCamera
 
 OPT_IN = ("launcher", "device")  # minutes of trainings, or a device run: `pafl-bench` runs them only when named
 # the fixed small training both modes of the launcher benchmark run (per job): long enough (about 15 s of PPO per
@@ -52,8 +58,6 @@ def _sweep_seconds(sweep_dir: Path, launcher: list[str], threads: int | None = N
 @BENCHMARKS.register("launcher")
 def bench_launcher(args: BenchArgs) -> None:
     """Two small trainings one after the other vs side by side on the joblib launcher (median of ``repeats``)."""
-    import tempfile
-
     load0 = os.getloadavg()
     seq, seq1, par = [], [], []
     with tempfile.TemporaryDirectory(prefix="pafl-bench-launcher-") as tmp:
@@ -79,8 +83,6 @@ def count_host_syncs(fn, calls: int) -> dict[str, float]:
     """Calls per ``fn()`` of the tensor methods that copy device data to the host (``item``, ``tolist``, ``cpu``,
     ``numpy``, ``nonzero``, and ``bool``/``int``/``float`` of a tensor, as in ``if mask.any():``), keyed
     ``"<method> <file>:<line>"`` by pafl call site. On a CUDA device each one waits for the GPU."""
-    import traceback
-
     counts: collections.Counter = collections.Counter()
     saved = {m: getattr(torch.Tensor, m) for m in HOST_SYNC_METHODS}
 
@@ -112,11 +114,6 @@ def _sync(device: str) -> None:
 @BENCHMARKS.register("device")
 def bench_device(args: BenchArgs) -> None:
     """The teacher env, one PPO iteration and the torch depth camera on ``--device`` at ``--num-envs``."""
-    from pafl.compose import compose
-    from pafl.experiment import build_env
-    from pafl.runner import PaflRunner, runner_config
-    from pafl.sensors.depth import CameraConfig, DepthCamera
-
     dev, n = args.device, args.num_envs
     cfg = compose(["experiment=columns_teacher", "logger=none", f"device={dev}", f"num_envs={n}"])
     env = build_env(cfg)

@@ -14,6 +14,8 @@ from typing import Any
 import yaml
 
 from pafl.classical.policy import policy_loader
+from pafl.compose import config_dir  # the configs folder
+from pafl.eval.evaluate import evaluate
 from pafl.experiment import build_world, eval_cases
 
 SCALE_GRID = (1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.75, 2.0, 2.5, 3.0)
@@ -25,8 +27,6 @@ def classical_config(cfg: Mapping[str, Any], time_scale: float | None = None) ->
     where the config has none, ``policy.time_scale`` where given, the paper's SB-MPC column, no logger."""
     out = copy.deepcopy(dict(cfg))
     if not out.get("policy"):
-        from pafl.compose import config_dir  # the configs folder
-
         out["policy"] = yaml.safe_load((Path(config_dir()) / "policy" / "classical.yaml").read_text())
     if time_scale is not None:
         out["policy"]["time_scale"] = float(time_scale)
@@ -51,8 +51,6 @@ def evaluate_classical(cfg: Mapping[str, Any], out_dir: str | Path, time_scale: 
     """Fly the classical policy on ``eval.cases`` of ``cfg``'s world; the rows of
     :func:`pafl.eval.evaluate.evaluate` plus ``time_scale``, ``plan_time_s`` (the nominal plan from the case
     start, λ = 1), ``plan_time_scaled_s``, ``plan_time_flown_mean_s`` (the plans from the drawn starts)."""
-    from pafl.eval.evaluate import evaluate
-
     c = classical_config(cfg, time_scale)
     lam = float(c["policy"].get("time_scale", 1.0))
     return evaluate(c, None, out_dir, label=label or label_for(lam), progress=progress, policy_loader=policy_loader)

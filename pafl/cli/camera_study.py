@@ -15,11 +15,15 @@ import json
 import shutil
 from pathlib import Path
 
+from pafl.cli.ablation import PROFILES
+from pafl.cli.common import config_dir
+from pafl.cli.launch import check_launcher
+from pafl.eval import camera_study, table3
+from pafl.eval.table1 import load_manifest
+from pafl.eval.table3 import TEACHER_ROWS
+
 
 def main(argv: list[str] | None = None) -> None:
-    from pafl.cli.ablation import PROFILES
-    from pafl.eval.table3 import TEACHER_ROWS
-
     ap = argparse.ArgumentParser(prog="pafl-camera-study", description=__doc__.splitlines()[0])
     ap.add_argument("--world", default="racing_mw")
     ap.add_argument("--hfov", nargs="+", type=float, default=[60.0, 90.0, 120.0], metavar="DEG",
@@ -39,10 +43,6 @@ def main(argv: list[str] | None = None) -> None:
                          "side on this machine), submitit_local, slurm (docs/scaling.md)")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for every pafl-vision run")
     args = ap.parse_args(argv)
-    from pafl.cli.common import config_dir
-    from pafl.cli.launch import check_launcher
-    from pafl.eval import camera_study, table3
-    from pafl.eval.table1 import load_manifest
 
     try:
         if args.seeds < 1 or args.runs < 1:

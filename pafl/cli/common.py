@@ -9,7 +9,13 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+import hydra
+from hydra.core.hydra_config import HydraConfig
 from omegaconf import DictConfig, OmegaConf
+from tqdm import tqdm
+
+from pafl import plugin_configs
+from pafl.cli import launch
 
 # composing lives in the library (pafl.compose); the commands and the tests take it from here as well
 from pafl.compose import compose as compose
@@ -17,6 +23,7 @@ from pafl.compose import config_dir as config_dir
 from pafl.compose import load_run_config as load_run_config
 from pafl.compose import to_plain as to_plain
 from pafl.registry import load_plugins
+from pafl.signals import TrainingInterrupted
 
 USER_ERRORS = (KeyError, ValueError, FileNotFoundError, RuntimeError)
 RANK_EXIT_DELAY_S = 5.0  # s a torchrun rank other than 0 waits before leaving on a user error (rank 0 reports it)
@@ -30,8 +37,6 @@ def print_table(table: Path, line: str) -> None:
 
 def close_progress_bars() -> None:
     """Close every open tqdm bar, so that what is printed next starts on a line of its own."""
-    from tqdm import tqdm
-
     for bar in list(getattr(tqdm, "_instances", ())):
         bar.close()
 
@@ -72,13 +77,6 @@ def hydra_main(prog: str, job: Callable[[dict[str, Any], str], None]) -> Callabl
     ``job(plain config, run dir)``, and turn a user error into one line on stderr and exit code 2 (the run dir
     removed when the job wrote nothing to it); a run stopped by SIGINT/SIGTERM after saving
     (:class:`~pafl.signals.TrainingInterrupted`) into one line and exit code 128 + the signal's number."""
-    import hydra
-    from hydra.core.hydra_config import HydraConfig
-
-    from pafl import plugin_configs
-    from pafl.cli import launch
-    from pafl.signals import TrainingInterrupted
-
     started = time.time() - 1.0  # file times are coarse
 
     def _task(cfg: DictConfig) -> None:

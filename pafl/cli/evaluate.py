@@ -17,13 +17,18 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from pafl.cli.common import USER_ERRORS, print_table, report_error
+from pafl.classical.evaluation import evaluate_classical, safe_time_scale
+from pafl.cli.common import USER_ERRORS, compose, config_dir, load_run_config, print_table, report_error
+from pafl.eval.evaluate import evaluate, log_to_wandb, markdown_table
+from pafl.experiment import eval_settings
+from pafl.training import run_checkpoint, select_checkpoint
+from pafl.validation import check_values
+from pafl.vision.strip import depth_strip
+from pafl.vision.student import is_student_checkpoint
 
 
 def apply_presets(cfg: dict, presets: list[str]) -> dict:
     """Replace ``cfg[group]`` by ``configs/<group>/<option>.yaml`` for each ``group=option`` (in place)."""
-    from pafl.cli.common import config_dir
-
     for item in presets:
         group, sep, option = item.partition("=")
         if not sep or not group or not option or "/" in group + option:
@@ -65,12 +70,6 @@ def main(argv: list[str] | None = None) -> None:
     if args.checkpoint is None:
         ap.error("give a checkpoint or run dir, or --policy NAME")
     try:
-        from pafl.cli.common import load_run_config
-        from pafl.eval.evaluate import evaluate, log_to_wandb
-        from pafl.experiment import eval_settings
-        from pafl.training import run_checkpoint, select_checkpoint
-        from pafl.validation import check_values
-
         ckpt = run_checkpoint(args.checkpoint)
         run_dir = ckpt.parent
         base = apply_presets(load_run_config(run_dir), args.preset)
@@ -111,8 +110,6 @@ def warn_path_changes(trained: dict, flown: dict, ckpt: Path) -> None:
     trained on: a state teacher sees no obstacles, only its state and gamma(t) on the path, so it flies the line of
     its own paths and crashes on others (docs/results.md, "Office's guiding paths"). Students see depth, not the
     path: no warning for them."""
-    from pafl.vision.student import is_student_checkpoint
-
     changed = path_changes(trained, flown)
     if changed and not is_student_checkpoint(ckpt):
         print(f"pafl-eval: warning: {'; '.join(changed)}: this teacher trained on the paths of the run's settings; "
@@ -121,9 +118,6 @@ def warn_path_changes(trained: dict, flown: dict, ckpt: Path) -> None:
 
 
 def _depth_strips(cfg: dict, ckpt: Path, out: Path, cases: list[int]) -> list[Path]:
-    from pafl.vision.strip import depth_strip
-    from pafl.vision.student import is_student_checkpoint
-
     if not is_student_checkpoint(ckpt):
         raise ValueError(f"--depth-strip: {ckpt} is not a vision student (a teacher sees no depth)")
     return [depth_strip(cfg, ckpt, out, c) for c in cases]
@@ -132,13 +126,8 @@ def _depth_strips(cfg: dict, ckpt: Path, out: Path, cases: list[int]) -> list[Pa
 def _fly_non_learned(args: argparse.Namespace) -> None:
     """``--policy NAME``: compose the config with ``policy=NAME`` and the overrides (Hydra syntax), fly it."""
     try:
-        from pafl.classical.evaluation import evaluate_classical, safe_time_scale
-        from pafl.cli.common import compose
-        from pafl.eval.evaluate import markdown_table
-
         overrides = [*([args.checkpoint] if args.checkpoint else []), *args.overrides]
         cfg = compose([f"policy={args.policy}", "logger=none", *overrides])
-        from pafl.experiment import eval_settings
 
         out = Path(args.out or eval_settings(cfg).out_dir or Path("runs") / args.policy / "eval")
         if args.find_scale:

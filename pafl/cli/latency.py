@@ -14,10 +14,16 @@ import argparse
 import json
 from pathlib import Path
 
+import numpy as np
+
+from pafl.checkpoints import latest_checkpoint
+from pafl.cli.common import USER_ERRORS, report_error
+from pafl.vision.data import FrameStore
+from pafl.vision.latency import BACKENDS, markdown_table, measure, write
+from pafl.vision.student import load_student
+
 
 def _student_checkpoint(path: str) -> Path:
-    from pafl.checkpoints import latest_checkpoint
-
     p = Path(path)
     if p.is_dir() and (p / "student").is_dir():  # a pafl-vision run dir
         p = p / "student"
@@ -26,10 +32,6 @@ def _student_checkpoint(path: str) -> Path:
 
 def _frame(ckpt: Path, height: int, width: int, max_range: float):
     """A camera frame ``(H, W)``, ``own`` state (v, omega, last action) and quaternion, and where they came from."""
-    import numpy as np
-
-    from pafl.vision.data import FrameStore
-
     for root in (ckpt.parent.parent / "data", ckpt.parent / "data"):
         if (root / "index.json").is_file():
             store = FrameStore(root)
@@ -53,12 +55,8 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--backends", nargs="*", default=["eager", "torchscript", "onnx"])
     ap.add_argument("--out", default=None, help="output folder (default: <student dir>/latency)")
     args = ap.parse_args(argv)
-    from pafl.cli.common import USER_ERRORS, report_error
 
     try:
-        from pafl.vision.latency import BACKENDS, markdown_table, measure, write
-        from pafl.vision.student import load_student
-
         unknown = set(args.backends) - set(BACKENDS)
         if unknown:
             raise ValueError(f"unknown backend(s) {sorted(unknown)}; choose from {', '.join(BACKENDS)}")

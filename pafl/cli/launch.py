@@ -19,6 +19,8 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import torch
+
 from pafl.compose import sweep_overrides as sweep_overrides  # a sweep's launcher overrides (library: Table III uses it)
 
 # launcher option -> (module the plugin installs, the PyPI package that has it)
@@ -99,8 +101,6 @@ def job_threads(launcher: Mapping[str, Any], cpus: int, env: Mapping[str, str]) 
 
 def apply_job_threads(launcher: Mapping[str, Any]) -> int | None:
     """Set torch's (and child processes') thread count for this job (:func:`job_threads`)."""
-    import torch
-
     n = job_threads(launcher, os.cpu_count() or 1, os.environ)
     if n is not None:
         os.environ["OMP_NUM_THREADS"] = str(n)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import inspect
 
 import pafl.components  # noqa: F401  (registers the built-in entries)
-from pafl.registry import ALL, load_plugins
+from pafl.cli.common import report_error
+from pafl.registry import ALL, RegistryError, load_plugins
 
 
 def describe() -> str:
@@ -30,9 +31,6 @@ def describe() -> str:
 
 
 def main() -> None:
-    from pafl.cli.common import report_error
-    from pafl.registry import RegistryError
-
     try:
         text = describe()
     except RegistryError as e:  # a plugin that fails to import: one line, not its traceback

@@ -18,7 +18,15 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
+from hydra.errors import HydraException
+
+from pafl.checkpoints import run_checkpoint, run_checkpoints
+from pafl.cli.common import USER_ERRORS, close_progress_bars, compose, config_dir, report_error
+from pafl.experiment import validate
 from pafl.recipes import STAGE_FILE, Recipe, RecipeError, check_overrides, load_recipe, recipe_file
+from pafl.signals import TrainingInterrupted
+from pafl.training import make_stop_when, train
+from pafl.vision.pipeline import check_vision_config, run_pipeline
 
 DEFAULT_DIR = "runs/recipe"  # a recipe's run dir when the command line names none: runs/recipe/<world>/<row>
 PROG = "pafl-train"
@@ -43,13 +51,6 @@ def stage_configs(recipe: Recipe, extra: Sequence[str] = ()) -> dict[str, dict[s
     Raises:
         RecipeError: an override Hydra cannot apply, or a config pafl refuses, naming the file and the stage.
     """
-    from hydra.errors import HydraException
-
-    from pafl.cli.common import compose
-    from pafl.experiment import validate
-    from pafl.training import make_stop_when
-    from pafl.vision.pipeline import check_vision_config
-
     out = {}
     for k, stage in enumerate(recipe.stages):
         where = f"{recipe.path}: stages[{k}] ({stage.name})"
@@ -74,10 +75,6 @@ def stage_configs(recipe: Recipe, extra: Sequence[str] = ()) -> dict[str, dict[s
 
 def _train_child(cfg: dict[str, Any], run_dir: str) -> None:
     """One stage run, in a process of its own (a fresh torch, logger and signal state per stage)."""
-    from pafl.cli.common import USER_ERRORS, close_progress_bars, report_error
-    from pafl.signals import TrainingInterrupted
-    from pafl.training import train
-
     try:
         train(cfg, run_dir)
     except TrainingInterrupted as e:
@@ -102,8 +99,6 @@ def train_in_process(cfg: dict[str, Any], run_dir: Path) -> None:
 
 def distil_stage(cfg: dict[str, Any], run_dir: Path) -> Path:
     """A pafl-vision recipe's stage: the vision pipeline into ``run_dir``; returns the student's checkpoint."""
-    from pafl.vision.pipeline import run_pipeline
-
     results = run_pipeline(cfg, run_dir)
     print((run_dir / "table.md").read_text(), flush=True)
     return Path(results["student_checkpoint"])
@@ -111,8 +106,6 @@ def distil_stage(cfg: dict[str, Any], run_dir: Path) -> Path:
 
 def _finished(run_dir: Path, record: dict[str, Any], where: str) -> Path | None:
     """The kept checkpoint of a run that finished with these settings; None when the run has not started."""
-    from pafl.checkpoints import run_checkpoints
-
     marker = run_dir / STAGE_FILE
     if marker.is_file():
         done = json.loads(marker.read_text())
@@ -136,7 +129,6 @@ def run_recipe(recipe: Recipe, run_dir: Path, extra: Sequence[str] = (),
     ``configs``: :func:`stage_configs`' result when the caller already composed and checked them."""
     if train_stage is None:
         train_stage = distil_stage if recipe.command == "pafl-vision" else train_in_process
-    from pafl.checkpoints import run_checkpoint
 
     configs = configs if configs is not None else stage_configs(recipe, extra)
     kept: dict[str, Path] = {}  # stage -> its last run's kept checkpoint
@@ -168,8 +160,6 @@ def run_recipe(recipe: Recipe, run_dir: Path, extra: Sequence[str] = (),
 def main(argv: Sequence[str], prog: str = PROG) -> None:
     """``<prog> recipe=<name> ...``: ``prog`` is the command the user ran (pafl-train, pafl-vision); a recipe of the
     other command is refused, naming the one to run."""
-    from pafl.cli.common import USER_ERRORS, config_dir, report_error
-
     try:
         name, run_dir, extra = parse_args(argv)
         recipe = load_recipe(recipe_file(name, config_dir()), name)

@@ -15,6 +15,7 @@ import yaml
 
 from pafl.cli.common import USER_ERRORS, report_error
 from pafl.eval import camera_study, table1, table3
+from pafl.eval.generalise import markdown
 
 ROOT = Path(__file__).resolve().parents[2]
 PAGE = ROOT / "docs" / "results.md"
@@ -90,8 +91,6 @@ def _latency(root: Path, spec: dict[str, Any]) -> list[str]:
 
 
 def _generalise(root: Path, spec: dict[str, Any]) -> list[str]:
-    from pafl.eval.generalise import markdown
-
     rows = _load(root / "docs" / "data" / "generalise.json")
     body = [*markdown(rows, level="###").rstrip("\n").splitlines(), "", "![success on unseen layouts](generalise.png)"]
     return _section(spec, body, "docs/data/generalise.json")

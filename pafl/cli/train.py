@@ -8,11 +8,11 @@ import sys
 from typing import Any
 
 from pafl.cli.common import hydra_main
+from pafl.cli.recipe import main as recipe_main
+from pafl.training import train
 
 
 def _train(cfg: dict[str, Any], run_dir: str) -> None:
-    from pafl.training import train
-
     ckpt = train(cfg, run_dir)
     if ckpt is not None:  # None on torchrun's ranks other than 0, which write nothing
         print(f"pafl-train: done; kept checkpoint {ckpt} (train.select_from's choice, else the last)")
@@ -23,8 +23,6 @@ _train_main = hydra_main("pafl-train", _train)
 
 def main() -> None:
     if any(a.startswith("recipe=") for a in sys.argv[1:]):
-        from pafl.cli.recipe import main as recipe_main
-
         recipe_main(sys.argv[1:])
     else:
         _train_main()

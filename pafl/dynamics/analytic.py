@@ -6,6 +6,7 @@ import torch
 
 from pafl.dynamics.base import GRAVITY, Dynamics, QuadParams
 from pafl.dynamics.control import RotorController
+from pafl.dynamics.fast import NumbaStep
 from pafl.math3d import body_z, quat_mul
 from pafl.registry import DYNAMICS
 
@@ -37,8 +38,6 @@ class AnalyticDynamics(Dynamics):
         self.kernel = kernel
         self._numba = None
         if kernel == "numba":
-            from pafl.dynamics.fast import NumbaStep
-
             r = self._rotors
             self._numba = NumbaStep(quad, self._h, substeps, r.alloc_t, r.alloc_inv_t, r.motor_keep)
 

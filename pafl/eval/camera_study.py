@@ -15,6 +15,10 @@ from collections.abc import Iterable
 from pathlib import Path
 from typing import Any
 
+import matplotlib
+import matplotlib.pyplot as plt
+
+from pafl.eval.stats import t_interval, wilson_interval
 from pafl.eval.table3 import TEACHER_ROWS, Job, plan_jobs
 
 HFOVS = (60.0, 90.0, 120.0)
@@ -54,8 +58,6 @@ def study_rows(rows: list[dict[str, Any]], cameras: dict[str, tuple[float, float
     """The rows of :func:`pafl.eval.table3.aggregate` pooled over the world's cases, one per variant (its camera
     from ``cameras``, :func:`settings`) and policy: success over all flights (Wilson) and the mean over seeds of
     the per-seed rates (t interval)."""
-    from pafl.eval.stats import t_interval, wilson_interval
-
     out = []
     for variant in dict.fromkeys(r["variant"] for r in rows):
         for policy in ("student_nonpa", "student_pa", "state_nonpa", "teacher_pa"):
@@ -92,10 +94,7 @@ def markdown(srows: list[dict[str, Any]]) -> str:
 def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
     """Student success against horizontal field of view: PA and k_pa = 0, one line per mount pitch, with the
     pooled flights' Wilson interval as error bars."""
-    import matplotlib
-
     matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     styles = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student")}

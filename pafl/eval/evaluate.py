@@ -5,18 +5,25 @@ from __future__ import annotations
 
 import csv
 import json
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 import torch
+from tqdm import tqdm
 
 from pafl.dynamics import QuadParams
 from pafl.eval.flights import CaseResult, evaluation_env, fly_case
+from pafl.eval.plots import plot_trajectories
+from pafl.eval.pmm import doorway_bound_for_case, pmm_bound_for_case
+from pafl.eval.video import flight_gif
 from pafl.experiment import build_world, eval_cases, eval_settings
 from pafl.guards import build_guard
 from pafl.registry import split_section
+from pafl.runner import SafeOnPolicyRunner, runner_config
 from pafl.transfer import perturbations_for
+from pafl.vision.student import is_student_checkpoint, student_policy_loader
 from pafl.worlds.bank import bank_of
 
 PAPER_TABLE = Path(__file__).with_name("paper_table1.csv")
@@ -25,8 +32,6 @@ PolicyLoader = Callable[[dict[str, Any], "str | Path", Any], Callable[[Any], Any
 
 def load_policy(cfg: dict[str, Any], checkpoint: str | Path, env):
     """The deterministic actor of a PPO checkpoint, through rsl-rl's runner (no logging; weights-only load)."""
-    from pafl.runner import SafeOnPolicyRunner, runner_config
-
     runner = SafeOnPolicyRunner(env, runner_config(cfg, "eval") | {"logger": "tensorboard"}, log_dir=None,
                             device=str(cfg["device"]))
     runner.load(str(checkpoint), map_location=str(cfg["device"]))
@@ -44,7 +49,6 @@ def student_or_teacher(checkpoint: str | Path, policy_loader: PolicyLoader | Non
     a student's rows read "student" where the caller kept the default label "teacher"."""
     if policy_loader is not None:
         return policy_loader, label
-    from pafl.vision.student import is_student_checkpoint, student_policy_loader
 
     if is_student_checkpoint(checkpoint):
         return student_policy_loader, ("student" if label == "teacher" else label)
@@ -59,9 +63,6 @@ def evaluate(cfg: dict[str, Any], checkpoint: str | Path, out_dir: str | Path, l
     camera to it); None picks one by checkpoint type (:func:`student_or_teacher`). A policy with a
     ``summary()`` method adds its dict to each case's row (the classical policy: its plan's time).
     """
-    from pafl.eval.plots import plot_trajectories
-    from pafl.eval.pmm import doorway_bound_for_case, pmm_bound_for_case
-
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     ev = eval_settings(cfg)
@@ -144,7 +145,6 @@ def log_to_wandb(run_dir: Path, rows: list[dict[str, Any]], cfg: dict[str, Any] 
     info = Path(run_dir) / "wandb_run.json"
     if not info.is_file():
         return None
-    import os
 
     import wandb
 
@@ -183,8 +183,6 @@ def eval_metrics(rows: list[dict[str, Any]]) -> dict[str, float]:
 def _flight_video(env, case: int, res: CaseResult, path, out: Path, title: str) -> Path:
     """A GIF of one flight of the case (the first success, else the first flight); beside the top view, what the
     env's depth camera saw along it when the env has one (a vision student's evaluation)."""
-    from pafl.eval.video import flight_gif
-
     f = next((f for f in res.flights if f.success), res.flights[0])
     depth, max_range = None, None
     if env.sensor is not None and f.quat is not None:
@@ -197,7 +195,5 @@ def _flight_video(env, case: int, res: CaseResult, path, out: Path, title: str) 
 
 
 def _progress(total: int, enabled: bool, desc: str):
-    from tqdm import tqdm
-
     return tqdm(total=total, desc=desc, disable=not enabled, leave=False)
 

@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
+from pafl.geometry.fast import nearest_kernel, sdf_kernel, segment_clear_kernel
+
 ANNULUS_STEP = 0.05  # m, sample spacing of segment tests against annuli
 _CHUNK = 1 << 21  # elements per (segments x primitives) block, bounds peak memory
 
@@ -177,8 +179,6 @@ class Geometry:
         p = points.reshape(-1, 3)
         lay = self._rows_layout(layout, p.shape[0], "sdf")
         if self._use_fast(p):
-            from pafl.geometry.fast import sdf_kernel
-
             arr = self._np()
             out = torch.empty(p.shape[0], dtype=torch.float32)
             sdf_kernel(p.detach().contiguous().numpy(), self._np_layout(lay, p.shape[0]), *arr, out.numpy())
@@ -220,8 +220,6 @@ class Geometry:
         p = points.reshape(-1, 3)
         lay = self._rows_layout(layout, p.shape[0], "nearest")
         if self._use_fast(p):
-            from pafl.geometry.fast import nearest_kernel
-
             pts = torch.empty(p.shape[0], k, 3, dtype=torch.float64)
             dist = torch.empty(p.shape[0], k, dtype=torch.float64)
             if self._np64 is None:
@@ -261,8 +259,6 @@ class Geometry:
         a2, b2 = a.reshape(-1, 3), b.reshape(-1, 3)
         lay = self._rows_layout(layout, a2.shape[0], "segment_clear")
         if self._use_fast(a2):
-            from pafl.geometry.fast import segment_clear_kernel
-
             cyl, bc, bh, by, ann, co, bo, ao = self._np()
             res = torch.empty(a2.shape[0], dtype=torch.bool)
             segment_clear_kernel(a2.detach().contiguous().numpy(), b2.detach().contiguous().numpy(),
