@@ -113,3 +113,15 @@ def test_a_drawn_world_policy_ships_with_its_manifest_and_takes_its_test_evaluat
     verify(s / "manifest.yaml")
     with pytest.raises(FileNotFoundError, match="no stage.json"):
         ship_generalise(tmp_path, "forest", "x", "forest/x", root, "abc1234")
+
+
+@pytest.mark.parametrize("manifest", [m for m in MANIFESTS if load_manifest(m)["kind"] in ("table1", "generalise")],
+                         ids=lambda p: str(p.parent.relative_to(ASSETS)))
+def test_every_table1_row_and_drawn_world_policy_is_one_recipe(manifest):
+    """A shipped policy names the recipe that trains it (configs/recipe/<recipe>.yaml) and the command that runs it."""
+    from pafl.recipes import load_recipe
+
+    m = load_manifest(manifest)
+    recipe = load_recipe(ROOT / "configs" / "recipe" / f"{m['recipe']}.yaml", m["recipe"])
+    assert m["trained_by"] == f"{recipe.command} recipe={m['recipe']}"
+    assert (m["policy"].startswith("student")) == (recipe.command == "pafl-vision")

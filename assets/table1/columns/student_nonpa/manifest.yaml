@@ -2,8 +2,8 @@
 kind: table1
 world: columns
 policy: student_nonpa
-recipe: null
-trained_by: pafl-vision experiment=columns_student_all student.teacher=assets/table1/columns/state_nonpa/model_175.pt
+recipe: columns/student_nonpa
+trained_by: pafl-vision recipe=columns/student_nonpa
 commit: 3cf7573
 was: assets/columns_student_nopa_paths_s1
 checkpoint: model_9.pt

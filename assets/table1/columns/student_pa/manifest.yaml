@@ -2,8 +2,8 @@
 kind: table1
 world: columns
 policy: student_pa
-recipe: null
-trained_by: pafl-vision experiment=columns_student_all student.teacher=assets/table1/columns/teacher_pa/model_175.pt
+recipe: columns/student_pa
+trained_by: pafl-vision recipe=columns/student_pa
 commit: 3cf7573
 was: assets/columns_student_paths_s1
 checkpoint: model_9.pt

@@ -2,8 +2,8 @@
 kind: table1
 world: office
 policy: student_nonpa
-recipe: null
-trained_by: pafl-vision experiment=office_student_all student.teacher=assets/table1/office/state_nonpa/model_1197.pt
+recipe: office/student_nonpa
+trained_by: pafl-vision recipe=office/student_nonpa
 commit: 325a5ea
 was: assets/office_student_nopa_routes
 checkpoint: model_9.pt

@@ -2,8 +2,8 @@
 kind: table1
 world: office
 policy: student_pa
-recipe: null
-trained_by: pafl-vision experiment=office_student_all student.teacher=assets/table1/office/teacher_pa/model_1447.pt
+recipe: office/student_pa
+trained_by: pafl-vision recipe=office/student_pa
 commit: fa47c19
 was: assets/office_student_routes
 checkpoint: model_9.pt

@@ -2,8 +2,8 @@
 kind: table1
 world: racing
 policy: student_nonpa
-recipe: null
-trained_by: pafl-vision experiment=racing_student_all student.teacher=assets/table1/racing/state_nonpa/model_449.pt
+recipe: racing/student_nonpa
+trained_by: pafl-vision recipe=racing/student_nonpa
 commit: a4b7d4c
 was: assets/racing_student_nopa_restart
 checkpoint: model_9.pt

@@ -2,8 +2,8 @@
 kind: table1
 world: racing
 policy: student_pa
-recipe: null
-trained_by: pafl-vision experiment=racing_student_all student.teacher=assets/table1/racing/teacher_pa/model_225.pt
+recipe: racing/student_pa
+trained_by: pafl-vision recipe=racing/student_pa
 commit: 1768b0a
 was: assets/racing_student_pa_penalty
 checkpoint: model_9.pt

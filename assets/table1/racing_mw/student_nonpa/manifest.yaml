@@ -2,8 +2,8 @@
 kind: table1
 world: racing_mw
 policy: student_nonpa
-recipe: null
-trained_by: pafl-vision experiment=racing_mw_student student.teacher=assets/table1/racing_mw/state_nonpa/model_775.pt
+recipe: racing_mw/student_nonpa
+trained_by: pafl-vision recipe=racing_mw/student_nonpa
 commit: f9d3fb6
 was: assets/racing_mw_student_nopa_miss
 checkpoint: model_10.pt

@@ -2,8 +2,8 @@
 kind: table1
 world: racing_mw
 policy: student_pa
-recipe: null
-trained_by: pafl-vision experiment=racing_mw_student student.teacher=assets/table1/racing_mw/teacher_pa/model_600.pt
+recipe: racing_mw/student_pa
+trained_by: pafl-vision recipe=racing_mw/student_pa
 commit: fb623fc
 was: assets/racing_mw_student_focus
 checkpoint: model_10.pt
