@@ -1,9 +1,7 @@
 # Drawn forests (world=drawn_forest), PA teacher that perceives: first until 3 validations in a row fly >= 85 % on the validation layouts, then a
 # minimum-time stage (no s(p), a cost per second of flight, r_pa as a penalty, the annealing restarted) until 5
 # validations in a row fly >= 95 % with the newest at <= 1.3 x each flight's point-mass bound, then the same stage
-# for 400 more iterations, its annealing going on where it stood (polish), then 200 iterations pricing the step of the
-# command (action_rate, -0.2: the polished teacher dithered its rates step to step, 0.89 rms of the yaw command per
-# step, which a student cannot learn) with the annealing restarted over them (smooth).
+# for 400 more iterations, its annealing going on where it stood (polish).
 experiment: drawn_teacher
 stages:
   - name: perceive
@@ -17,7 +15,3 @@ stages:
   - name: polish
     overrides: [train.max_iterations=400, train.anneal.restart=false]
     stop_when: {success: 0.95, checkpoints: 5, time_over_pmm: 1.3}
-  - name: smooth
-    overrides: [+reward.terms.action_rate.weight=-0.2, train.max_iterations=200, train.anneal.restart=true,
-                train.anneal.iterations=200]
-    stop_when: null
