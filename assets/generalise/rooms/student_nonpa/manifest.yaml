@@ -1,0 +1,16 @@
+# A drawn-world policy (docs/worlds.md, 'Drawn worlds'): how it was trained, its checkpoint and what it flew.
+kind: generalise
+world: rooms
+policy: student_nonpa
+recipe: rooms/student_nonpa
+trained_by: pafl-vision recipe=rooms/student_nonpa
+commit: 762166c
+was: runs/ablation/seeds_rooms/rooms/state_nonpa_s0
+checkpoint: model_9.pt
+sha256: 39ef5a58241706aab77a20be07007a2a23e39f8169c9a9aab96f34e278288ebe
+evaluation:
+  source: table.md
+  split: val
+  layouts: 100
+  flights: 200
+  success_rate: 0.67
