@@ -199,6 +199,12 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
     table = (table3.markdown(rows) + "\nEvery case pooled, per world (the PA question asked once per world):\n\n"
              + table3.summary_markdown(summary))
     (out / "comparison.md").write_text(table)
+    if drawn:  # student success on unseen layouts against the camera's field of view, with intervals
+        from pafl.eval import camera_study
+
+        cameras = {j.variant: table3.camera_of(j) for j in jobs}
+        camera_study.plot(camera_study.study_rows(rows, cameras), out / "comparison.png",
+                          f"{', '.join(drawn)}: students on unseen test layouts ({per_seed[0]['runs']} flights a seed)")
     run_id = table3.log_wandb(out, rows, per_seed, summary)
     print(table)
     print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")

@@ -60,7 +60,7 @@ def study_rows(rows: list[dict[str, Any]], cameras: dict[str, tuple[float, float
     the per-seed rates (t interval)."""
     out = []
     for variant in dict.fromkeys(r["variant"] for r in rows):
-        for policy in ("student_nonpa", "student_pa", "state_nonpa", "teacher_pa"):
+        for policy in ("student_nonpa", "student_pa", "state_nonpa", "teacher_pa", "student_yaw", "teacher_yaw"):
             group = [r for r in rows if r["variant"] == variant and r["policy"] == policy]
             if not group:
                 continue
@@ -97,7 +97,8 @@ def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
     matplotlib.use("Agg")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    styles = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student")}
+    styles = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student"),
+              "student_yaw": ("tab:green", "hard-wired yaw student")}
     pitches = sorted({r["pitch_deg"] for r in srows})
     n_series = len(styles) * len(pitches)
     lows = [100.0]
@@ -118,7 +119,8 @@ def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
                         marker=marker, linestyle=dash, capsize=3, label=f"{label}, pitch {pitch:g}°")
     # the state teachers see no camera: one rate each, drawn as a reference
     for policy, colour, label in (("teacher_pa", "tab:blue", "PA teacher"), ("state_nonpa", "tab:orange",
-                                                                           "k_pa = 0 teacher")):
+                                                                           "k_pa = 0 teacher"),
+                                  ("teacher_yaw", "tab:green", "hard-wired yaw teacher")):
         group = [r for r in srows if r["policy"] == policy]
         if group:
             rate = 100 * sum(r["successes"] for r in group) / sum(r["flights"] for r in group)

@@ -238,6 +238,38 @@ def fly_test_layouts(job: Job, runs: int) -> None:
             "crash_rate": row.crash_rate}]}, indent=1))
 
 
+def export_study(jobs: list[Job], out: Path, dest: Path) -> list[Path]:
+    """What a shipped study keeps (``assets/table3*``): per job ``<world>/<row>_s<seed>/eval_<who>.json`` (its
+    evaluations) and ``distill_validation.json`` (DAgger's rounds), the study's comparison files per world."""
+    written = []
+    for job in jobs:
+        d = dest / job.world / job.run_dir.name
+        d.mkdir(parents=True, exist_ok=True)
+        for src, name in ((job.run_dir / "eval" / "teacher" / "results.json", "eval_teacher.json"),
+                          (job.run_dir / "eval" / "student" / "results.json", "eval_student.json"),
+                          (job.run_dir / "distill" / "validation.json", "distill_validation.json")):
+            if src.is_file():
+                shutil.copy2(src, d / name)
+                written.append(d / name)
+    for world in dict.fromkeys(j.world for j in jobs):
+        for name in ("comparison.json", "comparison.md", "comparison.png"):
+            if (out / name).is_file():
+                shutil.copy2(out / name, dest / world / name)
+                written.append(dest / world / name)
+    return written
+
+
+def camera_of(job: Job) -> tuple[float, float]:
+    """``(horizontal field of view, mount pitch)`` in degrees of the camera a job's student flew."""
+    import yaml
+
+    from pafl.sensors.depth import CameraConfig
+
+    cam = CameraConfig.from_dict((yaml.safe_load((job.run_dir / "config.yaml").read_text())["sensor"] or {})
+                                 .get("camera") or {})
+    return round(cam.hfov_deg, 1), cam.mount_pitch_deg
+
+
 def _cases(job: Job, who: str) -> list[dict[str, Any]]:
     """A job's ``who`` (teacher, student) evaluation: the run's ``eval/<who>/results.json``, or
     ``eval_<who>.json`` in a shipped study folder (``assets/table3``, ``assets/camera_study``)."""

@@ -230,3 +230,33 @@ def test_a_drawn_familys_pooled_case_aggregates_with_the_yaw_row(tmp_path):
     pa = next(r for r in summary if r["policy"] == "student_pa")
     assert pa["pa_minus_yaw"][0] == pytest.approx(0.4)
     assert "learnt PA vs hard-wired yaw student, +40.0 [" in summary_markdown(summary)
+
+
+def test_a_drawn_study_ships_its_evaluations_and_plots_against_the_field_of_view(tmp_path):
+    import yaml
+
+    from pafl.eval import camera_study
+    from pafl.eval.table3 import camera_of, export_study
+
+    jobs = [Job("rooms", row, 0, Path("t.pt"), tmp_path / "out" / "rooms" / f"{row}_s0")
+            for row in ("teacher_pa", "state_nonpa")]
+    for job in jobs:
+        for who in ("teacher", "student"):
+            d = job.run_dir / "eval" / who
+            d.mkdir(parents=True)
+            (d / "results.json").write_text(json.dumps({"cases": [{
+                "case": "test", "success_rate": 0.5, "runs": 1, "flights": 256, "time_mean_s": 2.0,
+                "time_std_s": 0.1, "yaw_error_deg_median": 10.0, "pmm_bound_s": None}]}))
+        (job.run_dir / "config.yaml").write_text(yaml.safe_dump(
+            {"sensor": {"name": "depth", "camera": {"vfov_deg": 70.0, "mount_pitch_deg": 15.0}}}))
+    assert camera_of(jobs[0]) == (86.1, 15.0)  # 2 atan(tan 35° · 64 / 48) = 86.06°
+    rows, _ = aggregate(jobs)
+    srows = camera_study.study_rows(rows, {"": camera_of(jobs[0])})
+    assert {r["policy"] for r in srows} == {"teacher_pa", "student_pa", "state_nonpa", "student_nonpa"}
+    png = camera_study.plot(srows, tmp_path / "out" / "comparison.png", "rooms")
+    (tmp_path / "out" / "comparison.json").write_text("{}")
+    written = export_study(jobs, tmp_path / "out", tmp_path / "ship")
+    assert png.is_file() and (tmp_path / "ship" / "rooms" / "comparison.png").is_file()
+    assert (tmp_path / "ship" / "rooms" / "teacher_pa_s0" / "eval_student.json") in written
+    shipped = [Job("rooms", j.row, 0, Path("t.pt"), tmp_path / "ship" / "rooms" / j.run_dir.name) for j in jobs]
+    assert aggregate(shipped)[0] == rows  # the shipped folder aggregates to the same table
