@@ -190,3 +190,17 @@ def attach_test_evaluation(root: str | Path, rows: list[Mapping[str, Any]], sour
         f.write_text(GENERALISE_HEADER + yaml.safe_dump(m, sort_keys=False))
         done.append(f)
     return done
+
+
+STUDY_HEADER = ("# A shipped study (docs/assets.md): the JSON its tables came from, one folder per student (its DAgger "
+                "validation,\n# its and its teacher's evaluations); the students' checkpoints live in git history.\n")
+
+
+def write_study_manifest(root: str | Path, command: str, commit: str) -> Path:
+    """``<root>/manifest.yaml`` of a shipped study: every file under ``root`` with its sha256 (``kind: study``)."""
+    root = Path(root)
+    files = {str(f.relative_to(root)): sha256(f) for f in sorted(root.rglob("*"))
+             if f.is_file() and f.name != MANIFEST_FILE}
+    m = {"kind": "study", "command": command, "commit": commit, "was": None, "files": files}
+    (root / MANIFEST_FILE).write_text(STUDY_HEADER + yaml.safe_dump(m, sort_keys=False, width=120))
+    return root / MANIFEST_FILE

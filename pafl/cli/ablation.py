@@ -130,6 +130,9 @@ def main(argv: list[str] | None = None) -> None:
                          "the current camera")
     ap.add_argument("--out", type=Path, default=None, help="with --seeds: the study's folder (default "
                                                             "runs/ablation/seeds_<worlds>)")
+    ap.add_argument("--ship", type=Path, default=None, metavar="DIR",
+                    help="with --seeds: also copy what the tables came from (each job's evaluations and DAgger "
+                         "rounds, the comparison files) into DIR with a study manifest, e.g. assets/table3_unseen")
     ap.add_argument("--manifest", type=Path, default=Path("assets/table1.yaml"),
                     help="with --seeds: the shipped teachers (world -> policy -> run dir)")
     ap.add_argument("overrides", nargs="*", help="extra Hydra overrides for the teachers' training (with --seeds: "
@@ -206,6 +209,15 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
         camera_study.plot(camera_study.study_rows(rows, cameras), out / "comparison.png",
                           f"{', '.join(drawn)}: students on unseen test layouts ({per_seed[0]['runs']} flights a seed)")
     run_id = table3.log_wandb(out, rows, per_seed, summary)
+    if args.ship is not None:
+        import subprocess
+
+        from pafl.assets import write_study_manifest
+
+        table3.export_study(jobs, out, args.ship)
+        commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
+        command = f"pafl-ablation --seeds {args.seeds} --worlds {' '.join(args.worlds)} --rows {' '.join(args.rows)}"
+        print(f"pafl-ablation: shipped {write_study_manifest(args.ship, command, commit)}")
     print(table)
     print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")
 
