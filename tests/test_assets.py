@@ -125,3 +125,17 @@ def test_every_table1_row_and_drawn_world_policy_is_one_recipe(manifest):
     recipe = load_recipe(ROOT / "configs" / "recipe" / f"{m['recipe']}.yaml", m["recipe"])
     assert m["trained_by"] == f"{recipe.command} recipe={m['recipe']}"
     assert (m["policy"].startswith("student")) == (recipe.command == "pafl-vision")
+
+
+def test_a_written_study_manifest_names_every_file_with_its_checksum(tmp_path):
+    from pafl.assets import write_study_manifest
+
+    (tmp_path / "rooms" / "teacher_pa_s0").mkdir(parents=True)
+    (tmp_path / "rooms" / "comparison.json").write_text("{}")
+    (tmp_path / "rooms" / "teacher_pa_s0" / "eval_student.json").write_text("[]")
+    m = load_manifest(write_study_manifest(tmp_path, "pafl-ablation --seeds 3 --worlds rooms", "abc1234"))
+    assert sorted(m["files"]) == ["rooms/comparison.json", "rooms/teacher_pa_s0/eval_student.json"]
+    verify(tmp_path / "manifest.yaml")
+    (tmp_path / "rooms" / "comparison.json").write_text('{"edited": 1}')
+    with pytest.raises(ManifestError, match="rooms/comparison.json"):
+        verify(tmp_path / "manifest.yaml")
