@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import torch
 
 from pafl.geometry import Geometry
+from pafl.path.fast import point_tangent_kernel
 
 
 @dataclass
@@ -124,13 +125,31 @@ class GuidingPath:
 
     def point_and_tangent_at(self, s: torch.Tensor, case: torch.Tensor | None = None
                              ) -> tuple[torch.Tensor, torch.Tensor]:
-        """:meth:`point_at` and :meth:`tangent_at` of the same arc lengths from one search: ``(..., 3)`` each."""
+        """:meth:`point_at` and :meth:`tangent_at` of the same arc lengths from one search: ``(..., 3)`` each.
+
+        CPU float32 queries run the numba kernel of :mod:`pafl.path.fast` (the same floats, bit for bit, in one
+        call); other devices and dtypes the torch code below, which is its reference."""
+        if s.device.type == "cpu" and s.dtype == torch.float32 and self._a.dtype == torch.float32:
+            return self._point_and_tangent_fast(s, case)
+        return self._point_and_tangent_torch(s, case)
+
+    def _point_and_tangent_torch(self, s: torch.Tensor, case: torch.Tensor | None
+                                 ) -> tuple[torch.Tensor, torch.Tensor]:
         c, i, s2 = self._locate(self._per_env(s, case), case)
         if c is None:
             a, cum, tan = self.a[i], self.cum[i], self.seg_dir[i]
         else:
             a, cum, tan = self._a[c, i], self._cum[c, i], self._dir[c, i]
         pts = a + (s2 - cum)[..., None] * tan
+        return pts.reshape(*s.shape, 3), tan.reshape(*s.shape, 3)
+
+    def _point_and_tangent_fast(self, s: torch.Tensor, case: torch.Tensor | None
+                                ) -> tuple[torch.Tensor, torch.Tensor]:
+        q = self._per_env(s, case).contiguous()
+        rows = case.contiguous() if case is not None else torch.zeros(len(q), dtype=torch.long)
+        pts, tan = torch.empty(*q.shape, 3), torch.empty(*q.shape, 3)
+        point_tangent_kernel(q.numpy(), rows.numpy(), self._a.numpy(), self._dir.numpy(), self._cum.numpy(),
+                             self.lengths.numpy(), pts.numpy(), tan.numpy())
         return pts.reshape(*s.shape, 3), tan.reshape(*s.shape, 3)
 
     def project(self, p: torch.Tensor, s_prev: torch.Tensor | None = None,
