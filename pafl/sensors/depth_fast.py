@@ -27,7 +27,7 @@ import torch
 
 from pafl.geometry import Geometry
 from pafl.geometry.fast import _PAR  # numba options; importing it applies PAFL_NUMBA_THREADS
-from pafl.sensors.depth import CameraConfig
+from pafl.sensors.camera import CameraConfig
 
 NEAR = 1e-6  # m, near plane of the culling rectangle; returns nearer than this are not looked for
 _CYL, _BOX, _ANN = 0, 1, 2

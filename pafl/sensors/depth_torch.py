@@ -17,7 +17,7 @@ from __future__ import annotations
 import torch
 
 from pafl.geometry import Geometry
-from pafl.sensors.depth import CameraConfig
+from pafl.sensors.camera import CameraConfig
 
 _CHUNK = 1 << 18  # elements per (rays x primitives) block; small blocks also cull per env
 _TINY = 1e-12  # |direction component| below which a ray counts as parallel to a slab

@@ -40,6 +40,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from pafl.sensors import attach_camera, build_camera  # noqa: F401  (re-exported: the vision pipeline's camera)
 from pafl.vision.student import STATE_DIM
 
 Policy = Callable[[TensorDict], torch.Tensor]
@@ -228,23 +229,6 @@ def nose_down_pitch_deg(quat: torch.Tensor) -> torch.Tensor:
     from pafl.math3d import quat_to_matrix
 
     return torch.rad2deg(torch.asin((-quat_to_matrix(quat.float())[:, 2, 0]).clamp(-1.0, 1.0)))
-
-
-def build_camera(cfg: dict[str, Any], world) -> Any:
-    """The configured sensor (``cfg["sensor"]``, a ``SENSORS`` entry) on ``world``'s obstacles."""
-    from pafl.registry import SENSORS
-
-    camera = SENSORS.build_section(cfg.get("sensor"), "sensor", geometry=world.geometry)
-    if camera is None:
-        raise ValueError("the vision pipeline needs a camera: set sensor=depth")
-    return camera
-
-
-def attach_camera(env, cfg: dict[str, Any]) -> Any:
-    """Give ``env`` the configured camera unless it has a sensor already; returns the env's sensor."""
-    if env.sensor is None:
-        env.attach_sensor(build_camera(cfg, env.world))
-    return env.sensor
 
 
 def vision_env(cfg: dict[str, Any], num_envs: int, seed: int, case: int | None = None, world=None, camera=None):

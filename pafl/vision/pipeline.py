@@ -73,8 +73,6 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
     """Fail before any work on: unknown keys of ``student`` (the registered model's signature), ``student.collect``,
     ``encoder.train``; a camera outside its bounds (``sensor.camera``); a missing teacher checkpoint, or one
     whose run (its ``config.yaml``) flew another world, drone or dynamics (``student.teacher``)."""
-    import pafl.vision.recurrent  # noqa: F401  (registers "gru")
-
     check_root(cfg)
     st = cfg.get("student") or {}
     name = st.get("name")

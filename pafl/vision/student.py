@@ -33,6 +33,7 @@ from tensordict import TensorDict
 from pafl.checkpoints import load_checkpoint, save_atomic
 from pafl.math3d import quat_to_matrix
 from pafl.registry import STUDENTS
+from pafl.sensors import attach_camera
 from pafl.vision.autoencoder import build_encoder, depth_to_input, frozen_encoder
 
 KIND = "pafl_student"
@@ -233,9 +234,8 @@ def preprocess_numpy(depth_m: np.ndarray, vel: np.ndarray, quat: np.ndarray, max
 
 
 def build_student(name: str, encoder: nn.Module, latent_dim: int, max_range: float, **params: Any) -> StudentPolicy:
-    """The registered student ``name`` (``STUDENTS``) around ``encoder``; ``params`` checked by signature."""
-    import pafl.vision.recurrent  # noqa: F401  (registers "gru")
-
+    """The registered student ``name`` (``STUDENTS``: ``mlp`` here, ``gru`` registered by the package,
+    :mod:`pafl.vision`) around ``encoder``; ``params`` checked by signature."""
     if "inputs" in params:
         params["inputs"] = tuple(params["inputs"])
     return STUDENTS.build_section({"name": name, **params}, "student", encoder=encoder, latent_dim=int(latent_dim),
@@ -296,7 +296,6 @@ def student_policy_loader(cfg: dict[str, Any], checkpoint: str | Path, env):
     """``evaluate``'s policy loader for students: attaches the configured camera to ``env`` (if it has none)
     and returns its :meth:`~StudentPolicy.actor` (``obs -> action``, ``reset(done)``). Fails when the camera does
     not match the one the student learnt on."""
-    from pafl.vision.data import attach_camera
 
     student, meta = load_student(checkpoint, str(cfg["device"]))
     cam = attach_camera(env, cfg)
