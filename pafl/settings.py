@@ -1,7 +1,9 @@
-"""The run's own sections, ``train`` and ``eval``: each key's type, default and rule on its field.
+"""The run's own sections, ``train`` and ``eval``, and the vision pipeline's ``student.collect``: each key's type,
+default and rule on its field.
 
-``configs/config.yaml`` documents each key (and shows these defaults, held equal to them by
-``tests/test_configs.py``); :mod:`pafl.validation` checks a config's values against the rules.
+``configs/config.yaml`` (``configs/student/*.yaml`` for ``student.collect``) documents each key and shows these
+defaults, held equal to them by ``tests/test_configs.py`` and ``tests/test_registry.py``; :mod:`pafl.validation`
+checks a config's values against the rules.
 """
 
 from __future__ import annotations
@@ -43,3 +45,22 @@ class EvalConfig:
     plots: bool = ranged(True, BOOL)
     paper: str = ranged("teacher_pa", Rule("enum", choices=PAPER_POLICIES))
     start: Any = None  # a path_point curriculum's parameters: checked by that registry entry
+
+
+@dataclass(frozen=True)
+class CollectConfig:
+    """``student.collect``: the teacher-flown frames (autoencoder data, distillation round 0).
+
+    Attributes:
+        num_envs: vehicles flown at once (also each DAgger round's). steps: control steps (50 Hz);
+        records = num_envs x steps. start_spread: m, None: ``env.start_spread``. action_noise: std of Gaussian
+        noise on the teacher's flown action (labels stay clean; DART).
+
+    Here, not in :mod:`pafl.vision.pipeline`, so that :mod:`pafl.validation` reads its rules without importing the
+    vision package (which imports :mod:`pafl.experiment`, which imports validation).
+    """
+
+    num_envs: int = ranged(64, COUNT)
+    steps: int = ranged(300, COUNT)
+    start_spread: float | None = None
+    action_noise: float = 0.0

@@ -3,11 +3,13 @@
 :func:`check_values` reads a plain config dict (what Hydra composed) and raises :class:`ConfigValueError`
 naming each key that is wrong, e.g. ``num_envs=0: an integer >= 1``. Three sources of rules:
 
-- the dataclasses of config sections, whose fields carry their rules (:func:`pafl.schema.ranged`): ``train.*`` and
-  ``eval.*`` (:mod:`pafl.settings`), ``quad.*`` (:class:`pafl.dynamics.QuadParams`);
-- :data:`TABLE`, the keys pafl reads that have no dataclass of their own (the root keys, ``algo.*``: rsl-rl's dict,
-  ``logger.*``, ``dynamics.*``) or whose dataclass does not carry its rules yet (``env.*``, ``env.gamma.*``,
-  ``path.*``, ``student.*``: see the comment there);
+- the dataclasses of config sections, whose fields carry their rules (:func:`pafl.schema.ranged`), listed in
+  :data:`SECTIONS`: ``train.*``, ``eval.*`` and ``student.collect.*`` (:mod:`pafl.settings`), ``quad.*``
+  (:class:`pafl.dynamics.QuadParams`), ``env.*`` (:class:`pafl.env.EnvConfig`), ``env.gamma.*``
+  (:class:`pafl.path.guide.GammaConfig`), ``path.*`` (:class:`pafl.path.prm.PRMConfig`);
+- :data:`TABLE`, the keys pafl reads that have no dataclass: the root keys, ``algo.*`` (rsl-rl's dict),
+  ``logger.*``, ``dynamics.*`` (the registered backends' parameters) and ``student.threads`` (a pipeline key of
+  the ``student`` section, whose other keys are the registered model's parameters);
 - the registry: a registered component's parameter whose default is a number, a bool or a string takes only
   that type (``dynamics.substeps=abc`` fails here; ranges beyond sign are the component's own to check).
 
@@ -23,24 +25,21 @@ from typing import Any
 
 import pafl.registry as registries
 from pafl.dynamics.base import QuadParams
+from pafl.env.flight_env import EnvConfig
+from pafl.path.guide import GammaConfig
+from pafl.path.prm import PRMConfig
 from pafl.registry import LOGGERS
-from pafl.schema import BOOL, COUNT, INDEX, INT, NONNEG, NUM, POS, STR, UNIT, Rule, field_rules, optional
-from pafl.settings import EvalConfig, TrainConfig
+from pafl.schema import BOOL, COUNT, INT, NONNEG, NUM, POS, STR, UNIT, Rule, field_rules, optional
+from pafl.settings import CollectConfig, EvalConfig, TrainConfig
 
 
 class ConfigValueError(ValueError):
     """One or more config values of the wrong type or out of range; the message names every key."""
 
 
-# Keys without a dataclass that carries their rules. EnvConfig (pafl.env.flight_env), GammaConfig (pafl.path.guide),
-# PRMConfig (pafl.path.prm) and the vision's student section are dataclasses whose fields could carry these with
-# pafl.schema.ranged as TrainConfig does; until they do, their rules are listed here (issue 33, part 4).
+# Keys that have no dataclass to carry their rule (a section with one is in SECTIONS, its rules on its fields).
 TABLE: dict[str, Rule] = {
     "seed": INT, "num_envs": COUNT, "device": Rule("str", pattern=r"cpu|cuda(:\d+)?|mps"), "run_name": STR,
-    # env (EnvConfig, GammaConfig)
-    "env.case": INDEX, "env.start_spread": NONNEG, "env.clearance": NONNEG, "env.episode_time_s": optional(POS),
-    "env.action_repeat_prob": UNIT, "env.miss_margin": optional(NONNEG),
-    "env.gamma.clearance": NONNEG, "env.gamma.start": NUM, "env.gamma.step": POS, "env.gamma.max_dist": POS,
     "logger.mode": Rule("enum", choices=("offline", "online", "disabled")), "logger.project": STR,
     # rsl-rl runner and PPO
     "algo.num_steps_per_env": COUNT, "algo.save_interval": COUNT,
@@ -54,15 +53,11 @@ TABLE: dict[str, Rule] = {
     "algo.actor.distribution_cfg.init_std": POS,
     # the simulation step (the dynamics entries' parameters)
     "dynamics.dt": POS, "dynamics.substeps": COUNT,
-    # the guiding-path planner (PRMConfig)
-    "path.clearance": NONNEG, "path.samples": COUNT, "path.neighbours": COUNT,
-    "path.ellipse_ratio": Rule("num", lo=1, lo_open=True), "path.max_ratio": Rule("num", lo=1),
-    "path.alternatives": COUNT, "path.attempts": COUNT, "path.minor_margin": NONNEG, "path.shorten_spacing": POS,
-    "path.shorten_rounds": INDEX, "path.seed": INT, "path.via": Rule("points"),
-    # the vision pipeline's own keys
-    "student.collect.num_envs": COUNT, "student.collect.steps": COUNT, "student.threads": COUNT,
+    # the vision pipeline's own key of the student section (student.collect: CollectConfig)
+    "student.threads": COUNT,
 }
-SECTIONS = (("train", TrainConfig), ("eval", EvalConfig), ("quad", QuadParams))
+SECTIONS = (("train", TrainConfig), ("eval", EvalConfig), ("quad", QuadParams), ("env", EnvConfig),
+            ("env.gamma", GammaConfig), ("path", PRMConfig), ("student.collect", CollectConfig))
 """Config sections read by a dataclass whose fields carry their rules: (section path, dataclass)."""
 RULES: dict[str, Rule] = {**TABLE, **{k: r for where, cls in SECTIONS for k, r in field_rules(cls, where).items()}}
 """Every dotted key pafl itself reads -> its rule."""

@@ -196,7 +196,7 @@ def test_section_defaults_live_in_one_place_and_match_the_yaml():
     import yaml
 
     from pafl.experiment import EvalConfig, TrainConfig, eval_settings, train_settings
-    from pafl.vision.pipeline import CollectConfig
+    from pafl.settings import CollectConfig
     from tests.helpers import CONFIGS, composed
 
     cfg = composed()

@@ -42,3 +42,16 @@ def test_a_quad_vector_out_of_range_is_named_with_its_rule():
         check_values({"quad": {"inertia": [0.01, 0.0, 0.02], "drag": -1}, "train": {"max_iterations": 0}})
     assert str(e.value) == ("config: train.max_iterations=0: an integer >= 1; quad.inertia=[0.01, 0.0, 0.02]: three "
                             "numbers, each a finite number > 0; quad.drag=-1: a finite number >= 0")
+
+
+def test_env_path_and_collect_rules_are_read_from_their_dataclasses():
+    """EnvConfig, GammaConfig, PRMConfig and CollectConfig carry the rules of env.*, env.gamma.*, path.* and
+    student.collect.*: a bad value fails naming its key, the table of rules without a dataclass lists none of them."""
+    from pafl import validation
+
+    with pytest.raises(ConfigValueError) as e:
+        check_values({"env": {"case": -1, "gamma": {"step": 0}}, "path": {"samples": 0},
+                      "student": {"collect": {"steps": 0}, "threads": 1}})
+    assert str(e.value) == ("config: env.case=-1: an integer >= 0; env.gamma.step=0: a finite number > 0; "
+                            "path.samples=0: an integer >= 1; student.collect.steps=0: an integer >= 1")
+    assert not [k for k in validation.TABLE if k.startswith(("env.", "path.", "student.collect."))]

@@ -35,6 +35,7 @@ from pafl.path import GuidingPath
 from pafl.path.guide import GammaConfig
 from pafl.registry import ACTIONS, OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
+from pafl.schema import INDEX, NONNEG, POS, UNIT, optional, ranged
 from pafl.worlds import World
 from pafl.worlds.bank import bank_of, doorway_via
 from pafl.worlds.gates import Openings
@@ -85,16 +86,16 @@ class EnvConfig:
     """
 
     num_envs: int = 1024
-    case: int = 0
+    case: int = ranged(0, INDEX)
     cases: str | list[int] | None = None
     case_sampler: dict = field(default_factory=lambda: {"name": "uniform"})
-    start_spread: float = 0.25
-    clearance: float = 0.15
-    episode_time_s: float | None = None
+    start_spread: float = ranged(0.25, NONNEG)
+    clearance: float = ranged(0.15, NONNEG)
+    episode_time_s: float | None = ranged(None, optional(POS))
     seed: int = 0
     gamma: GammaConfig = field(default_factory=GammaConfig)
-    action_repeat_prob: float = 0.0
-    miss_margin: float | None = 1.0
+    action_repeat_prob: float = ranged(0.0, UNIT)
+    miss_margin: float | None = ranged(1.0, optional(NONNEG))
     obs_frame: str = "world"
     observation: dict = field(default_factory=lambda: {"name": "state"})
     action: dict = field(default_factory=lambda: {"name": "ctbr"})

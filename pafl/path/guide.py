@@ -18,16 +18,17 @@ import torch
 
 from pafl.geometry import Geometry
 from pafl.path.fast import point_tangent_kernel
+from pafl.schema import NONNEG, NUM, POS, ranged
 
 
 @dataclass
 class GammaConfig:
-    """Parameters of γ(t). All metres."""
+    """Parameters of γ(t) (``env.gamma``). All metres."""
 
-    clearance: float = 0.15
-    start: float = 0.25
-    step: float = 0.2
-    max_dist: float = 4.5
+    clearance: float = ranged(0.15, NONNEG)
+    start: float = ranged(0.25, NUM)
+    step: float = ranged(0.2, POS)
+    max_dist: float = ranged(4.5, POS)
 
 
 class GuidingPath:

@@ -28,6 +28,7 @@ import torch
 from pafl.geometry import Geometry
 from pafl.path.guide import GuidingPath
 from pafl.registry import RegistryError, check_keys, field_names
+from pafl.schema import COUNT, INDEX, INT, NONNEG, POS, Rule, ranged
 from pafl.worlds.world import Case, World
 
 CACHE_VERSION = 1
@@ -39,20 +40,20 @@ class PathError(RuntimeError):
 
 @dataclass(frozen=True)
 class PRMConfig:
-    """Planner parameters (metres unless noted)."""
+    """Planner parameters (``path``; metres unless noted)."""
 
-    clearance: float = 0.45
-    samples: int = 300
-    neighbours: int = 14
-    ellipse_ratio: float = 1.3  # major axis / focal distance of the sampling ellipsoid
-    max_ratio: float = 1.05
-    alternatives: int = 6
-    attempts: int = 5
-    minor_margin: float = 1.0  # m added to the ellipsoid's semi-minor axes (room to go around)
-    shorten_spacing: float = 0.2  # m, subdivision before each line-of-sight shortening round
-    shorten_rounds: int = 3
-    seed: int = 0
-    via: tuple[tuple[float, float, float], ...] = ()  # points passed in order before the first target
+    clearance: float = ranged(0.45, NONNEG)
+    samples: int = ranged(300, COUNT)
+    neighbours: int = ranged(14, COUNT)
+    ellipse_ratio: float = ranged(1.3, Rule("num", lo=1, lo_open=True))  # major axis / focal distance of the ellipsoid
+    max_ratio: float = ranged(1.05, Rule("num", lo=1))
+    alternatives: int = ranged(6, COUNT)
+    attempts: int = ranged(5, COUNT)
+    minor_margin: float = ranged(1.0, NONNEG)  # m added to the ellipsoid's semi-minor axes (room to go around)
+    shorten_spacing: float = ranged(0.2, POS)  # m, subdivision before each line-of-sight shortening round
+    shorten_rounds: int = ranged(3, INDEX)
+    seed: int = ranged(0, INT)
+    via: tuple[tuple[float, float, float], ...] = ranged((), Rule("points"))  # passed in order before the first target
 
     def __post_init__(self):
         via = tuple(tuple(float(x) for x in p) for p in self.via)  # YAML lists -> hashable tuples

@@ -15,7 +15,6 @@ from __future__ import annotations
 import copy
 import json
 import time
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -24,6 +23,7 @@ import yaml
 
 from pafl.experiment import build_world, check_root
 from pafl.registry import DISTILLERS, STUDENTS, RegistryError, check_keys, from_section, split_section
+from pafl.settings import CollectConfig
 from pafl.worlds.bank import bank_of
 
 # student.*: the pipeline's keys; the rest are the registered model's parameters
@@ -32,22 +32,6 @@ ENCODER_TRAIN_KEYS = {"epochs", "batch_size", "lr", "val_fraction"}  # train_aut
 TEACHER_MUST_MATCH = ("world", "quad", "dynamics")
 # The paper's column for a student distilled from a teacher quoting ``eval.paper`` (Tables I and III).
 STUDENT_PAPER = {"teacher_pa": "student_pa", "state_nonpa": "student_nonpa"}
-
-
-@dataclass(frozen=True)
-class CollectConfig:
-    """``student.collect``: the teacher-flown frames (autoencoder data, distillation round 0).
-
-    Attributes:
-        num_envs: vehicles flown at once (also each DAgger round's). steps: control steps (50 Hz);
-        records = num_envs x steps. start_spread: m, None: ``env.start_spread``. action_noise: std of Gaussian
-        noise on the teacher's flown action (labels stay clean; DART).
-    """
-
-    num_envs: int = 64
-    steps: int = 300
-    start_spread: float | None = None
-    action_noise: float = 0.0
 
 
 def collect_config(st: dict[str, Any]) -> CollectConfig:
