@@ -55,3 +55,16 @@ def test_env_path_and_collect_rules_are_read_from_their_dataclasses():
     assert str(e.value) == ("config: env.case=-1: an integer >= 0; env.gamma.step=0: a finite number > 0; "
                             "path.samples=0: an integer >= 1; student.collect.steps=0: an integer >= 1")
     assert not [k for k in validation.TABLE if k.startswith(("env.", "path.", "student.collect."))]
+
+
+def test_env_rules_agree_with_what_env_config_accepts():
+    """Validation refuses exactly what EnvConfig itself would: a miss margin of 0 m and an unknown frame."""
+    from pafl.env.flight_env import EnvConfig
+
+    for bad in ({"miss_margin": 0.0}, {"obs_frame": "map"}):
+        with pytest.raises(ValueError):
+            EnvConfig(**bad)
+    with pytest.raises(ConfigValueError) as e:
+        check_values({"env": {"miss_margin": 0.0, "obs_frame": "map"}})
+    assert str(e.value) == ("config: env.miss_margin=0.0: a finite number > 0 or null; env.obs_frame='map': one of "
+                            "world, body, case, case_rel")

@@ -35,7 +35,7 @@ from pafl.path import GuidingPath
 from pafl.path.guide import GammaConfig
 from pafl.registry import ACTIONS, OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
-from pafl.schema import INDEX, NONNEG, POS, UNIT, optional, ranged
+from pafl.schema import INDEX, NONNEG, POS, UNIT, Rule, optional, ranged
 from pafl.worlds import World
 from pafl.worlds.bank import bank_of, doorway_via
 from pafl.worlds.gates import Openings
@@ -95,8 +95,8 @@ class EnvConfig:
     seed: int = 0
     gamma: GammaConfig = field(default_factory=GammaConfig)
     action_repeat_prob: float = ranged(0.0, UNIT)
-    miss_margin: float | None = ranged(1.0, optional(NONNEG))
-    obs_frame: str = "world"
+    miss_margin: float | None = ranged(1.0, optional(POS))
+    obs_frame: str = ranged("world", Rule("enum", choices=("world", "body", "case", "case_rel")))
     observation: dict = field(default_factory=lambda: {"name": "state"})
     action: dict = field(default_factory=lambda: {"name": "ctbr"})
 
