@@ -117,8 +117,9 @@ def check_camera(cfg: dict[str, Any]) -> None:
 
 
 def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
-    """The experiment's config with the teacher run's ``algo``, ``eval.paper`` and ``path`` (from ``config.yaml``
-    beside the checkpoint); fails where the teacher flew another world, drone or dynamics."""
+    """The experiment's config with the teacher run's ``algo``, ``eval.paper``, ``path``, ``env.observation`` and
+    ``env.action`` (from ``config.yaml`` beside the checkpoint); fails where the teacher flew another world, drone
+    or dynamics."""
     f = checkpoint.parent / "config.yaml"
     if not f.is_file():
         raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
@@ -149,6 +150,10 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     # ... and it labels right only from the observation it learnt on (a drawn-world teacher's: perceive)
     if (run.get("env") or {}).get("observation") is not None:
         out["env"]["observation"] = copy.deepcopy(run["env"]["observation"])
+    # ... and its labels are commands for the action layer it flew (env.action: a hard-wired yaw teacher's yaw rate
+    # is replaced by the layer), so the student flies through the same layer
+    if (run.get("env") or {}).get("action") is not None:
+        out["env"]["action"] = copy.deepcopy(run["env"]["action"])
     return out
 
 

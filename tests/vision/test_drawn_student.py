@@ -69,6 +69,15 @@ def test_a_student_takes_the_teachers_observation(tmp_path):
     assert out["env"]["observation"] == run["env"]["observation"] and out["env"]["observation"]["name"] == "perceive"
 
 
+def test_a_student_flies_through_its_teachers_action_layer(tmp_path):
+    """A hard-wired yaw teacher's labels are commands for env.action=yaw_to_velocity: its student flies that layer."""
+    run = copy.deepcopy(composed("experiment=drawn_teacher", "world=drawn_rooms", "env.action.name=yaw_to_velocity"))
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
+    cfg = copy.deepcopy(composed("experiment=drawn_student"))
+    assert cfg["env"]["action"]["name"] == "ctbr"
+    assert teacher_config(cfg, tmp_path / "model_0.pt")["env"]["action"]["name"] == "yaw_to_velocity"
+
+
 def test_a_student_may_distil_on_fewer_training_layouts_than_its_teacher(tmp_path):
     run = copy.deepcopy(composed("experiment=drawn_teacher", "world=drawn_rooms"))
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
