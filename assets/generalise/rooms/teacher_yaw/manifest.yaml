@@ -1,0 +1,20 @@
+# A drawn-world policy (docs/worlds.md, 'Drawn worlds'): how it was trained, its checkpoint and what it flew.
+kind: generalise
+world: rooms
+policy: teacher_yaw
+recipe: rooms/teacher_yaw
+trained_by: pafl-train recipe=rooms/teacher_yaw
+commit: b0770ba
+was: runs/recipe/rooms/teacher_yaw/perceive
+checkpoint: model_800.pt
+sha256: 976d9bda270962f486dd53334c87cb30fe8e663b0b417434c74d9c1246c9d694
+evaluation:
+  source: validation.json
+  split: val
+  iteration: 800
+  success_rate: 0.92
+  runs: 200
+  layouts: 100
+  case_time_over_pmm:
+    '0': 2.525085005880999
+    '1': 2.4235782993530113
