@@ -4,7 +4,7 @@ world: rooms
 policy: teacher_yaw
 recipe: rooms/teacher_yaw
 trained_by: pafl-train recipe=rooms/teacher_yaw
-commit: b0770ba
+commit: 9425eaf
 was: runs/recipe/rooms/teacher_yaw/perceive
 checkpoint: model_800.pt
 sha256: 976d9bda270962f486dd53334c87cb30fe8e663b0b417434c74d9c1246c9d694
