@@ -25,7 +25,7 @@ table1:
       pafl's own, and Office is a stand-in map (docs/worlds.md).
 generalise:
   title: Policies on layouts they have never seen (drawn worlds)
-  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 7 min 06 s wall here beside one training (test paths cached)"
+  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 11 min 56 s wall here beside two distillations (test paths cached)"
   notes:
     - >-
       The test layouts (seeds 200000-200127 of each family) are never trained on; the teachers trained on seeds
@@ -33,12 +33,19 @@ generalise:
       no world position (env.observation=perceive); the `_fixed_map` rows are Table I's Columns (forest) and Office
       (rooms) rows, trained on one map of the same kind.
     - >-
-      The forest teachers are short of the issue's bar (95 % at <= 1.3 x the point-mass bound): 82.8 % (PA) and
-      86.3 % (k_pa = 0), both after a minimum-time stage cut at 285/287 iterations (configs/recipe/forest/). The
-      rooms teachers pass the second family's bar (90 %): 95.7 % (PA), 94.9 % (k_pa = 0). Rooms' time / PMM is
-      against the straight-line bound, which passes through the walls.
+      The forest teachers are short of the issue's bar (95 % at <= 1.3 x the point-mass bound): 88.3 % (PA, after a
+      polish stage: 93 % on validation) and 86.3 % (k_pa = 0) at 1.54 and 1.48 x (configs/recipe/forest/). The rooms
+      teachers pass the second family's bar (90 %): 95.7 % (PA), 94.9 % (k_pa = 0), and the hard-wired yaw teacher
+      (env.action=yaw_to_velocity, recipe rooms/teacher_yaw) 91.4 %. Rooms' time / PMM is against the straight-line
+      bound, which passes through the walls.
     - >-
-      The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here),
+      The rooms vision students (recipes rooms/student_pa, rooms/student_nonpa: DAgger over the 512 training
+      layouts, the best of 10 rounds on the validation layouts kept) fly 50.8 % (PA) and 59.8 % (k_pa = 0) of the
+      unseen rooms, short of the issue's 85 %; no forest student is shipped (findings.md). Table III over 3
+      distillation seeds per row is the next section.
+    - >-
+      The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here with
+      one training beside it, 28-55 s beside two distillations),
       at its minimum-time plan (time scale 1, no per-layout search); on rooms it found no plan for 5 of the 16
       cases (IPOPT's iteration limit, or no collision-free trajectory after 30 rounds of via balls).
 table3:
