@@ -193,7 +193,8 @@ def attach_test_evaluation(root: str | Path, rows: list[Mapping[str, Any]], sour
 
 
 STUDY_HEADER = ("# A shipped study (docs/assets.md): the JSON its tables came from, one folder per student (its DAgger "
-                "validation,\n# its and its teacher's evaluations); the students' checkpoints live in git history.\n")
+                "validation,\n# its and its teacher's evaluations); the students' checkpoints are not shipped: the "
+                "command distils them again.\n")
 
 
 def write_study_manifest(root: str | Path, command: str, commit: str) -> Path:

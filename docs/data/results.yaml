@@ -63,6 +63,19 @@ table3:
     - >-
       These students were distilled from the Table I teachers of their day (the study folders' config, in git
       history: docs/assets.md); a rerun distils from today's rows and is a study of them.
+table3_unseen:
+  title: Table III on unseen layouts
+  command: "`make ablation SEEDS=3 WORLDS=rooms ROWS=\"state_nonpa teacher_pa teacher_yaw\"` (`pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa teacher_pa teacher_yaw --ship assets/table3_unseen`): 3 distillation seeds per teacher row, each student (its recipe, configs/recipe/rooms/student_*.yaml) and its teacher flown once on every case of the 128 test layouts"
+  summary_title: Every case pooled
+  notes:
+    - >-
+      The test layouts are seeds 200000-200127 of drawn rooms (never trained on: the students distilled on seeds
+      0-511 and were validated on 100000-100099). Only the recipes' camera (86 degrees wide, tilted up 15 degrees)
+      was asked; the cells at 60 and 90 degrees (`HFOV="60 90"`) were not run.
+    - >-
+      The hard-wired yaw row (env.action=yaw_to_velocity, its teacher trained by recipe rooms/teacher_yaw) sets
+      the yaw rate to turn the camera towards the direction of flight, as DiffPhysDrone and DiffAero do, instead
+      of learning it from r_pa.
 camera:
   title: The camera study, Racing MW
   command: "`make camera-study` (`pafl-camera-study --world racing_mw --hfov 60 90 120 --pitch 0 45 --seeds 1 --runs 50`): one student per camera and teacher row, seed 0, 50 flights each"

@@ -216,7 +216,8 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
 
         table3.export_study(jobs, out, args.ship)
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
-        command = f"pafl-ablation --seeds {args.seeds} --worlds {' '.join(args.worlds)} --rows {' '.join(args.rows)}"
+        command = (f"pafl-ablation --seeds {args.seeds} --worlds {' '.join(args.worlds)} --rows {' '.join(args.rows)}"
+                   f"{' --hfov ' + ' '.join(f'{h:g}' for h in args.hfov) if args.hfov else ''} --ship {args.ship}")
         print(f"pafl-ablation: shipped {write_study_manifest(args.ship, command, commit)}")
     print(table)
     print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")

@@ -125,6 +125,10 @@ def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
         if group:
             rate = 100 * sum(r["successes"] for r in group) / sum(r["flights"] for r in group)
             ax.axhline(rate, color=colour, linestyle=":", linewidth=1, label=f"{label} (state), {rate:.0f} %")
+    fovs = sorted({r["hfov_deg"] for r in srows})
+    if fovs:  # the fields of view asked, with room either side (one alone would fill the axis with the dodge)
+        ax.set_xlim(fovs[0] - 15.0, fovs[-1] + 15.0)
+        ax.set_xticks(fovs)
     ax.set_xlabel("horizontal field of view [°]")
     ax.set_ylabel("student success [%] (95 % Wilson, pooled flights)")
     ax.set_ylim(max(-5.0, 10 * math.floor(min(lows) / 10) - 5), 105)

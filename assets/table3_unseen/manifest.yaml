@@ -1,0 +1,37 @@
+# A shipped study (docs/assets.md): the JSON its tables came from, one folder per student (its DAgger validation,
+# its and its teacher's evaluations); the students' checkpoints are not shipped: the command distils them again.
+kind: study
+command: pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa teacher_pa teacher_yaw --ship assets/table3_unseen
+commit: 06c33ff
+was: null
+files:
+  rooms/comparison.json: 33d8e315c5191ab7b5875107ce596fcfe2950017c7f1c3e9a0c7a7d44b40dde8
+  rooms/comparison.md: 29473115ad087cf009cf10b873a9695c9dbaffef745a0041b7932a2ae0de7a6d
+  rooms/comparison.png: 76f9c53d7db99f082873767d56743f58f84bb387c5e7f3b647e03dfe1dd1aaaa
+  rooms/state_nonpa_s0/distill_validation.json: 0d38a6cf18180afae5e29024c41ed981fc1563fe4b5f63f7c4fc1a6217644a6a
+  rooms/state_nonpa_s0/eval_student.json: b99d72cd9f7dfd55ab2175df439bc877d6fa1e211ca2073139760748d169e2c5
+  rooms/state_nonpa_s0/eval_teacher.json: 72ac2b5e1646169403e743d77da7d3912f0676635f66302295af884f8571efb8
+  rooms/state_nonpa_s1/distill_validation.json: 8683363a0268980c62f6c8a694ea4a9440b82a9a0c4aad77201e7b809cdf26c6
+  rooms/state_nonpa_s1/eval_student.json: 2a9f45c1ab30cb50e82e85944b9c693b83e423b005ba7ed5191b91dfd5e6d44d
+  rooms/state_nonpa_s1/eval_teacher.json: 8bf7c3c2cb88ea4acbd184673de9d83cb8d7dc47bf69e80cb5e39b32cc798b05
+  rooms/state_nonpa_s2/distill_validation.json: 9d6ee28616bfe8c3099113e5a03087f3e39b7be9e6ceb32935ab8bfdf0c5c3fd
+  rooms/state_nonpa_s2/eval_student.json: ea9dcc7eb3fe5daafa95b1aad26716e4fefd948ef9a6096bc98f6d81a93d75c4
+  rooms/state_nonpa_s2/eval_teacher.json: 7a1400e77e8559097ffd482d2216259d3da524c0a1b43eeae08b25102bcafa1a
+  rooms/teacher_pa_s0/distill_validation.json: e96cd9087cd93134b954ac8e39445d19f0cde44eca3aa876fde1f2689d9210ce
+  rooms/teacher_pa_s0/eval_student.json: b905804877fba71d04238cbaa05c5af0e7284f7cf535b4ecffadbadf3538aedb
+  rooms/teacher_pa_s0/eval_teacher.json: 3f0d3135f4e79153a87a2775c3043a62618c277d453945fa60fdc25c142b162f
+  rooms/teacher_pa_s1/distill_validation.json: 8ff8195ff67dff364c4f72813c2f184d09e3e3c69710e7913d8690c0bc5f1e20
+  rooms/teacher_pa_s1/eval_student.json: d3303e1a99ff785677a3051411a71d0438ed8c88930e603d38c72cd7d94c677b
+  rooms/teacher_pa_s1/eval_teacher.json: 9a251eadec15fd1c2b2fc788fa3a20b54190f5badee8ce257d5f4f8e2a95df26
+  rooms/teacher_pa_s2/distill_validation.json: fd4bdb97dfaf0513df316b709559a4909c48e370e4328aebe66ac742dce659d6
+  rooms/teacher_pa_s2/eval_student.json: 08390c5e6f912e8c3121de1c779b75e8e93c699e8bc19bbffc45fa17e2752f83
+  rooms/teacher_pa_s2/eval_teacher.json: b9be4f58dc26afe65ebcb9f347d8541a2e849dd4e8bdcdcd1efe91610dedbed5
+  rooms/teacher_yaw_s0/distill_validation.json: c87dce66579d468805d0e9b824533c3980c1f1d88acbbf751bb13f67f0838fab
+  rooms/teacher_yaw_s0/eval_student.json: a1b9d456fa7cb94c4d83b62372b0b50d79ad086ef1f199383ae8a0cd97236152
+  rooms/teacher_yaw_s0/eval_teacher.json: 16886a091eb98aad3a2c2a3e5f77cc3e2adc70752a451df98859e1eb611906e1
+  rooms/teacher_yaw_s1/distill_validation.json: a2f1be0a593d3983a931dcfca8ad3a01053adbd9f8cf0d5da970f1f6ea2634b9
+  rooms/teacher_yaw_s1/eval_student.json: bcbd4c01d03b5b90542b6b1994b1f537680f1b210f88c4b36140849ee271927e
+  rooms/teacher_yaw_s1/eval_teacher.json: 843fbd069b39f93c312e652b588cbd50c1f7add3a21687d9441f1b0704a021f9
+  rooms/teacher_yaw_s2/distill_validation.json: d6fa8ad86923df77a9f0f7905390b175bd2d2a4f092aef878aac7e9afdb4c413
+  rooms/teacher_yaw_s2/eval_student.json: 5e24e631c5c301a4903f1da837d395c09fdf8e986c9fbe6efefe1791dccc1241
+  rooms/teacher_yaw_s2/eval_teacher.json: c8f6d6d5efe7a6740d93c9a03f99e553287f652728a9ff6d9a04eb59558b78d7
