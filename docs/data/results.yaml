@@ -71,7 +71,8 @@ table3_unseen:
     - >-
       The test layouts are seeds 200000-200127 of drawn rooms (never trained on: the students distilled on seeds
       0-511 and were validated on 100000-100099). Only the recipes' camera (86 degrees wide, tilted up 15 degrees)
-      was asked; the cells at 60 and 90 degrees (`HFOV="60 90"`) were not run.
+      was asked with 3 seeds; a 60-degree cell at one seed is in findings.md (not distinguishable either), 90 degrees
+      was not run.
     - >-
       The hard-wired yaw row (env.action=yaw_to_velocity, its teacher trained by recipe rooms/teacher_yaw) sets
       the yaw rate to turn the camera towards the direction of flight, as DiffPhysDrone and DiffAero do, instead
