@@ -130,6 +130,16 @@ def field_rules(cls: type, prefix: str) -> dict[str, Rule]:
     return out
 
 
+def check_fields(obj: Any, prefix: str) -> None:
+    """Raise ``ValueError`` naming every field of the dataclass instance ``obj`` whose value its rule refuses
+    (``env.miss_margin=0.0: a finite number > 0 or null``): a section built in code is held to the rules a composed
+    config is checked against (:mod:`pafl.validation`)."""
+    bad = [f"{prefix}.{f.name}={v!r}: {r.describe()}" for f in dataclasses.fields(obj)
+           if (r := f.metadata.get(RULE_KEY)) is not None and not r.accepts(v := getattr(obj, f.name))]
+    if bad:
+        raise ValueError("; ".join(bad))
+
+
 def defaults(cls: type) -> dict[str, Any]:
     """Field name -> default of every field of ``cls`` that has one (a factory's value made)."""
     out = {}

@@ -14,10 +14,9 @@ The env turns the policy's normalised action into collective thrust and body rat
 
 from __future__ import annotations
 
-import math
-
 import torch
 
+from pafl.math3d import wrap_angle
 from pafl.registry import ACTIONS
 
 
@@ -54,7 +53,7 @@ class YawToVelocity:
     def yaw_rate(self, rot: torch.Tensor, vel: torch.Tensor) -> torch.Tensor:
         """``(N,)`` rad/s: the vertical rate that turns the heading towards the horizontal velocity."""
         heading = torch.atan2(rot[:, 1, 0], rot[:, 0, 0])
-        error = torch.remainder(torch.atan2(vel[:, 1], vel[:, 0]) - heading + math.pi, 2.0 * math.pi) - math.pi
+        error = wrap_angle(torch.atan2(vel[:, 1], vel[:, 0]) - heading)
         limit = float(self.omega_max[2])
         rate = (self.gain * error).clamp(-limit, limit)
         return torch.where(vel[:, :2].norm(dim=-1) >= self.min_speed, rate, torch.zeros_like(rate))

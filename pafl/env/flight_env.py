@@ -35,7 +35,7 @@ from pafl.path import GuidingPath
 from pafl.path.guide import GammaConfig
 from pafl.registry import ACTIONS, OBSERVATIONS
 from pafl.rewards import RewardComposer, RewardState
-from pafl.schema import INDEX, NONNEG, POS, UNIT, Rule, optional, ranged
+from pafl.schema import INDEX, NONNEG, POS, UNIT, Rule, check_fields, optional, ranged
 from pafl.worlds import World
 from pafl.worlds.bank import bank_of, doorway_via
 from pafl.worlds.gates import Openings
@@ -101,12 +101,7 @@ class EnvConfig:
     action: dict = field(default_factory=lambda: {"name": "ctbr"})
 
     def __post_init__(self) -> None:
-        if self.obs_frame not in ("world", "body", "case", "case_rel"):
-            raise ValueError(f"env.obs_frame={self.obs_frame!r} must be 'world', 'body', 'case' or 'case_rel'")
-        if not 0.0 <= self.action_repeat_prob <= 1.0:
-            raise ValueError(f"env.action_repeat_prob={self.action_repeat_prob} must lie in [0, 1]")
-        if self.miss_margin is not None and self.miss_margin <= 0.0:
-            raise ValueError(f"env.miss_margin={self.miss_margin} must be positive (m of path) or null")
+        check_fields(self, "env")  # the fields' own rules, as validation reads them
 
     def to_dict(self) -> dict:
         return asdict(self)
