@@ -65,7 +65,7 @@ def _table3_unseen(root: Path, spec: dict[str, Any]) -> list[str]:
     for f in sorted((root / "assets" / "table3_unseen").glob("*/comparison.json")):
         data = _load(f)
         rows = data["rows"]
-        seeds = {r["seeds_range"] for r in _test_seeds(f.parent)}
+        seeds = _test_seeds(f.parent)
         body += [f"### {f.parent.name}: {', '.join(sorted(seeds))}", "",
                  *table3.markdown(rows).rstrip("\n").splitlines(), "", f"#### {spec['summary_title']}", "",
                  *table3.summary_markdown(data["summary"]).rstrip("\n").splitlines(), "",
@@ -74,13 +74,10 @@ def _table3_unseen(root: Path, spec: dict[str, Any]) -> list[str]:
     return _section(spec, body, "assets/table3_unseen/<family>/comparison.json")
 
 
-def _test_seeds(study: Path) -> list[dict[str, str]]:
-    """The test layouts each job of a shipped drawn-family study flew (its evaluations' ``seeds``)."""
-    out = []
-    for f in sorted(study.glob("*/eval_student.json")):
-        case = _load(f)["cases"][0]
-        out.append({"seeds_range": f"{case['layouts']} test layouts, {case['seeds']}"})
-    return out
+def _test_seeds(study: Path) -> set[str]:
+    """The test layouts the jobs of a shipped drawn-family study flew (their evaluations' ``seeds``)."""
+    return {f"{c['layouts']} test layouts, {c['seeds']}"
+            for c in (_load(f)["cases"][0] for f in study.glob("*/eval_student.json"))}
 
 
 def _camera(root: Path, spec: dict[str, Any]) -> list[str]:

@@ -401,7 +401,7 @@ def summary_markdown(summary: list[dict[str, Any]]) -> str:
         lo, hi = r["success_ci95_seeds"]
         wl, wh = r["success_ci95_pooled"]
         diff = "–"
-        where = f"{r['world']}{' (' + r['variant'] + ')' if r['variant'] else ''}"
+        where = r["world"] + (f" ({r['variant']})" if r["variant"] else "")
         if "pa_minus_nonpa" in r:
             d, dl, dh = (100 * v for v in r["pa_minus_nonpa"])
             diff = f"{d:+.1f} [{dl:+.1f}, {dh:+.1f}]"
@@ -414,9 +414,8 @@ def summary_markdown(summary: list[dict[str, Any]]) -> str:
             verdict = ("learnt better" if dl > 0 else "hard-wired better" if dh < 0 else "not distinguishable")
             verdicts.append(f"{where}: learnt PA vs hard-wired yaw student, {d:+.1f} [{dl:+.1f}, {dh:+.1f}] "
                             f"points: {verdict}.")
-        world = r["world"] + (f" ({r['variant']})" if r["variant"] else "")
         seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
-        lines.append(f"| {world} | {r['name']} | {r['cases']} | {seeds} | {100 * r['success_mean']:.1f} "
+        lines.append(f"| {where} | {r['name']} | {r['cases']} | {seeds} | {100 * r['success_mean']:.1f} "
                      f"[{100 * lo:.0f}–{100 * hi:.0f}] | {100 * r['successes'] / r['flights']:.1f} "
                      f"[{100 * wl:.1f}–{100 * wh:.1f}] of {r['flights']} | {diff} |")
     return "\n".join(lines + [""] + verdicts) + "\n"

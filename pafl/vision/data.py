@@ -40,6 +40,7 @@ import numpy as np
 import torch
 from tensordict import TensorDict
 
+from pafl.math3d import quat_to_matrix
 from pafl.sensors import attach_camera, build_camera  # noqa: F401  (re-exported: the vision pipeline's camera)
 from pafl.vision.student import STATE_DIM
 
@@ -226,8 +227,6 @@ def label_step_rms(labels: np.ndarray, done: np.ndarray) -> list[float]:
 def nose_down_pitch_deg(quat: torch.Tensor) -> torch.Tensor:
     """``(N,)`` degrees the body x axis points below the horizon (``(N, 4)`` quaternions ``w, x, y, z``): what a
     camera's mount pitch has to make up for to look ahead (``pitch_deg_quartiles`` of a collection)."""
-    from pafl.math3d import quat_to_matrix
-
     return torch.rad2deg(torch.asin((-quat_to_matrix(quat.float())[:, 2, 0]).clamp(-1.0, 1.0)))
 
 
