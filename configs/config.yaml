@@ -33,7 +33,7 @@ env:
   observation: {name: state}  # the teacher's observation set (pafl.env.observations): state (the 35 above, in
                               # obs_frame), or perceive (no world position: body-frame path vectors and a ring of
                               # ranges to the obstacles: {name: perceive, azimuths: 16, elevations_deg: [-25, 0, 25],
-                              # max_range: 5.0})
+                              # max_range: 5.0}; azimuth_span_deg < 360: a forward fan, not all round)
   action: {name: ctbr}   # how the policy's body rates reach the vehicle (pafl.env.actions): ctbr (as commanded), or
                          # yaw_to_velocity (yaw hard-wired to the direction of flight: {gain: 4.0, min_speed: 0.5})
   case_sampler: {name: uniform}  # how a multi-case env draws cases: uniform, or balanced (more of the failing)

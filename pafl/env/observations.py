@@ -86,16 +86,19 @@ class PerceiveObservation:
     from the ranges, the nearest points and the collision-free reference γ(t), not from where on a map it is.
 
     Args:
-        azimuths, elevations_deg, max_range: the ring (:class:`pafl.sensors.ranges.RingConfig`).
+        azimuths, elevations_deg, max_range, azimuth_span_deg: the ring (:class:`pafl.sensors.ranges.RingConfig`;
+            a span under 360 keeps its rays inside a forward fan, e.g. the student camera's field of view).
         nearest: how many nearest obstacles' surface points (0: none).
         frame: the env's ``obs_frame``, which this set does not read (it is always the body frame).
     """
 
     def __init__(self, geometry: Geometry, frame: str = "world", azimuths: int = 16,
-                 elevations_deg: tuple[float, ...] = (-25.0, 0.0, 25.0), max_range: float = 5.0, nearest: int = 0):
+                 elevations_deg: tuple[float, ...] = (-25.0, 0.0, 25.0), max_range: float = 5.0, nearest: int = 0,
+                 azimuth_span_deg: float = 360.0):
         if isinstance(nearest, bool) or not isinstance(nearest, int) or nearest < 0:
             raise ValueError(f"env.observation.nearest={nearest!r}: give an integer >= 0")
-        self.ring = RangeRing(geometry, RingConfig(int(azimuths), tuple(elevations_deg), float(max_range)))
+        self.ring = RangeRing(geometry, RingConfig(int(azimuths), tuple(elevations_deg), float(max_range),
+                                                    float(azimuth_span_deg)))
         self.geometry, self.nearest, self.max_range = geometry, nearest, float(max_range)
         self.num_obs = 32 + self.ring.cfg.num_rays + 3 * nearest
 

@@ -1,8 +1,9 @@
 """A ring of range rays around the vehicle: what a perceiving teacher knows of the obstacles near it.
 
-The rays are fixed in the body frame (``azimuths`` evenly spaced round body z, at each of ``elevations_deg``
-above the body x-y plane) and report the distance to the first obstacle surface of the vehicle's own layout,
-``max_range`` where there is none nearer. It is a coarse, all-round cousin of the depth camera: the same
+The rays are fixed in the body frame (``azimuths`` evenly spaced round body z, or across a fan of
+``azimuth_span_deg`` centred on body x, at each of ``elevations_deg`` above the body x-y plane) and report the
+distance to the first obstacle surface of the vehicle's own layout, ``max_range`` where there is none nearer. It
+is a coarse, all-round (or forward) cousin of the depth camera: the same
 primitives and exact ray tests: :func:`pafl.sensors.depth_fast.range_kernel` on the CPU, the depth camera's torch
 reference tests (:mod:`pafl.sensors.depth_torch`) on any other device, which also keep the kernel honest in the
 tests.
@@ -27,11 +28,14 @@ class RingConfig:
         azimuths: rays per elevation, evenly spaced round body z from body x (counter-clockwise seen from above).
         elevations_deg: elevation of each ring of rays above the body x-y plane, degrees, in (-90, 90).
         max_range: metres; farther surfaces (or none) read ``max_range``.
+        azimuth_span_deg: 360 (default): all round. Less: a fan centred on body x, its first and last rays at
+            -span/2 and +span/2 (one ray: along body x), e.g. the rays a forward camera's field of view holds.
     """
 
     azimuths: int = 16
     elevations_deg: tuple[float, ...] = (-25.0, 0.0, 25.0)
     max_range: float = 5.0
+    azimuth_span_deg: float = 360.0
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "elevations_deg", tuple(float(e) for e in self.elevations_deg))
@@ -41,6 +45,8 @@ class RingConfig:
             raise ValueError(f"ranges: elevations_deg={list(self.elevations_deg)} needs values in (-90, 90)")
         if not self.max_range > 0.0:
             raise ValueError(f"ranges: max_range={self.max_range} must be positive (m)")
+        if not 0.0 < self.azimuth_span_deg <= 360.0:
+            raise ValueError(f"ranges: azimuth_span_deg={self.azimuth_span_deg} must be in (0, 360]")
 
     @property
     def num_rays(self) -> int:
@@ -48,11 +54,15 @@ class RingConfig:
 
     def rays_b(self, device: str | torch.device = "cpu") -> torch.Tensor:
         """``(K, 3)`` unit rays in the body frame, elevation-major (all azimuths of the first elevation first)."""
+        n, span = self.azimuths, math.radians(self.azimuth_span_deg)
+        if self.azimuth_span_deg >= 360.0:
+            azs = [2.0 * math.pi * i / n for i in range(n)]
+        else:
+            azs = [0.0] if n == 1 else [-span / 2 + span * i / (n - 1) for i in range(n)]
         out = []
         for e in self.elevations_deg:
             el = math.radians(e)
-            for i in range(self.azimuths):
-                az = 2.0 * math.pi * i / self.azimuths
+            for az in azs:
                 out.append((math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el)))
         return torch.tensor(out, device=device, dtype=torch.float32)
 

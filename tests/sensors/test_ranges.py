@@ -28,6 +28,21 @@ def test_rays_turn_with_the_body():
     torch.testing.assert_close(yawed[0], torch.tensor([5.0, 5.0, 5.0, 2.5]), atol=1e-5, rtol=0)  # now behind-right
 
 
+def test_a_forward_fan_sees_only_ahead():
+    # 3 rays across 90 deg: -45, 0, +45 deg from body x; the column straight ahead at 2.5 m, one behind unseen
+    behind = geometry_from_lists([[3.0, 0.0, 0.5, 0.0, 3.0], [-2.0, 0.0, 0.5, 0.0, 3.0]], [], [])
+    cfg = RingConfig(3, (0.0,), 5.0, azimuth_span_deg=90.0)
+    c = math.sqrt(0.5)
+    torch.testing.assert_close(cfg.rays_b(), torch.tensor([[c, -c, 0.0], [1.0, 0.0, 0.0], [c, c, 0.0]]))
+    r = RangeRing(behind, cfg).measure(torch.tensor([[0.0, 0.0, 1.0]]), torch.tensor([[1.0, 0.0, 0.0, 0.0]]))
+    torch.testing.assert_close(r[0], torch.tensor([5.0, 2.5, 5.0]), atol=2e-3, rtol=0)
+    assert RingConfig(1, (0.0,), azimuth_span_deg=60.0).rays_b().tolist() == [[1.0, 0.0, 0.0]]
+    # the default all-round ring is unchanged by the span's existence: 16 rays 22.5 deg apart from body x
+    az = torch.atan2(RingConfig().rays_b()[:16, 1], RingConfig().rays_b()[:16, 0])
+    torch.testing.assert_close(torch.remainder(az, 2 * math.pi), torch.arange(16) * (2 * math.pi / 16),
+                               atol=1e-6, rtol=0)
+
+
 def test_floor_under_a_tilted_ray():
     floor = geometry_from_lists([], [[0.0, 0.0, -0.05, 10.0, 10.0, 0.05, 0.0]], [])
     ring = RangeRing(floor, RingConfig(1, (-30.0,), 5.0))
@@ -60,3 +75,5 @@ def test_bad_ring():
         RingConfig(8, (95.0,), 5.0)
     with pytest.raises(ValueError, match="azimuths"):
         RingConfig(0)
+    with pytest.raises(ValueError, match="azimuth_span_deg"):
+        RingConfig(8, azimuth_span_deg=0.0)
