@@ -128,6 +128,9 @@ def main(argv: list[str] | None = None) -> None:
     ap.add_argument("--hfov", nargs="+", type=float, default=None, metavar="DEG",
                     help="with --seeds: also a student per horizontal field of view (degrees, in (0, 180)), beside "
                          "the current camera")
+    ap.add_argument("--hfov-rows", nargs="+", default=None, metavar="ROW",
+                    help="with --hfov: the rows that get the extra cameras (default: every row of --rows; the "
+                         "others keep the current camera only)")
     ap.add_argument("--out", type=Path, default=None, help="with --seeds: the study's folder (default "
                                                             "runs/ablation/seeds_<worlds>)")
     ap.add_argument("--ship", type=Path, default=None, metavar="DIR",
@@ -189,7 +192,8 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
     try:
         cameras = camera_variants(args.hfov, config_dir()) if args.hfov else None
         manifest = shipped_generalise(Path("assets")) if drawn else load_manifest(args.manifest)
-        jobs = table3.plan_jobs(manifest, args.worlds, range(args.seeds), out, args.rows, cameras)
+        jobs = table3.plan_jobs(manifest, args.worlds, range(args.seeds), out, args.rows, cameras,
+                                camera_rows=args.hfov_rows)
         check_launcher(args.launcher, config_dir())
     except (ValueError, FileNotFoundError) as e:
         raise SystemExit(f"pafl-ablation: error: {e}") from None
@@ -217,7 +221,9 @@ def seeds_study(args: argparse.Namespace, profile: dict[str, list[str]]) -> None
         table3.export_study(jobs, out, args.ship)
         commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True, text=True).stdout.strip()
         command = (f"pafl-ablation --seeds {args.seeds} --worlds {' '.join(args.worlds)} --rows {' '.join(args.rows)}"
-                   f"{' --hfov ' + ' '.join(f'{h:g}' for h in args.hfov) if args.hfov else ''} --ship {args.ship}")
+                   f"{' --hfov ' + ' '.join(f'{h:g}' for h in args.hfov) if args.hfov else ''}"
+                   f"{' --hfov-rows ' + ' '.join(args.hfov_rows) if args.hfov and args.hfov_rows else ''}"
+                   f" --ship {args.ship}")
         print(f"pafl-ablation: shipped {write_study_manifest(args.ship, command, commit)}")
     print(table)
     print(f"pafl-ablation: {out}/comparison.md; wandb run {run_id} (offline, group {out.name}) under {out}/wandb")

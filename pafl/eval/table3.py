@@ -76,17 +76,22 @@ class Job:
 
 def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds: Iterable[int],
               out: Path, rows: Iterable[str] = TEACHER_ROWS, cameras: dict[str, tuple[str, ...]] | None = None,
-              config_dir: Path | None = None) -> list[Job]:
+              config_dir: Path | None = None, camera_rows: Iterable[str] | None = None) -> list[Job]:
     """Every (world, teacher row, seed) of the study (``rows``: both teacher rows, or one, e.g. to split a
     study over two processes; on a drawn family also ``teacher_yaw``) and, with ``cameras`` (variant -> pafl-vision
-    overrides, e.g. a field of view), every camera; fails naming the world whose teacher is not shipped. A drawn
-    family's jobs carry its student recipe's settings (``config_dir``/recipe/<family>/student_<row>.yaml)."""
+    overrides, e.g. a field of view), every camera for the rows of ``camera_rows`` (default: every row; the others
+    keep the current camera only); fails naming the world whose teacher is not shipped. A drawn family's jobs carry
+    its student recipe's settings (``config_dir``/recipe/<family>/student_<row>.yaml)."""
     from pafl.checkpoints import run_checkpoint
 
     rows = tuple(rows)
     unknown = [r for r in rows if r not in DRAWN_ROWS]
     if unknown or not rows:
         raise ValueError(f"table3: rows {unknown or '[]'}: choose from {', '.join(DRAWN_ROWS)}")
+    camera_rows = rows if camera_rows is None else tuple(camera_rows)
+    if set(camera_rows) - set(rows):
+        raise ValueError(f"table3: --hfov-rows {' '.join(r for r in camera_rows if r not in rows)}: not among "
+                         f"--rows ({' '.join(rows)})")
     jobs = []
     for world in worlds:
         drawn = world in DRAWN_FAMILIES
@@ -104,7 +109,7 @@ def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds
         for row in rows:
             ckpt = run_checkpoint(shipped[row]).resolve()
             base = student_recipe_overrides(world, row, config_dir) if drawn else ()
-            for variant, cam in (cameras or {"": ()}).items():
+            for variant, cam in (cameras if cameras and row in camera_rows else {"": ()}).items():
                 sub = f"{variant}/" if variant else ""
                 jobs += [Job(world, row, int(s), ckpt, out / world / f"{sub}{row}_s{int(s)}", variant,
                              (*base, *cam)) for s in seeds]

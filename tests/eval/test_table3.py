@@ -197,6 +197,13 @@ def test_a_drawn_familys_students_distil_by_their_recipe_and_its_cameras(tmp_pat
     assert yaw.run_dir == tmp_path / "out" / "rooms" / "hfov60" / "state_nonpa_s2"
     assert "world=drawn_rooms" in yaw.overrides and "sensor.camera.mount_pitch_deg=15.0" in yaw.overrides
     assert not any(o.startswith("student.teacher=") for o in yaw.overrides)  # the study's teacher is the shipped one
+    # --hfov-rows: the hard-wired yaw row at the current camera only, beside the two rows at every camera
+    some = plan_jobs(_drawn_manifest(tmp_path / "a"), ["rooms"], [0, 1, 2], tmp_path / "out",
+                     ["teacher_pa", "state_nonpa", "teacher_yaw"], cameras, camera_rows=["teacher_pa", "state_nonpa"])
+    assert len(some) == 2 * 3 * 3 + 3 and {j.variant for j in some if j.row == "teacher_yaw"} == {""}
+    with pytest.raises(ValueError, match="--hfov-rows teacher_yaw: not among --rows"):
+        plan_jobs(_drawn_manifest(tmp_path / "b"), ["rooms"], [0], tmp_path, ["teacher_pa"], cameras,
+                  camera_rows=["teacher_yaw"])
     cmd, root = sweep_command([j for j in jobs if j.variant == ""], 1, [])
     assert "experiment=drawn_student" in cmd and "world=drawn_rooms" in cmd
     job_cfg = next((root / ".study" / "study").glob("state_nonpa_s0.yaml")).read_text()
