@@ -75,9 +75,9 @@ def _table3_unseen(root: Path, spec: dict[str, Any]) -> list[str]:
 
 
 def _test_seeds(study: Path) -> set[str]:
-    """The test layouts the jobs of a shipped drawn-family study flew (their evaluations' ``seeds``)."""
+    """The test layouts the jobs of a shipped drawn-family study flew (their evaluations' ``seeds``; every camera)."""
     return {f"{c['layouts']} test layouts, {c['seeds']}"
-            for c in (_load(f)["cases"][0] for f in study.glob("*/eval_student.json"))}
+            for c in (_load(f)["cases"][0] for f in study.rglob("eval_student.json"))}
 
 
 def _camera(root: Path, spec: dict[str, Any]) -> list[str]:

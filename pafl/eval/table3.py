@@ -244,11 +244,12 @@ def fly_test_layouts(job: Job, runs: int) -> None:
 
 
 def export_study(jobs: list[Job], out: Path, dest: Path) -> list[Path]:
-    """What a shipped study keeps (``assets/table3*``): per job ``<world>/<row>_s<seed>/eval_<who>.json`` (its
-    evaluations) and ``distill_validation.json`` (DAgger's rounds), the study's comparison files per world."""
+    """What a shipped study keeps (``assets/table3*``): per job ``<world>/[<variant>/]<row>_s<seed>/eval_<who>.json``
+    (its evaluations; a camera variant's jobs in a folder of their own, as in the study) and
+    ``distill_validation.json`` (DAgger's rounds), the study's comparison files per world."""
     written = []
     for job in jobs:
-        d = dest / job.world / job.run_dir.name
+        d = dest / job.world / job.variant / job.run_dir.name
         d.mkdir(parents=True, exist_ok=True)
         for src, name in ((job.run_dir / "eval" / "teacher" / "results.json", "eval_teacher.json"),
                           (job.run_dir / "eval" / "student" / "results.json", "eval_student.json"),

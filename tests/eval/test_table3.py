@@ -247,7 +247,9 @@ def test_a_drawn_study_ships_its_evaluations_and_plots_against_the_field_of_view
 
     jobs = [Job("rooms", row, 0, Path("t.pt"), tmp_path / "out" / "rooms" / f"{row}_s0")
             for row in ("teacher_pa", "state_nonpa")]
-    for job in jobs:
+    narrow = Job("rooms", "teacher_pa", 0, Path("t.pt"), tmp_path / "out" / "rooms" / "hfov60" / "teacher_pa_s0",
+                 variant="hfov60")
+    for job in [*jobs, narrow]:
         for who in ("teacher", "student"):
             d = job.run_dir / "eval" / who
             d.mkdir(parents=True)
@@ -265,5 +267,13 @@ def test_a_drawn_study_ships_its_evaluations_and_plots_against_the_field_of_view
     written = export_study(jobs, tmp_path / "out", tmp_path / "ship")
     assert png.is_file() and (tmp_path / "ship" / "rooms" / "comparison.png").is_file()
     assert (tmp_path / "ship" / "rooms" / "teacher_pa_s0" / "eval_student.json") in written
+    # a camera variant's job of the same row and seed ships beside it, not over it
+    (narrow.run_dir / "eval" / "student" / "results.json").write_text(json.dumps({"cases": [{
+        "case": "test", "success_rate": 0.25, "runs": 1, "flights": 256}]}))
+    export_study([*jobs, narrow], tmp_path / "out", tmp_path / "ship")
+    assert json.loads((tmp_path / "ship" / "rooms" / "hfov60" / "teacher_pa_s0" / "eval_student.json").read_text()
+                      )["cases"][0]["success_rate"] == 0.25
+    assert json.loads((tmp_path / "ship" / "rooms" / "teacher_pa_s0" / "eval_student.json").read_text()
+                      )["cases"][0]["success_rate"] == 0.5
     shipped = [Job("rooms", j.row, 0, Path("t.pt"), tmp_path / "ship" / "rooms" / j.run_dir.name) for j in jobs]
     assert aggregate(shipped)[0] == rows  # the shipped folder aggregates to the same table
