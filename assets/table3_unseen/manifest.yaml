@@ -1,13 +1,50 @@
 # A shipped study (docs/assets.md): the JSON its tables came from, one folder per student (its DAgger validation,
 # its and its teacher's evaluations); the students' checkpoints are not shipped: the command distils them again.
 kind: study
-command: pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa teacher_pa teacher_yaw --ship assets/table3_unseen
-commit: 06c33ff
+command: pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa teacher_pa teacher_yaw --hfov 60 90 --hfov-rows state_nonpa
+  teacher_pa --ship assets/table3_unseen
+commit: 08a6ea1
 was: null
 files:
-  rooms/comparison.json: 33d8e315c5191ab7b5875107ce596fcfe2950017c7f1c3e9a0c7a7d44b40dde8
-  rooms/comparison.md: 29473115ad087cf009cf10b873a9695c9dbaffef745a0041b7932a2ae0de7a6d
-  rooms/comparison.png: 76f9c53d7db99f082873767d56743f58f84bb387c5e7f3b647e03dfe1dd1aaaa
+  rooms/comparison.json: 59ed04c7eaf318aa85985a7eb43e160db59afd665b372032984d5898767dde52
+  rooms/comparison.md: 4da5943b1e37c28fb0221c28bf8c44656ee9bd451331c8f16ed9dd5e8b998c85
+  rooms/comparison.png: 64543d538077ba2c98398ad5a6ba9447976dfeadd0787476172b0ffe9a97bf4e
+  rooms/hfov60/state_nonpa_s0/distill_validation.json: ae695a63242f9ff721e595df224d2a80047f13dbc6fcc818fc3446ccbb3b2b9a
+  rooms/hfov60/state_nonpa_s0/eval_student.json: eb5657c452c34943c0ee4a2ecbb34aa889c121db81cedfec2d18c43b0659c18d
+  rooms/hfov60/state_nonpa_s0/eval_teacher.json: 72ac2b5e1646169403e743d77da7d3912f0676635f66302295af884f8571efb8
+  rooms/hfov60/state_nonpa_s1/distill_validation.json: 1157657661da79f41f4e76826cc749d4ab67d6bf83de5eed9c6a0c0101043de4
+  rooms/hfov60/state_nonpa_s1/eval_student.json: 885b4f8665a042039b7dfe62006e32e83223385a61264f2eff7965d3dae2859c
+  rooms/hfov60/state_nonpa_s1/eval_teacher.json: 8bf7c3c2cb88ea4acbd184673de9d83cb8d7dc47bf69e80cb5e39b32cc798b05
+  rooms/hfov60/state_nonpa_s2/distill_validation.json: 99037374db5504c1062d4801bd26331df8bbc930fa8f3871d10eb1b6119ad474
+  rooms/hfov60/state_nonpa_s2/eval_student.json: 4f27afe210f2d9c211afa8503dd1648487def393026e3a0c599c812550891c5e
+  rooms/hfov60/state_nonpa_s2/eval_teacher.json: 7a1400e77e8559097ffd482d2216259d3da524c0a1b43eeae08b25102bcafa1a
+  rooms/hfov60/teacher_pa_s0/distill_validation.json: 0b879e67fcc1abfc3b9fd09b56c2785bdd51f62b2645373732a2e239af4e3ecf
+  rooms/hfov60/teacher_pa_s0/eval_student.json: a3095ab4073dbf7a9e1170289782ec9a31575d516a6304b0a979831dcd4ad259
+  rooms/hfov60/teacher_pa_s0/eval_teacher.json: 3f0d3135f4e79153a87a2775c3043a62618c277d453945fa60fdc25c142b162f
+  rooms/hfov60/teacher_pa_s1/distill_validation.json: bfb6f2c8e6926411c081b4a1d57a5c13c774c8bc7a25cab2365bc47c45eedf47
+  rooms/hfov60/teacher_pa_s1/eval_student.json: 43a4a1858f0b17a3fba4d7bebcbba69226218f525d5246d111cb863783afeec3
+  rooms/hfov60/teacher_pa_s1/eval_teacher.json: 9a251eadec15fd1c2b2fc788fa3a20b54190f5badee8ce257d5f4f8e2a95df26
+  rooms/hfov60/teacher_pa_s2/distill_validation.json: 3acf5a6c223f804cd8a634ff15ee7ebbd046f28d0450ddd223260b054042b62e
+  rooms/hfov60/teacher_pa_s2/eval_student.json: 516186b07e2669ffc89c6664189c038988bb9dfda212bd846f65246ec1bf7622
+  rooms/hfov60/teacher_pa_s2/eval_teacher.json: b9be4f58dc26afe65ebcb9f347d8541a2e849dd4e8bdcdcd1efe91610dedbed5
+  rooms/hfov90/state_nonpa_s0/distill_validation.json: 050075e08a7315f8af9dc19d3adac31cc882b002b48045b742bbce0e0796297d
+  rooms/hfov90/state_nonpa_s0/eval_student.json: cd347293af1c63f45c438b886f1000f700ff348c1eda1c88066f4f76a1b15230
+  rooms/hfov90/state_nonpa_s0/eval_teacher.json: 72ac2b5e1646169403e743d77da7d3912f0676635f66302295af884f8571efb8
+  rooms/hfov90/state_nonpa_s1/distill_validation.json: acb4e9826ae00e523fca39082d8fc1591ca363ae723a69b238d1545cf06dfa60
+  rooms/hfov90/state_nonpa_s1/eval_student.json: ecda7eec1b85fdf79a947f5a47fefcefe254058b08f3664b6eb5f11c9743ba17
+  rooms/hfov90/state_nonpa_s1/eval_teacher.json: 8bf7c3c2cb88ea4acbd184673de9d83cb8d7dc47bf69e80cb5e39b32cc798b05
+  rooms/hfov90/state_nonpa_s2/distill_validation.json: c1ea9f9c5e6b5c0c28a19191a8598af84d1b4d522ac694db6dd48685203fea2d
+  rooms/hfov90/state_nonpa_s2/eval_student.json: 177e57144c445b9b57881638b1c3433a530d03432ddaccf9131620e6e3398c08
+  rooms/hfov90/state_nonpa_s2/eval_teacher.json: 7a1400e77e8559097ffd482d2216259d3da524c0a1b43eeae08b25102bcafa1a
+  rooms/hfov90/teacher_pa_s0/distill_validation.json: 1a04aad110f3bdd5b9be5e87583d0d063e76dd04b711635cb947d6560ddd29e0
+  rooms/hfov90/teacher_pa_s0/eval_student.json: 0769e384f05f13d5008d9e66b808c2ea986a66e7015858a099ecddd42b2badff
+  rooms/hfov90/teacher_pa_s0/eval_teacher.json: 3f0d3135f4e79153a87a2775c3043a62618c277d453945fa60fdc25c142b162f
+  rooms/hfov90/teacher_pa_s1/distill_validation.json: 2c194da354e36433f97b09758c6cda3f1c1186fda9cdf8a7874c7660de2b2db5
+  rooms/hfov90/teacher_pa_s1/eval_student.json: c610a4ccbe3f21d0b654106b2578aa79f632952790f9e6d7715c45dc2a119831
+  rooms/hfov90/teacher_pa_s1/eval_teacher.json: 9a251eadec15fd1c2b2fc788fa3a20b54190f5badee8ce257d5f4f8e2a95df26
+  rooms/hfov90/teacher_pa_s2/distill_validation.json: 2b3ce6b24350636fa626fae32768c6039ba0a903ac348816deee3e1e412562de
+  rooms/hfov90/teacher_pa_s2/eval_student.json: 2b3114043d334fdedfcbcc6f27bb93eab363e0d289db824d37baab5ae658728b
+  rooms/hfov90/teacher_pa_s2/eval_teacher.json: b9be4f58dc26afe65ebcb9f347d8541a2e849dd4e8bdcdcd1efe91610dedbed5
   rooms/state_nonpa_s0/distill_validation.json: 0d38a6cf18180afae5e29024c41ed981fc1563fe4b5f63f7c4fc1a6217644a6a
   rooms/state_nonpa_s0/eval_student.json: b99d72cd9f7dfd55ab2175df439bc877d6fa1e211ca2073139760748d169e2c5
   rooms/state_nonpa_s0/eval_teacher.json: 72ac2b5e1646169403e743d77da7d3912f0676635f66302295af884f8571efb8
