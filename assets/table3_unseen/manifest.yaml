@@ -7,7 +7,7 @@ commit: 08a6ea1
 was: null
 files:
   rooms/comparison.json: 59ed04c7eaf318aa85985a7eb43e160db59afd665b372032984d5898767dde52
-  rooms/comparison.md: 4da5943b1e37c28fb0221c28bf8c44656ee9bd451331c8f16ed9dd5e8b998c85
+  rooms/comparison.md: 86781e01a383ccc6a8a54e1586969422074bd096f8774fd45541d6a2e3233701
   rooms/comparison.png: 64543d538077ba2c98398ad5a6ba9447976dfeadd0787476172b0ffe9a97bf4e
   rooms/hfov60/state_nonpa_s0/distill_validation.json: ae695a63242f9ff721e595df224d2a80047f13dbc6fcc818fc3446ccbb3b2b9a
   rooms/hfov60/state_nonpa_s0/eval_student.json: eb5657c452c34943c0ee4a2ecbb34aa889c121db81cedfec2d18c43b0659c18d

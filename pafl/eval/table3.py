@@ -340,7 +340,7 @@ def aggregate(jobs: list[Job]) -> tuple[list[dict[str, Any]], list[dict[str, Any
 
 
 def markdown(rows: list[dict[str, Any]]) -> str:
-    """Table III-shaped markdown, one line per world, case and policy."""
+    """Table III-shaped markdown, one line per world (with its variant, e.g. a camera), case and policy."""
     lines = ["| World | Case | Policy | Seeds | Success per seed [%] | Mean success [%] (95 % t, seeds) | "
              "Pooled [%] (95 % Wilson, flights) | Flight time [s] | Yaw error [°] | DAgger last-3 spread [pts] | "
              "Paper: success [%], time [s] |",
@@ -355,7 +355,8 @@ def markdown(rows: list[dict[str, Any]]) -> str:
         seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
         ci = f"[{100 * lo:.0f}–{100 * hi:.0f}]" if len(r["seeds"]) > 1 else "(one seed)"
         spread = ", ".join("–" if v is None else f"{v:.0f}" for v in r["last3_spread_per_seed"])
-        lines.append(f"| {r['world']} | {r['case']} | {r['name']} | {len(r['seeds'])} | {seeds} | "
+        where = r["world"] + (f" ({r['variant']})" if r.get("variant") else "")
+        lines.append(f"| {where} | {r['case']} | {r['name']} | {len(r['seeds'])} | {seeds} | "
                      f"{100 * r['success_mean']:.0f} {ci} | {100 * r['successes'] / r['flights']:.0f} "
                      f"[{100 * wl:.0f}–{100 * wh:.0f}] of {r['flights']} | {t} | {yaw} | "
                      f"{spread if r['policy'].startswith('student') else '–'} | {paper} |")

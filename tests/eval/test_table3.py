@@ -269,7 +269,9 @@ def test_a_drawn_study_ships_its_evaluations_and_plots_against_the_field_of_view
     assert (tmp_path / "ship" / "rooms" / "teacher_pa_s0" / "eval_student.json") in written
     # a camera variant's job of the same row and seed ships beside it, not over it
     (narrow.run_dir / "eval" / "student" / "results.json").write_text(json.dumps({"cases": [{
-        "case": "test", "success_rate": 0.25, "runs": 1, "flights": 256}]}))
+        "case": "test", "success_rate": 0.25, "runs": 1, "flights": 256, "time_mean_s": 2.0, "time_std_s": 0.1,
+        "yaw_error_deg_median": 10.0, "pmm_bound_s": None}]}))
+    assert "| rooms (hfov60) | test | PA vision (student) |" in markdown(aggregate([*jobs, narrow])[0])
     export_study([*jobs, narrow], tmp_path / "out", tmp_path / "ship")
     assert json.loads((tmp_path / "ship" / "rooms" / "hfov60" / "teacher_pa_s0" / "eval_student.json").read_text()
                       )["cases"][0]["success_rate"] == 0.25
