@@ -22,6 +22,7 @@ sensor:
 student:
   teacher: assets/generalise/rooms/teacher_pa/model_250.pt
   inputs: [velocity, rotation, body_rates, last_action, next_target]
-  collect: {num_envs: 128}
-distill: {rounds: 9, validate_runs: 200}  # every case of the 100 validation layouts once, after every round
+  collect: {num_envs: 256}        # vehicles per DAgger round (x 200 steps); 128 gave students 7-9 points less
+distill: {rounds: 9, validate_runs: 200,  # every case of the 100 validation layouts once, after every round
+          epochs: 15}             # half the default passes over twice the records: about the same fitting time
 eval: {runs_per_case: 1, cases: all}      # the final check: every case of the validation layouts once

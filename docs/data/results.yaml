@@ -25,7 +25,7 @@ table1:
       pafl's own, and Office is a stand-in map (docs/worlds.md).
 generalise:
   title: Policies on layouts they have never seen (drawn worlds)
-  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 11 min 56 s wall here beside two distillations (test paths cached)"
+  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 9 min 22 s wall here beside one distillation (test paths cached)"
   notes:
     - >-
       The test layouts (seeds 200000-200127 of each family) are never trained on; the teachers trained on seeds
@@ -40,8 +40,8 @@ generalise:
       bound, which passes through the walls.
     - >-
       The rooms vision students (recipes rooms/student_pa, rooms/student_nonpa: DAgger over the 512 training
-      layouts, the best of 10 rounds on the validation layouts kept) fly 50.8 % (PA) and 59.8 % (k_pa = 0) of the
-      unseen rooms, short of the issue's 85 %; no forest student is shipped (findings.md). Table III over 3
+      layouts, 256 vehicles a round, the best of 10 rounds on the validation layouts kept) fly 66.8 % (PA) and
+      68.4 % (k_pa = 0) of the unseen rooms, short of the issue's 85 %; no forest student is shipped (findings.md). Table III over 3
       distillation seeds per row is the next section.
     - >-
       The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here with
@@ -65,14 +65,16 @@ table3:
       history: docs/assets.md); a rerun distils from today's rows and is a study of them.
 table3_unseen:
   title: Table III on unseen layouts
-  command: "`make ablation SEEDS=3 WORLDS=rooms ROWS=\"state_nonpa teacher_pa teacher_yaw\"` (`pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa teacher_pa teacher_yaw --ship assets/table3_unseen`): 3 distillation seeds per teacher row, each student (its recipe, configs/recipe/rooms/student_*.yaml) and its teacher flown once on every case of the 128 test layouts"
+  command: "`make ablation SEEDS=3 WORLDS=rooms ROWS=\"state_nonpa teacher_pa teacher_yaw\" HFOV=\"60 90\" HFOV_ROWS=\"state_nonpa teacher_pa\"` (`pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa teacher_pa teacher_yaw --hfov 60 90 --hfov-rows state_nonpa teacher_pa --ship assets/table3_unseen`): 3 distillation seeds per teacher row and camera, each student (its recipe, configs/recipe/rooms/student_*.yaml) and its teacher flown once on every case of the 128 test layouts"
   summary_title: Every case pooled
   notes:
     - >-
       The test layouts are seeds 200000-200127 of drawn rooms (never trained on: the students distilled on seeds
-      0-511 and were validated on 100000-100099). Only the recipes' camera (86 degrees wide, tilted up 15 degrees)
-      was asked with 3 seeds; a 60-degree cell at one seed is in findings.md (not distinguishable either), 90 degrees
-      was not run.
+      0-511 and were validated on 100000-100099). Three cameras, each tilted up 15 degrees: the recipes' (86 degrees
+      wide, the rows without a FOV), 60 and 90 degrees wide (the vertical FOV follows from the 64 x 48 image), for
+      PA and k_pa = 0; the hard-wired yaw row at the recipes' camera only. The students distilled with 128 vehicles
+      per DAgger round and 30 passes, the recipes of the study's commit; the recipes now use 256 and 15, which lift
+      a student by 7-9 points at one seed (findings.md).
     - >-
       The hard-wired yaw row (env.action=yaw_to_velocity, its teacher trained by recipe rooms/teacher_yaw) sets
       the yaw rate to turn the camera towards the direction of flight, as DiffPhysDrone and DiffAero do, instead

@@ -183,7 +183,7 @@ distill:
   beta0: 0.5
   decay: 0.5
   steps_per_round: 200
-  epochs: 30
+  epochs: 15
   batch_size: 512
   lr: 0.001
   weight_decay: 0.0
@@ -207,14 +207,14 @@ student:
   - last_action
   - next_target
   collect:
-    num_envs: 128
+    num_envs: 256
     steps: 300
     start_spread: null
     action_noise: 0.0
   from_run: null
   init_checkpoint: null
   threads: 1
-run_name: rooms_student_nonpa_s0
+run_name: rooms_student_nonpa_distill
 seed: 0
 device: cpu
 num_envs: 1024
@@ -259,6 +259,6 @@ eval:
   runs_per_case: 1
   cases: all
   out_dir: null
-  plots: false
+  plots: true
   paper: student_nonpa
   start: null

@@ -4,25 +4,25 @@ world: rooms
 policy: student_nonpa
 recipe: rooms/student_nonpa
 trained_by: pafl-vision recipe=rooms/student_nonpa
-commit: 762166c
-was: runs/ablation/seeds_rooms/rooms/state_nonpa_s0
+commit: 08a6ea1
+was: runs/data2x/rooms/student_nonpa/distill
 checkpoint: model_9.pt
-sha256: 39ef5a58241706aab77a20be07007a2a23e39f8169c9a9aab96f34e278288ebe
+sha256: f20592fdbe00b61eb39af7e0230c344d4e84a139f7cb7befa7501c53207c6188
 evaluation:
   source: docs/data/generalise.json (make generalise)
   split: test
   seeds: seeds 200000-200127
   layouts: 128
   flights: 256
-  success_rate: 0.5977
+  success_rate: 0.6836
   wilson_95:
-  - 0.5366
-  - 0.6559
-  time_mean_s: 2.218
-  time_over_pmm: 2.891
+  - 0.6243
+  - 0.7375
+  time_mean_s: 2.12
+  time_over_pmm: 2.756
   validation:
     source: table.md
     split: val
     layouts: 100
     flights: 200
-    success_rate: 0.67
+    success_rate: 0.68

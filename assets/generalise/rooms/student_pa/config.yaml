@@ -183,7 +183,7 @@ distill:
   beta0: 0.5
   decay: 0.5
   steps_per_round: 200
-  epochs: 30
+  epochs: 15
   batch_size: 512
   lr: 0.001
   weight_decay: 0.0
@@ -207,7 +207,7 @@ student:
   - last_action
   - next_target
   collect:
-    num_envs: 128
+    num_envs: 256
     steps: 300
     start_spread: null
     action_noise: 0.0
