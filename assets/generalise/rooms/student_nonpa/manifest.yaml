@@ -4,7 +4,7 @@ world: rooms
 policy: student_nonpa
 recipe: rooms/student_nonpa
 trained_by: pafl-vision recipe=rooms/student_nonpa
-commit: 08a6ea1
+commit: af7f6f4
 was: runs/data2x/rooms/student_nonpa/distill
 checkpoint: model_9.pt
 sha256: f20592fdbe00b61eb39af7e0230c344d4e84a139f7cb7befa7501c53207c6188

@@ -4,7 +4,7 @@ world: rooms
 policy: student_pa
 recipe: rooms/student_pa
 trained_by: pafl-vision recipe=rooms/student_pa
-commit: 08a6ea1
+commit: af7f6f4
 was: runs/data2x/rooms/student_pa/distill
 checkpoint: model_9.pt
 sha256: 053d0faf5b558bc6a883a5976ce7e28051b5f89e784df123afc1b85a75ba4cc9
