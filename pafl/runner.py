@@ -236,8 +236,11 @@ class PaflRunner(SafeOnPolicyRunner):
         if self.validator is None or it in self._validated or self.logger.log_dir is None:
             return
         self._validated.add(it)
+        # seconds of this learn() call when the checkpoint was saved (training and earlier validations), so a
+        # run's validation success can be read against wall time (docs/speed.md)
+        wall = None if self._learning_since is None else round(time.monotonic() - self._learning_since, 2)
         record = self.validate()
-        record = {"iteration": it, "checkpoint": Path(path).name, **record}
+        record = {"iteration": it, "checkpoint": Path(path).name, "wall_s": wall, **record}
         f = Path(self.logger.log_dir) / VALIDATION_FILE
         history = json.loads(f.read_text()) if f.is_file() else []
         history = [r for r in history if r["iteration"] != it] + [record]

@@ -94,6 +94,8 @@ def test_stop_when_ends_training_once_the_last_checkpoints_all_reach_the_bar(tmp
     assert [r["iteration"] for r in load_validation(tmp_path)] == [0, 1, 2, 3, 4, 5]  # 4 and 5 both at 100 %
     stopped = json.loads((tmp_path / STOPPED_FILE).read_text())
     assert stopped["iteration"] == 5 and stopped["checkpoint"] == "model_5.pt" and stopped["wall_s"] >= 0.0
+    walls = [r["wall_s"] for r in load_validation(tmp_path)]  # each checkpoint's training seconds
+    assert walls == sorted(walls) and 0.0 <= walls[0] and walls[-1] <= stopped["wall_s"]
     assert (tmp_path / "model_5.pt").is_file() and not (tmp_path / "model_6.pt").exists()
     assert runner.stopped == stopped
     rule = StopWhen(0.95, 3)
