@@ -8,10 +8,11 @@ Every kernel serves a bank of layouts (:meth:`pafl.geometry.Geometry.stack`): th
 layouts lie in one array per kind, layout ``l`` owning rows ``off[l]:off[l + 1]``, and each query
 carries its layout index ``lay[i]``; a single world is a bank of one layout (every ``lay`` 0).
 
-Threads: ``PAFL_NUMBA_THREADS`` (default 1). Each call is short (~1 ms for 4096 queries), and on a
-2-core machine shared with torch's own thread pool, numba's parallel workers spin against torch's:
-measured here, 32 steps of 1024 envs took 4.4 s with 2 numba threads beside another busy process
-and 0.16 s with 1 thread.
+Threads: the kernels run on torch's intra-op thread count (:func:`follow_torch_threads`, called before each
+kernel), so ``OMP_NUM_THREADS`` (or ``torch.set_num_threads``) sets both; ``PAFL_NUMBA_THREADS`` fixes numba's
+instead. On a quiet 2-core machine two threads halve the range kernel of the drawn teachers (docs/speed.md); on a
+machine shared with other busy processes run with ``OMP_NUM_THREADS=1``, as for torch: there 32 steps of 1024
+envs took 4.4 s with 2 numba threads and 0.16 s with 1 (the parallel workers spin against each other's).
 """
 
 from __future__ import annotations
@@ -28,7 +29,25 @@ import torch
 # Two trainings side by side then each ran a spinning second libgomp thread on this 2-core machine,
 # 3-5x slower per PPO iteration. Torch's count is restored once the pool is up (end of this module).
 _TORCH_THREADS = torch.get_num_threads()
-nb.set_num_threads(min(nb.config.NUMBA_NUM_THREADS, int(os.environ.get("PAFL_NUMBA_THREADS", "1"))))
+_FIXED_THREADS = os.environ.get("PAFL_NUMBA_THREADS")
+
+
+def numba_threads() -> int:
+    """Numba's thread count for the next kernel: ``PAFL_NUMBA_THREADS`` where set, else torch's intra-op count
+    (at most numba's pool, ``NUMBA_NUM_THREADS``)."""
+    n = int(_FIXED_THREADS) if _FIXED_THREADS else torch.get_num_threads()
+    return max(1, min(n, nb.config.NUMBA_NUM_THREADS))
+
+
+def follow_torch_threads() -> None:
+    """Give numba's parallel kernels :func:`numba_threads` (a thread-local setting; a no-op when unchanged). Every
+    kernel returns the same numbers on any thread count: each query, ray or env is one iteration of its own."""
+    n = numba_threads()
+    if nb.get_num_threads() != n:
+        nb.set_num_threads(n)
+
+
+nb.set_num_threads(numba_threads() if _FIXED_THREADS else min(_TORCH_THREADS, nb.config.NUMBA_NUM_THREADS))
 _PAR = {"parallel": True, "cache": True, "fastmath": False, "nogil": True}
 
 

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from pafl.geometry.fast import nearest_kernel, sdf_kernel, segment_clear_kernel
+from pafl.geometry.fast import follow_torch_threads, nearest_kernel, sdf_kernel, segment_clear_kernel
 
 ANNULUS_STEP = 0.05  # m, sample spacing of segment tests against annuli
 _CHUNK = 1 << 21  # elements per (segments x primitives) block, bounds peak memory
@@ -181,6 +181,7 @@ class Geometry:
         if self._use_fast(p):
             arr = self._np()
             out = torch.empty(p.shape[0], dtype=torch.float32)
+            follow_torch_threads()
             sdf_kernel(p.detach().contiguous().numpy(), self._np_layout(lay, p.shape[0]), *arr, out.numpy())
             return out.reshape(shape)
         out = torch.full((p.shape[0],), float("inf"), device=p.device, dtype=p.dtype)
@@ -224,6 +225,7 @@ class Geometry:
             dist = torch.empty(p.shape[0], k, dtype=torch.float64)
             if self._np64 is None:
                 self._np64 = tuple(a.astype(np.float64) if a.dtype.kind == "f" else a for a in self._np())
+            follow_torch_threads()
             nearest_kernel(p.detach().double().contiguous().numpy(), self._np_layout(lay, p.shape[0]), *self._np64,
                            float(far), pts.numpy(), dist.numpy())
             return pts.float(), dist.float()
@@ -261,6 +263,7 @@ class Geometry:
         if self._use_fast(a2):
             cyl, bc, bh, by, ann, co, bo, ao = self._np()
             res = torch.empty(a2.shape[0], dtype=torch.bool)
+            follow_torch_threads()
             segment_clear_kernel(a2.detach().contiguous().numpy(), b2.detach().contiguous().numpy(),
                                  self._np_layout(lay, a2.shape[0]), float(clearance), cyl, bc, bh, by, ann,
                                  co, bo, ao, ANNULUS_STEP, res.numpy())

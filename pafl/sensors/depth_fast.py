@@ -13,7 +13,7 @@ The surviving rays get the exact test: the side wall's quadratic with the cap pl
 cylinders, three slabs in the box frame for yawed boxes, the faces' slab and the outer wall minus
 the inner wall for annuli. Arithmetic is float64; the image is float32.
 
-Threads: ``PAFL_NUMBA_THREADS`` (default 1), set in :mod:`pafl.geometry.fast` (read why there).
+Threads: torch's intra-op count, or ``PAFL_NUMBA_THREADS`` where set (:func:`pafl.geometry.fast.follow_torch_threads`).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import numpy as np
 import torch
 
 from pafl.geometry import Geometry
-from pafl.geometry.fast import _PAR  # numba options; importing it applies PAFL_NUMBA_THREADS
+from pafl.geometry.fast import _PAR, follow_torch_threads  # numba options; numba's threads follow torch's
 from pafl.sensors.camera import CameraConfig
 
 NEAR = 1e-6  # m, near plane of the culling rectangle; returns nearer than this are not looked for
@@ -111,6 +111,7 @@ def render_numba(scene: FastScene, origin_w: torch.Tensor, rot_wc: torch.Tensor,
     org = origin_w.detach().cpu().double().contiguous().numpy()
     rot = rot_wc.detach().cpu().double().contiguous().numpy()
     out = torch.empty((org.shape[0], cam.height, cam.width), dtype=torch.float32)
+    follow_torch_threads()
     depth_kernel(org, rot, a, b, cam.focal, float(cam.max_range), cam.cull_radius(), scene.layouts(layout, len(org)),
                  scene.off, scene.kind, scene.frame, scene.shape, scene.sphere, scene.corners, out.numpy())
     return out

@@ -103,6 +103,7 @@ class RangeRing:
         return self._trace(pos, dirs, layout)
 
     def _numba(self, pos: torch.Tensor, dirs: torch.Tensor, layout: torch.Tensor | None) -> torch.Tensor:
+        from pafl.geometry.fast import follow_torch_threads
         from pafl.sensors.depth_fast import FastScene, range_kernel
 
         if self._scene is None:
@@ -110,6 +111,7 @@ class RangeRing:
         sc = self._scene
         out = torch.empty(dirs.shape[:2], dtype=torch.float32)
         org = pos.detach().cpu().double().contiguous().numpy()
+        follow_torch_threads()
         range_kernel(org, dirs.detach().cpu().double().contiguous().numpy(),
                      float(self.cfg.max_range), sc.layouts(layout, len(pos)), sc.off, sc.kind, sc.frame, sc.shape,
                      sc.sphere, out.numpy())
