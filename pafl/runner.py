@@ -238,7 +238,7 @@ class PaflRunner(SafeOnPolicyRunner):
         self._validated.add(it)
         # seconds of this learn() call when the checkpoint was saved (training and earlier validations), so a
         # run's validation success can be read against wall time (docs/speed.md)
-        wall = None if self._learning_since is None else round(time.monotonic() - self._learning_since, 2)
+        wall = None if self._learning_since is None else round(time.monotonic() - self._learning_since, 1)
         record = self.validate()
         record = {"iteration": it, "checkpoint": Path(path).name, "wall_s": wall, **record}
         f = Path(self.logger.log_dir) / VALIDATION_FILE
