@@ -91,7 +91,8 @@ camera:
 throughput:
   title: Throughput
   notes:
-    - Numba kernels run single-threaded (`PAFL_NUMBA_THREADS`, docs/architecture.md).
+    - Numba kernels run on torch's intra-op thread count, 2 here (`OMP_NUM_THREADS`; `PAFL_NUMBA_THREADS` fixes it, docs/architecture.md).
+    - The figure at 41dcc0e (a simpler env, before the guiding path's per-step queries) was 530 719 env steps/s; the breakdown of today's step is in docs/speed.md.
 latency:
   title: Latency (Table II shape)
   notes:
