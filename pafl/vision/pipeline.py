@@ -408,7 +408,8 @@ def evaluate_bank(cfg: dict[str, Any], tcfg: dict[str, Any], teacher_ckpt: Path,
         rows.append(asdict(gen.summarise(family, label, str(ckpt), bank, flights, cases, bounds)))
         gen.log(f"  {label} on {bank.count} validation layouts: {100 * rows[-1]['success_rate']:.1f} % of "
                 f"{rows[-1]['flights']} flights")
-    (run_dir / "table.md").write_text(gen.markdown(rows))
+    (run_dir / "table.md").write_text(gen.markdown(rows, split="validation",
+                                                   source="`pafl-vision`'s final check (results.json)"))
     return rows
 
 

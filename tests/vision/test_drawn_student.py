@@ -57,7 +57,8 @@ def test_a_drawn_student_validates_and_is_evaluated_on_the_validation_layouts(tm
     assert teacher["layouts"] == 2 and teacher["seeds"] == "seeds 100000-100001" and teacher["flights"] == 4
     assert teacher["success_rate"] >= 0.75  # the shipped teacher (94 % on the 100 validation layouts)
     assert res["bar"][0]["world"] == "office_rooms" and res["bar"][0]["teacher_success"] == teacher["success_rate"]
-    assert "seeds 100000-100001" in (tmp_path / "run" / "table.md").read_text()
+    table = (tmp_path / "run" / "table.md").read_text()
+    assert "2 validation layouts (seeds 100000-100001)" in table and "test layouts" not in table
 
 
 def test_a_student_takes_the_teachers_observation(tmp_path):
