@@ -132,7 +132,7 @@ class StopWhen:
         overall and the newest of them on each of its cases (and, with ``time_over_pmm``, flies each fast enough)."""
         recs = sorted(history, key=lambda r: r["iteration"])[-self.checkpoints:]
         return (len(recs) == self.checkpoints and all(r["success_rate"] >= self.success for r in recs)
-                and _worst_case(recs[-1]) >= self.success and self._fast_enough(recs[-1]))
+                and worst_case(recs[-1]) >= self.success and self._fast_enough(recs[-1]))
 
     def _fast_enough(self, record: dict[str, Any]) -> bool:
         if self.time_over_pmm is None:
@@ -162,7 +162,8 @@ class StopWhen:
                 f"every case{time}")
 
 
-def _worst_case(record: dict[str, Any]) -> float:
+def worst_case(record: dict[str, Any]) -> float:
+    """A validation record's worst case (its overall success where it has no cases)."""
     cases = record.get("cases") or {}
     return min(cases.values()) if cases else float(record["success_rate"])
 

@@ -14,7 +14,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from pafl.runner import STOPPED_FILE, VALIDATION_FILE
+from pafl.runner import STOPPED_FILE, VALIDATION_FILE, load_validation, worst_case
 
 
 def load_curve(label: str, run_dir: str | Path) -> dict[str, Any]:
@@ -26,20 +26,19 @@ def load_curve(label: str, run_dir: str | Path) -> dict[str, Any]:
         ValueError: its records carry no ``wall_s`` (a run trained before validation recorded its wall time).
     """
     run = Path(run_dir)
-    f = run / VALIDATION_FILE
-    if not f.is_file():
-        raise FileNotFoundError(f"{f}: no validation history (train with train.validate_runs > 0)")
+    records = load_validation(run)
+    if not records:
+        raise FileNotFoundError(f"{run / VALIDATION_FILE}: no validation history (train with train.validate_runs > 0)")
     points = []
-    for r in sorted(json.loads(f.read_text()), key=lambda r: r["iteration"]):
+    for r in records:
         if r.get("wall_s") is None:
-            raise ValueError(f"{f}: checkpoint {r['checkpoint']} has no wall_s (a run trained before validation "
-                             "records carried their wall time: train it again)")
+            raise ValueError(f"{run / VALIDATION_FILE}: checkpoint {r['checkpoint']} has no wall_s (a run trained "
+                             "before validation records carried their wall time: train it again)")
         cases = r.get("cases") or {}
         ratios = [x for x in (r.get("case_time_over_pmm") or {}).values() if x is not None]
         arrived = len(ratios) == len(cases) and bool(cases)
         points.append({"iteration": r["iteration"], "wall_s": r["wall_s"], "success": r["success_rate"],
-                       "worst_case": min(cases.values()) if cases else r["success_rate"],
-                       "worst_time_over_pmm": max(ratios) if arrived else None})
+                       "worst_case": worst_case(r), "worst_time_over_pmm": max(ratios) if arrived else None})
     s = run / STOPPED_FILE
     stopped = json.loads(s.read_text()) if s.is_file() else None
     return {"label": label, "run_dir": str(run), "points": points, "stopped": stopped}

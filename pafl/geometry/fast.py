@@ -47,7 +47,7 @@ def follow_torch_threads() -> None:
         nb.set_num_threads(n)
 
 
-nb.set_num_threads(numba_threads() if _FIXED_THREADS else min(_TORCH_THREADS, nb.config.NUMBA_NUM_THREADS))
+nb.set_num_threads(numba_threads())  # launches the pool (torch's count restored below)
 _PAR = {"parallel": True, "cache": True, "fastmath": False, "nogil": True}
 
 
