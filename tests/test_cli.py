@@ -1,34 +1,24 @@
 """CLI smoke tests at tiny budgets: train, resume, repeat from a resolved config, evaluate, list,
-bench, and the bad-input messages that must stop a run before training starts."""
+bench, and the bad-input messages that must stop a run before training starts. The console scripts' functions run
+in-process (``call``); wandb's offline run, and one refusal, as processes (``run``; tests/trust/util.py)."""
 
 from __future__ import annotations
 
 import json
-import os
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
-BIN = Path(sys.executable).parent
-REPO = Path(__file__).resolve().parents[1]
+from tests.trust.util import BIN, call, console_script, run, visible_lines
+
 TINY = ["logger=none", "num_envs=16", "algo.num_steps_per_env=8", "train.max_iterations=2", "algo.save_interval=1",
         "train.validate_runs=2"]
-
-
-def run(cmd: list[str], cwd: Path, check: bool = True) -> subprocess.CompletedProcess:
-    env = {**os.environ, "WANDB_MODE": "offline", "PAFL_CONFIG_DIR": str(REPO / "configs")}
-    p = subprocess.run(cmd, cwd=cwd, env=env, capture_output=True, text=True, timeout=300)
-    if check and p.returncode != 0:
-        raise AssertionError(f"{cmd} failed ({p.returncode}):\n{p.stdout[-3000:]}\n{p.stderr[-3000:]}")
-    return p
 
 
 @pytest.fixture(scope="module")
 def tiny_run(tmp_path_factory) -> Path:
     d = tmp_path_factory.mktemp("train") / "run"
-    run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY, f"hydra.run.dir={d}"], cwd=d.parent)
+    call([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY, f"hydra.run.dir={d}"], cwd=d.parent)
     return d
 
 
@@ -39,21 +29,21 @@ def test_train_writes_resolved_config_and_checkpoints(tiny_run):
 
 def test_resume_continues_from_checkpoint(tiny_run, tmp_path):
     d = tmp_path / "resumed"
-    run([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY, f"train.resume={tiny_run}",
+    call([str(BIN / "pafl-train"), "experiment=columns_teacher", *TINY, f"train.resume={tiny_run}",
          f"hydra.run.dir={d}"], cwd=tmp_path)
     assert sorted(p.name for p in d.glob("model_*.pt")) == ["model_1.pt", "model_2.pt"]  # goes on from iteration 1
 
 
 def test_run_repeats_from_its_resolved_config(tiny_run, tmp_path):
     d = tmp_path / "again"
-    run([str(BIN / "pafl-train"), "--config-path", str(tiny_run), "--config-name", "config",
+    call([str(BIN / "pafl-train"), "--config-path", str(tiny_run), "--config-name", "config",
          "train.max_iterations=1", f"hydra.run.dir={d}"], cwd=tmp_path)
     assert (d / "model_0.pt").is_file()
 
 
 def test_eval_writes_results_table_and_plots(tiny_run, tmp_path):
     out = tmp_path / "eval"
-    p = run([str(BIN / "pafl-eval"), str(tiny_run), "eval.runs_per_case=3", "eval.cases=[0]", "--out", str(out)],
+    p = call([str(BIN / "pafl-eval"), str(tiny_run), "eval.runs_per_case=3", "eval.cases=[0]", "--out", str(out)],
             cwd=tmp_path)
     res = json.loads((out / "results.json").read_text())["cases"]
     assert [r["case"] for r in res] == [0] and res[0]["runs"] == 3
@@ -72,7 +62,7 @@ def test_checkpoint_selection_on_validation_starts(tiny_run, tmp_path):
     d = tmp_path / "run"
     shutil.copytree(tiny_run, d)
     out = tmp_path / "eval"
-    p = run([str(BIN / "pafl-eval"), str(d), "--select-from", "0", "eval.runs_per_case=2", "eval.cases=[0]",
+    p = call([str(BIN / "pafl-eval"), str(d), "--select-from", "0", "eval.runs_per_case=2", "eval.cases=[0]",
              "eval.plots=false", "--out", str(out), "--no-wandb"], cwd=tmp_path)
     sel = json.loads((d / "selection.json").read_text())
     assert [c["checkpoint"] for c in sel["candidates"]] == ["model_0.pt", "model_1.pt"]
@@ -83,7 +73,7 @@ def test_checkpoint_selection_on_validation_starts(tiny_run, tmp_path):
     assert run_checkpoint(d) == d / best["checkpoint"]
     assert json.loads((out / "results.json").read_text())["checkpoint"] == str(d / best["checkpoint"])
     # past every saved iteration, the newest is the only candidate
-    run([str(BIN / "pafl-eval"), str(d), "--select-from", "99", "eval.runs_per_case=1", "eval.cases=[0]",
+    call([str(BIN / "pafl-eval"), str(d), "--select-from", "99", "eval.runs_per_case=1", "eval.cases=[0]",
          "eval.plots=false", "--out", str(out), "--no-wandb"], cwd=tmp_path)
     assert [c["checkpoint"] for c in json.loads((d / "selection.json").read_text())["candidates"]] == ["model_1.pt"]
 
@@ -108,21 +98,21 @@ def test_wandb_logger_runs_offline(tmp_path):
 
 def test_plugin_experiment_trains(tmp_path):
     d = tmp_path / "plugin"
-    run([str(BIN / "pafl-train"), "experiment=plugin_demo", *TINY, "train.max_iterations=1", f"hydra.run.dir={d}"],
+    call([str(BIN / "pafl-train"), "experiment=plugin_demo", *TINY, "train.max_iterations=1", f"hydra.run.dir={d}"],
         cwd=tmp_path)
     assert (d / "model_0.pt").is_file()
 
 
 def test_plugin_config_groups_reach_pafl_train(tmp_path):
     """hydra.main's search path holds the example plugin's configs (reward=altitude_hold, experiment=altitude_hold)."""
-    out = run([str(BIN / "pafl-train"), "experiment=altitude_hold", "--cfg", "job"], cwd=tmp_path).stdout
+    out = call([str(BIN / "pafl-train"), "experiment=altitude_hold", "--cfg", "job"], cwd=tmp_path).stdout
     assert "run_name: altitude_hold" in out and "func: altitude_error" in out and "tilt:" in out
-    p = run([str(BIN / "pafl-train"), "reward=no_such_option", "--cfg", "job"], cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-train"), "reward=no_such_option", "--cfg", "job"], cwd=tmp_path, check=False)
     assert p.returncode != 0 and "altitude_hold" in p.stderr  # Hydra lists the plugin's option among the choices
 
 
 def test_list_prints_every_registry_with_params(tmp_path):
-    out = run([str(BIN / "pafl-list")], cwd=tmp_path).stdout
+    out = call([str(BIN / "pafl-list")], cwd=tmp_path).stdout
     for kind in ("dynamics:", "reward term:", "curriculum:", "encoder:", "distiller:", "world:"):
         assert kind in out
     assert "analytic(quad, num_envs, dt=0.02, substeps=4" in out
@@ -130,7 +120,7 @@ def test_list_prints_every_registry_with_params(tmp_path):
 
 
 def test_bench_prints_json_lines(tmp_path):
-    out = run([str(BIN / "pafl-bench"), "--num-envs", "64", "--steps", "2", "--repeats", "1"], cwd=tmp_path).stdout
+    out = call([str(BIN / "pafl-bench"), "--num-envs", "64", "--steps", "2", "--repeats", "1"], cwd=tmp_path).stdout
     rows = [json.loads(line) for line in out.splitlines() if line.startswith("{")]
     metrics = {r["metric"] for r in rows}
     assert {"env_steps_per_s", "dynamics_steps_per_s"} <= metrics
@@ -184,18 +174,33 @@ def test_bad_input_stops_before_training(tmp_path, override, message):
 def test_bad_input_on_the_command_line_exits_2_with_the_message(tmp_path):
     o = "world.file={walled}".format(**_bad_files(tmp_path))
     p = run([str(BIN / "pafl-train"), *TINY, o, f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
-    assert p.returncode == 2 and "pafl-train: error:" in p.stderr and "no collision-free path" in p.stderr
+    lines = visible_lines(p.stderr)  # a real process: nothing else (a warning at import) on its stderr either
+    assert p.returncode == 2 and len(lines) == 1, p.stderr[-2000:]
+    assert lines[0].startswith("pafl-train: error:") and "no collision-free path" in lines[0]
+
+
+def test_every_console_script_is_installed_and_loads():
+    """The tests call the console scripts' functions in-process: each script of pyproject.toml is installed
+    beside this interpreter and names a function that imports."""
+    import tomllib
+
+    scripts = tomllib.loads((Path(__file__).resolve().parents[1] / "pyproject.toml").read_text())["project"]["scripts"]
+    assert len(scripts) >= 11
+    for name, target in scripts.items():
+        assert (BIN / name).is_file(), name
+        f = console_script(name)
+        assert callable(f) and f"{f.__module__}:{f.__name__}" == target, name
 
 
 def test_eval_missing_checkpoint_is_a_clear_error(tmp_path):
-    p = run([str(BIN / "pafl-eval"), str(tmp_path / "nothing_here")], cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-eval"), str(tmp_path / "nothing_here")], cwd=tmp_path, check=False)
     assert p.returncode == 2 and "does not exist" in p.stderr
 
 
 def test_ablation_smoke_fills_the_four_rows_of_table_iii(tmp_path):
     """`pafl-ablation --profile smoke`: both teachers trained and evaluated, a student distilled from each, and
     the comparison in the paper's order with each row's paper figure (toy budgets: the figures are not)."""
-    p = run([str(BIN / "pafl-ablation"), "--profile", "smoke"], cwd=tmp_path)
+    p = call([str(BIN / "pafl-ablation"), "--profile", "smoke"], cwd=tmp_path)
     sweep = next((tmp_path / "runs" / "ablation").glob("smoke_*"))
     rows = json.loads((sweep / "comparison.json").read_text())
     assert [(r["job"], r["policy"]) for r in rows] == [("racing_mw_nopa", "teacher"), ("racing_mw_nopa", "student"),
@@ -212,7 +217,8 @@ def test_ablation_smoke_fills_the_four_rows_of_table_iii(tmp_path):
         res = json.loads((sweep / f"{job}_student" / "results.json").read_text())
         assert Path(res["teacher_checkpoint"]).parent == (sweep / job).resolve()
     # --reuse takes those teachers without training again
-    p = run([str(BIN / "pafl-ablation"), "--profile", "smoke", "--reuse", str(sweep), "--teachers-only"], cwd=tmp_path)
+    p = call([str(BIN / "pafl-ablation"), "--profile", "smoke", "--reuse", str(sweep), "--teachers-only"],
+             cwd=tmp_path)
     assert "pafl-train" not in p.stdout and "PA state (teacher)" in p.stdout
 
 
@@ -222,7 +228,7 @@ def test_table1_from_a_manifest(tiny_run, tmp_path):
     manifest.parent.mkdir()
     manifest.write_text(f"columns:\n  teacher_pa: {tiny_run}\n")
     out = tmp_path / "t1"
-    run([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--out", str(out), "--runs", "2",
+    call([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--out", str(out), "--runs", "2",
          "--no-classical"], cwd=tmp_path)
     rows = json.loads((out / "table1.json").read_text())
     assert [(r["world"], r["case"], r["policy"]) for r in rows] == [("columns", c, "teacher_pa") for c in range(4)]
@@ -232,5 +238,6 @@ def test_table1_from_a_manifest(tiny_run, tmp_path):
     assert rows[0]["paper_success_pct"] == 100.0 and rows[0]["paper_time_s"] == 1.16  # the paper's Columns case 0
     md = (out / "table1.md").read_text()
     assert md.count("| Columns |") == 4 and "teacher_pa" in md
-    bad = run([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--worlds", "mars"], cwd=tmp_path, check=False)
+    bad = call([str(BIN / "pafl-table1"), "--manifest", str(manifest), "--worlds", "mars"], cwd=tmp_path,
+               check=False)
     assert bad.returncode != 0 and "--worlds" in bad.stderr and "mars" in bad.stderr

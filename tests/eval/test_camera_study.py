@@ -69,7 +69,7 @@ def test_pooled_success_per_camera_and_the_plot(tmp_path):
 def test_camera_study_end_to_end_at_toy_budgets(tmp_path):
     """`pafl-camera-study --profile smoke --launcher joblib` on Columns: 2 fields of view x 1 pitch x 2 teachers as
     one Hydra multirun, two jobs at a time; the table and the plot."""
-    from tests.test_cli import BIN, run
+    from tests.trust.util import BIN, run
 
     root = Path(__file__).resolve().parents[2]
     run([str(BIN / "pafl-camera-study"), "--world", "columns", "--hfov", "60", "120", "--pitch", "45", "--runs", "2",

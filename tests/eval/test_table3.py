@@ -107,7 +107,7 @@ def test_the_study_is_one_hydra_multirun_per_world(tmp_path):
 def test_seeds_study_end_to_end_at_toy_budgets(tmp_path):
     """`pafl-ablation --seeds 2 --worlds columns --profile smoke`: four toy students, the table, the wandb run;
     a second call finds every seed done and distils nothing."""
-    from tests.test_cli import BIN, run
+    from tests.trust.util import BIN, run
 
     out = tmp_path / "study"
     cmd = [str(BIN / "pafl-ablation"), "--seeds", "2", "--worlds", "columns", "--runs", "2", "--profile", "smoke",

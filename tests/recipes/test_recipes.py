@@ -5,14 +5,13 @@ what finished; a smoke profile of one recipe runs end to end through ``pafl-trai
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 
 from pafl.cli.recipe import parse_args, run_recipe
 from pafl.recipes import RecipeError, load_recipe
+from tests.trust.util import BIN, REPO, call
 
 SMOKE = ["num_envs=16", "algo.num_steps_per_env=8", "algo.save_interval=1", "train.max_iterations=2",
          "train.validate_runs=2", "eval.cases=[0]", "logger=none"]  # tiny budgets: the smoke profile
@@ -133,21 +132,18 @@ def test_a_smoke_profile_of_a_table1_recipe_runs_end_to_end(tmp_path):
     """``pafl-train recipe=racing/state_nonpa`` at tiny budgets: both stages train, the second from the first's
     kept checkpoint; run again, both are skipped."""
     out = tmp_path / "recipe"
-    cmd = [str(Path(sys.executable).with_name("pafl-train")), "recipe=racing/state_nonpa", f"hydra.run.dir={out}",
-           *SMOKE]
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    assert done.returncode == 0, done.stderr[-3000:]
+    cmd = [str(BIN / "pafl-train"), "recipe=racing/state_nonpa", f"hydra.run.dir={out}", *SMOKE]
+    done = call(cmd, cwd=REPO)  # in-process; each stage trains in a process of its own (pafl.cli.recipe)
     first, fast = (json.loads((out / s / "stage.json").read_text()) for s in ("nopa", "fast"))
     assert first["resume"] is None and fast["resume"] == str(out / "nopa" / first["checkpoint"])
     assert (out / "fast" / fast["checkpoint"]).is_file()
     assert f"its last run is {out / 'fast'}" in done.stdout
-    again = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
-    assert again.returncode == 0 and again.stdout.count("skipped") == 2, again.stderr[-3000:]
+    again = call(cmd, cwd=REPO)
+    assert again.stdout.count("skipped") == 2, again.stderr[-3000:]
 
 
 def test_pafl_train_names_a_missing_recipe_and_the_ones_there(tmp_path):
-    done = subprocess.run([str(Path(sys.executable).with_name("pafl-train")), "recipe=office/nope"],
-                          capture_output=True, text=True, timeout=120)
+    done = call([str(BIN / "pafl-train"), "recipe=office/nope"], cwd=tmp_path, check=False)
     assert done.returncode == 2
     assert done.stderr.startswith("pafl-train: error: recipe=office/nope: no ") and "office/teacher_pa" in done.stderr
 

@@ -13,6 +13,8 @@ from pathlib import Path
 import pytest
 import torch
 
+from tests.trust.util import call
+
 BIN = Path(sys.executable).parent
 REPO = Path(__file__).resolve().parents[2]
 NUM_ENVS, STEPS, ITERS = 16, 8, 3
@@ -81,7 +83,8 @@ def test_torchrun_two_gloo_processes_train_one_policy(tmp_path):
 def test_bad_scale_out_input_is_one_message_before_work(tmp_path, cmd, message):
     exe = [str(BIN / c) if c in ("pafl-train", "torchrun") else c for c in cmd]
     cut = exe.index(str(BIN / "pafl-train")) + 1
-    p = run([*exe[:cut], *TINY, *exe[cut:], f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
+    launch = call if cmd[0] == "pafl-train" else run  # pafl-train's own function in-process; torchrun a process
+    p = launch([*exe[:cut], *TINY, *exe[cut:], f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
     assert p.returncode != 0 and p.stderr.count(message) == 1, p.stderr[-2000:]
     assert "Learning iteration" not in p.stdout and not list(tmp_path.rglob("model_*.pt"))
 

@@ -1,5 +1,7 @@
-"""Bad input on the real command lines: each case stops with one line on stderr that names the key or the file,
-a non-zero exit, and no run dir left behind (``tests/test_cli.py`` holds the in-process table)."""
+"""Bad input on the command lines: each case stops with one line on stderr that names the key or the file, a
+non-zero exit, and no run dir left behind. The console scripts' own functions in-process (tests/trust/util.py),
+except a plugin that breaks the import, which needs a process of its own (``tests/test_cli.py`` holds the table of
+train()'s own messages, and one refusal by a real ``pafl-train`` process)."""
 
 from __future__ import annotations
 
@@ -8,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.trust.util import BIN, TINY, error_lines, run, train, visible_lines
+from tests.trust.util import BIN, TINY, call, error_lines, run, train, visible_lines
 
 
 @pytest.mark.parametrize("override, key", [
@@ -48,15 +50,15 @@ def test_pafl_eval_names_a_damaged_checkpoint(tiny_run, tmp_path, damage, words)
     raw = (tiny_run / "model_0.pt").read_bytes()
     f.write_bytes(raw[: len(raw) // 3] if damage == "truncated" else os.urandom(len(raw)))
     (tmp_path / "config.yaml").write_text((tiny_run / "config.yaml").read_text())
-    p = run([str(BIN / "pafl-eval"), str(f), "--no-wandb"], cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-eval"), str(f), "--no-wandb"], cwd=tmp_path, check=False)
     lines = visible_lines(p.stderr)
     assert p.returncode == 2 and len(lines) == 1 and lines[0].startswith(f"pafl-eval: error: checkpoint {f} ")
     assert words in lines[0]
 
 
 def test_pafl_eval_names_a_bad_runs_per_case(tiny_run, tmp_path):
-    p = run([str(BIN / "pafl-eval"), str(tiny_run), "eval.runs_per_case=0", "--no-wandb", "--out", str(tmp_path / "e")],
-            cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-eval"), str(tiny_run), "eval.runs_per_case=0", "--no-wandb", "--out",
+              str(tmp_path / "e")], cwd=tmp_path, check=False)
     lines = visible_lines(p.stderr)
     assert p.returncode == 2 and len(lines) == 1 and "eval.runs_per_case=0: an integer >= 1" in lines[0]
     assert not (tmp_path / "e" / "results.json").exists()

@@ -1,4 +1,5 @@
-"""Fault injection through the real command lines: a hostile checkpoint runs nothing in any of them, a run
+"""Fault injection through the command lines (in-process where the message is the subject, as processes where a
+kill or a signal is; tests/trust/util.py): a hostile checkpoint runs nothing in any of them, a run
 killed while writing a checkpoint resumes losing at most ``save_interval`` iterations, SIGINT and SIGTERM
 save the iteration in progress and close the logger with one line, a damaged newest checkpoint is skipped on
 resume and refused by evaluation, and a damaged guiding-path cache is planned again."""
@@ -16,7 +17,7 @@ import pytest
 import torch
 
 from pafl.checkpoints import load_checkpoint
-from tests.trust.util import BIN, REPO, cli_env, error_lines, malicious_copy, run, train
+from tests.trust.util import BIN, REPO, call, cli_env, error_lines, malicious_copy, train
 
 KILL_AT_SAVE = """
 import io, os, signal, sys, torch
@@ -59,7 +60,7 @@ def _refused(p: subprocess.CompletedProcess, marker: Path, f: Path) -> None:
 
 def test_hostile_checkpoint_runs_nothing_in_eval(hostile, tmp_path):
     d, marker = hostile
-    p = run([str(BIN / "pafl-eval"), str(d), "eval.runs_per_case=2", "--no-wandb"], cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-eval"), str(d), "eval.runs_per_case=2", "--no-wandb"], cwd=tmp_path, check=False)
     _refused(p, marker, d / "model_1.pt")
 
 
@@ -74,8 +75,8 @@ def test_hostile_teacher_runs_nothing_in_vision(tmp_path):
     teacher, marker = tmp_path / "teacher", tmp_path / "payload_ran"
     shutil.copytree(REPO / "assets" / "demo" / "columns_teacher", teacher)
     malicious_copy(REPO / "assets/demo/columns_teacher/model_500.pt", teacher / "model_500.pt", marker)
-    p = run([str(BIN / "pafl-vision"), "experiment=vision_smoke", f"student.teacher={teacher / 'model_500.pt'}",
-             f"hydra.run.dir={tmp_path / 'vision'}"], cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-vision"), "experiment=vision_smoke", f"student.teacher={teacher / 'model_500.pt'}",
+              f"hydra.run.dir={tmp_path / 'vision'}"], cwd=tmp_path, check=False)
     _refused(p, marker, teacher / "model_500.pt")
 
 
@@ -86,7 +87,7 @@ def test_hostile_student_runs_nothing_in_latency(tmp_path):
     d, marker = tmp_path / "student", tmp_path / "payload_ran"
     d.mkdir()
     torch.save({"kind": KIND, "height": 48, "width": 64, "info": {"x": Payload(marker)}}, d / "model_0.pt")
-    p = run([str(BIN / "pafl-latency"), str(d), "--calls", "1", "--warmup", "0"], cwd=tmp_path, check=False)
+    p = call([str(BIN / "pafl-latency"), str(d), "--calls", "1", "--warmup", "0"], cwd=tmp_path, check=False)
     _refused(p, marker, d / "model_0.pt")
 
 
@@ -118,7 +119,7 @@ def test_zero_byte_newest_checkpoint_is_skipped_on_resume_and_refused_by_eval(ti
     warn = [ln for ln in p.stderr.splitlines() if "warning" in ln and "checkpoint" in ln]
     assert len(warn) == 1 and str(d / "model_1.pt") in warn[0]  # one warning, about the damaged checkpoint
     assert (tmp_path / "resumed" / "model_0.pt").is_file()  # went on from model_0
-    e = run([str(BIN / "pafl-eval"), str(d / "model_1.pt"), "--no-wandb"], cwd=tmp_path, check=False)
+    e = call([str(BIN / "pafl-eval"), str(d / "model_1.pt"), "--no-wandb"], cwd=tmp_path, check=False)
     assert e.returncode == 2 and error_lines(e.stderr) == [f"pafl-eval: error: checkpoint {d / 'model_1.pt'} is "
                                                            "empty (0 bytes): its write was cut short"]
 

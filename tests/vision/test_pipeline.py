@@ -12,7 +12,7 @@ import torch
 import yaml
 
 from tests.helpers import CONFIGS
-from tests.test_cli import BIN, run
+from tests.trust.util import BIN, call
 from tests.vision.conftest import vision_cfg
 
 # one pytest-xdist worker runs this module (make test: --dist loadgroup), so its module fixtures run once
@@ -22,7 +22,7 @@ pytestmark = pytest.mark.xdist_group("vision_smoke_run")
 @pytest.fixture(scope="module")
 def smoke_run(tmp_path_factory):
     d = tmp_path_factory.mktemp("vision") / "run"
-    p = run([str(BIN / "pafl-vision"), "experiment=vision_smoke", f"hydra.run.dir={d}"], cwd=d.parent)
+    p = call([str(BIN / "pafl-vision"), "experiment=vision_smoke", f"hydra.run.dir={d}"], cwd=d.parent)
     return d, p.stdout
 
 
@@ -47,8 +47,8 @@ def test_pipeline_writes_every_stage(smoke_run):
 def test_pafl_eval_flies_the_student(smoke_run, tmp_path):
     d, _ = smoke_run
     out = tmp_path / "eval"
-    run([str(BIN / "pafl-eval"), str(d / "student"), "eval.runs_per_case=2", "--out", str(out), "--no-wandb"],
-        cwd=tmp_path)
+    call([str(BIN / "pafl-eval"), str(d / "student"), "eval.runs_per_case=2", "--out", str(out), "--no-wandb"],
+         cwd=tmp_path)
     rows = json.loads((out / "results.json").read_text())["cases"]
     assert [r["label"] for r in rows] == ["student"] and rows[0]["runs"] == 2
 
@@ -78,8 +78,8 @@ def test_depth_strip_shows_the_frames_the_student_acted_on(smoke_run, tmp_path):
 
 def test_pafl_latency_on_the_run(smoke_run, tmp_path):
     d, _ = smoke_run
-    p = run([str(BIN / "pafl-latency"), str(d), "--calls", "20", "--warmup", "5", "--out", str(tmp_path)],
-            cwd=tmp_path)
+    p = call([str(BIN / "pafl-latency"), str(d), "--calls", "20", "--warmup", "5", "--out", str(tmp_path)],
+             cwd=tmp_path)
     lines = [json.loads(x) for x in p.stdout.splitlines() if x.startswith("{")]
     assert {r["backend"] for r in lines} >= {"eager", "torchscript"} and lines[0]["input"].startswith("stored frame")
     assert "| Method | Components |" in p.stdout
