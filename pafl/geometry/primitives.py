@@ -205,6 +205,22 @@ class Geometry:
             out[empty[lay].to(out.device)] = float("inf")
         return out.reshape(shape)
 
+    def nearest_primitive(self, point: torch.Tensor) -> tuple[str, int, float]:
+        """The primitive nearest to one point of a single-layout geometry: its kind (``cylinder``, ``box`` or
+        ``annulus``), its row in that kind's tensor and its signed distance (exact, the torch kernels)."""
+        if self.num_layouts != 1:
+            raise ValueError("Geometry.nearest_primitive: a single layout (Geometry.layout(i) of a bank)")
+        if self.num_primitives == 0:
+            raise ValueError("Geometry.nearest_primitive: a world without obstacles")
+        q = point.reshape(1, 3).to(self.device, torch.float32)
+        best = ("", -1, float("inf"))
+        for kind, d in (("cylinder", _cylinder_sdf(q, self.cylinders)),
+                        ("box", _box_sdf(q, self.box_center, self.box_half, self.box_yaw)),
+                        ("annulus", _annulus_sdf(q, self.annuli))):
+            if d.shape[1] and float(d.min()) < best[2]:
+                best = (kind, int(d[0].argmin()), float(d.min()))
+        return best
+
     # ------------------------------------------------------------------ nearest obstacles
     def nearest(self, points: torch.Tensor, k: int, far: float, layout: torch.Tensor | None = None
                 ) -> tuple[torch.Tensor, torch.Tensor]:

@@ -90,6 +90,13 @@ class CameraConfig:
         a, b = 0.5 * self.width / self.focal, 0.5 * self.height / self.focal
         return self.max_range * math.sqrt(1.0 + a * a + b * b)
 
+    def sees(self, points_c: torch.Tensor) -> torch.Tensor:
+        """``(N, 3)`` camera-frame points (x the optical axis, y left, z up) -> ``(N,)`` bool: inside the image and
+        within ``max_range`` z-depth."""
+        x, y, z = points_c.unbind(-1)
+        a, b = 0.5 * self.width / self.focal, 0.5 * self.height / self.focal
+        return (x > 0) & (x <= self.max_range) & (y.abs() <= a * x) & (z.abs() <= b * x)
+
     def mount_matrix(self, device: str | torch.device = "cpu", dtype: torch.dtype = torch.float32) -> torch.Tensor:
         """``(3, 3)`` camera -> body rotation (columns: optical axis, left, up in the body frame)."""
         th = math.radians(self.mount_pitch_deg)
