@@ -5,8 +5,8 @@ its signals); :func:`call` runs the same console-script function in this interpr
 environment and working directory, and returns the same :class:`subprocess.CompletedProcess`. A new interpreter
 costs 7-12 s here (torch, rsl-rl, tensordict's torch._dynamo), so tests whose subject is the message, the exit code
 or the files a command writes call it in-process; tests whose subject is the process itself (a kill, a signal, a
-plugin on PYTHONPATH, a spawned stage, wandb's service) run it. Each console script keeps at least one test that
-runs it as a process (``test_every_console_script_runs_as_a_process``).
+plugin on PYTHONPATH, torchrun, wandb's service) run it. That each console script is installed and names the
+function called here: ``tests/test_cli.py::test_every_console_script_is_installed_and_loads``.
 """
 
 from __future__ import annotations
