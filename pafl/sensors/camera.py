@@ -69,7 +69,7 @@ class CameraConfig:
     @property
     def hfov_deg(self) -> float:
         """Horizontal field of view, degrees."""
-        return math.degrees(2.0 * math.atan(0.5 * self.width / self.focal))
+        return math.degrees(2.0 * math.atan(self.half_slopes[0]))
 
     def pixel_slopes(self, device: str | torch.device = "cpu",
                      dtype: torch.dtype = torch.float32) -> tuple[torch.Tensor, torch.Tensor]:
@@ -85,16 +85,21 @@ class CameraConfig:
         bb, aa = torch.meshgrid(b, a, indexing="ij")
         return torch.stack((torch.ones_like(aa), aa, bb), -1).reshape(-1, 3)
 
+    @property
+    def half_slopes(self) -> tuple[float, float]:
+        """``tan`` of half the horizontal and half the vertical field of view: the image edges' slopes y/x, z/x."""
+        return 0.5 * self.width / self.focal, 0.5 * self.height / self.focal
+
     def cull_radius(self) -> float:
         """Euclidean reach of the frustum cut at ``max_range`` z-depth (its corner ray), metres."""
-        a, b = 0.5 * self.width / self.focal, 0.5 * self.height / self.focal
+        a, b = self.half_slopes
         return self.max_range * math.sqrt(1.0 + a * a + b * b)
 
     def sees(self, points_c: torch.Tensor) -> torch.Tensor:
         """``(N, 3)`` camera-frame points (x the optical axis, y left, z up) -> ``(N,)`` bool: inside the image and
         within ``max_range`` z-depth."""
         x, y, z = points_c.unbind(-1)
-        a, b = 0.5 * self.width / self.focal, 0.5 * self.height / self.focal
+        a, b = self.half_slopes
         return (x > 0) & (x <= self.max_range) & (y.abs() <= a * x) & (z.abs() <= b * x)
 
     def mount_matrix(self, device: str | torch.device = "cpu", dtype: torch.dtype = torch.float32) -> torch.Tensor:
