@@ -150,6 +150,19 @@ def _seg_hits_box(ax, ay, az, bx, by, bz, cen, half, yaw, clearance):
     return t_enter <= t_exit and t_exit >= 0.0 and t_enter <= 1.0
 
 
+@nb.njit(cache=True, inline="always")
+def _first_at_least(xs, lo, hi, v, strict):
+    """The first index in ``[lo, hi)`` of the ascending ``xs`` with ``xs[i] >= v`` (``> v`` if ``strict``), else
+    ``hi``: numpy's ``searchsorted`` left (right) on ``xs[lo:hi]`` plus ``lo``, without its seconds of compile."""
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if xs[mid] < v or (strict and xs[mid] == v):
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
 @nb.njit(**_PAR)
 def segment_clear_kernel(a, b, lay, clearance, cyl, box_c, box_h, box_yaw, ann, co, bo, ao, step, out):
     r_reach = (cyl[:, 2].max() if cyl.shape[0] else 0.0) + clearance
@@ -162,10 +175,8 @@ def segment_clear_kernel(a, b, lay, clearance, cyl, box_c, box_h, box_yaw, ann, 
         c0, c1 = co[lm], co[lm + 1]
         ok = True
         # each layout's cylinders arrive sorted by cx: only those whose x-range can reach the segment's are tested
-        j0, j1 = c0, c0
-        if c1 > c0:
-            j0 = c0 + np.searchsorted(cyl[c0:c1, 0], lo_x - r_reach)
-            j1 = c0 + np.searchsorted(cyl[c0:c1, 0], hi_x + r_reach, side="right")
+        j0 = _first_at_least(cyl[:, 0], c0, c1, lo_x - r_reach, False)
+        j1 = _first_at_least(cyl[:, 0], c0, c1, hi_x + r_reach, True)
         for j in range(j0, j1):
             c = cyl[j]
             m = c[2] + clearance

@@ -286,48 +286,63 @@ def _ray_test(o, dirs_n, k, kind, fr, sh, out_n):
 @nb.njit(**_PAR)
 def range_kernel(org, dirs, far, lay, off, kind, frame, shape, sphere, out):
     """Distance along each unit ray ``dirs[n, k]`` (world frame) from ``org[n]`` to the first surface of env
-    ``n``'s layout, ``far`` where none is nearer.
+    ``n``'s layout, ``far`` where none is nearer (:func:`_ranges_one` per env)."""
+    for n in nb.prange(out.shape[0]):
+        _ranges_one(org[n], dirs[n], far, off[lay[n]], off[lay[n] + 1], kind, frame, shape, sphere, out[n])
+
+
+@nb.njit(cache=True)
+def _ranges_one(o, dn, far, p_lo, p_hi, kind, frame, shape, sphere, on):
+    """One env's rays against primitives ``[p_lo, p_hi)``.
 
     Culling: a primitive whose bounding sphere lies beyond ``far`` is skipped. A vertical cylinder outside which
     the origin stands (in x-y) can only be hit by rays whose x-y direction lies within ``asin(r / d)`` of its
     bearing: the rays are binned by world azimuth, and only those bins are tested. Other primitives test every
-    ray whose line meets their bounding sphere."""
-    n_env, n_ray = out.shape
-    for n in nb.prange(n_env):
-        o, dn, on = org[n], dirs[n], out[n]
-        start = np.zeros(_AZ_BINS + 1, dtype=np.int64)
-        idx = np.empty(n_ray, dtype=np.int64)
-        bins = np.empty(n_ray, dtype=np.int64)
-        for k in range(n_ray):
-            on[k] = far
-            bins[k] = min(_az_bin(math.atan2(dn[k, 1], dn[k, 0])), _AZ_BINS - 1)
-            start[bins[k] + 1] += 1
-        for b in range(_AZ_BINS):
-            start[b + 1] += start[b]
-        fill = start[:-1].copy()
-        for k in range(n_ray):
-            idx[fill[bins[k]]] = k
-            fill[bins[k]] += 1
-        for p in range(off[lay[n]], off[lay[n] + 1]):
-            sx, sy, sz = sphere[p, 0] - o[0], sphere[p, 1] - o[1], sphere[p, 2] - o[2]
-            rad = sphere[p, 3]
-            d2 = sx * sx + sy * sy + sz * sz
-            if math.sqrt(d2) - rad > far:
-                continue
-            if kind[p] == _CYL:
-                r = shape[p, 0]
-                dxy = math.sqrt(sx * sx + sy * sy)
-                if dxy > r:
-                    beta = math.atan2(sy, sx)
-                    w = math.asin(r / dxy) + 1e-9
-                    b0, b1 = _az_bin(beta - w), _az_bin(beta + w)
-                    for b in range(b0, b1 + 1):
-                        bb = b % _AZ_BINS
-                        for j in range(start[bb], start[bb + 1]):
-                            _ray_test(o, dn, idx[j], kind[p], frame[p], shape[p], on)
-                    continue
-            for k in range(n_ray):
-                along = sx * dn[k, 0] + sy * dn[k, 1] + sz * dn[k, 2]
-                if (d2 - along * along > rad * rad or along < -rad) and d2 > rad * rad:
-                    continue  # the ray's line misses the sphere, or the sphere lies behind the origin
+    ray whose line meets their bounding sphere. (A serial function called by the parallel kernel: numba's
+    parallel passes over the inlined ray tests cost most of the kernel's compile time.)"""
+    n_ray = on.shape[0]
+    start = np.zeros(_AZ_BINS + 1, dtype=np.int64)
+    idx = np.empty(n_ray, dtype=np.int64)
+    bins = np.empty(n_ray, dtype=np.int64)
+    for k in range(n_ray):
+        on[k] = far
+        bins[k] = min(_az_bin(math.atan2(dn[k, 1], dn[k, 0])), _AZ_BINS - 1)
+        start[bins[k] + 1] += 1
+    for b in range(_AZ_BINS):
+        start[b + 1] += start[b]
+    fill = start[:-1].copy()
+    for k in range(n_ray):
+        idx[fill[bins[k]]] = k
+        fill[bins[k]] += 1
+    for p in range(p_lo, p_hi):
+        sx, sy, sz = sphere[p, 0] - o[0], sphere[p, 1] - o[1], sphere[p, 2] - o[2]
+        rad = sphere[p, 3]
+        d2 = sx * sx + sy * sy + sz * sz
+        if math.sqrt(d2) - rad > far:
+            continue
+        # a vertical cylinder the origin stands outside (in x-y): the rays of its azimuth bins; else every ray whose
+        # line meets the bounding sphere. One call site of the ray test: each inlined copy costs seconds of compile.
+        binned = False
+        b0, n_seg = 0, 1
+        if kind[p] == _CYL:
+            dxy = math.sqrt(sx * sx + sy * sy)
+            if dxy > shape[p, 0]:
+                beta = math.atan2(sy, sx)
+                w = math.asin(shape[p, 0] / dxy) + 1e-9
+                binned = True
+                b0 = _az_bin(beta - w)
+                n_seg = _az_bin(beta + w) - b0 + 1
+        for seg in range(n_seg):
+            lo, hi = 0, n_ray
+            if binned:
+                bb = (b0 + seg) % _AZ_BINS
+                lo, hi = start[bb], start[bb + 1]
+            for j in range(lo, hi):
+                k = j
+                if binned:
+                    k = idx[j]
+                else:
+                    along = sx * dn[k, 0] + sy * dn[k, 1] + sz * dn[k, 2]
+                    if (d2 - along * along > rad * rad or along < -rad) and d2 > rad * rad:
+                        continue  # the ray's line misses the sphere, or the sphere lies behind the origin
                 _ray_test(o, dn, k, kind[p], frame[p], shape[p], on)
