@@ -74,17 +74,20 @@ def test_torchrun_two_gloo_processes_train_one_policy(tmp_path):
     assert rec["samples_per_iteration"] == 2 * NUM_ENVS * STEPS
 
 
-@pytest.mark.parametrize(("cmd", "message"), [
-    (["pafl-train", "-m", "hydra/launcher=ray", "seed=0,1"],
+TORCHRUN_RANK0 = {"WORLD_SIZE": "2", "RANK": "0", "LOCAL_RANK": "0", "LOCAL_WORLD_SIZE": "2"}
+
+
+@pytest.mark.parametrize(("cmd", "env", "message"), [
+    (["-m", "hydra/launcher=ray", "seed=0,1"], {},
      "pafl-train: error: hydra/launcher=ray: the launcher plugin hydra-ray-launcher is not installed"),
-    (["torchrun", "--nproc_per_node=2", "--standalone", "pafl-train", "num_envs=15", "algo.num_steps_per_env=5"],
+    # rank 0 of `torchrun --nproc_per_node=2 --standalone pafl-train ...`: torchrun's variables, pafl-train's own
+    # function (a real torchrun run is test_torchrun_two_gloo_processes_train_one_policy above)
+    (["num_envs=15", "algo.num_steps_per_env=5"], TORCHRUN_RANK0,
      "pafl-train: error: num_envs=15 is per process under torchrun (WORLD_SIZE=2: 30 vehicles in all)"),
 ])
-def test_bad_scale_out_input_is_one_message_before_work(tmp_path, cmd, message):
-    exe = [str(BIN / c) if c in ("pafl-train", "torchrun") else c for c in cmd]
-    cut = exe.index(str(BIN / "pafl-train")) + 1
-    launch = call if cmd[0] == "pafl-train" else run  # pafl-train's own function in-process; torchrun a process
-    p = launch([*exe[:cut], *TINY, *exe[cut:], f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False)
+def test_bad_scale_out_input_is_one_message_before_work(tmp_path, cmd, env, message):
+    p = call([str(BIN / "pafl-train"), *TINY, *cmd, f"hydra.run.dir={tmp_path / 'run'}"], cwd=tmp_path, check=False,
+             **env)
     assert p.returncode != 0 and p.stderr.count(message) == 1, p.stderr[-2000:]
     assert "Learning iteration" not in p.stdout and not list(tmp_path.rglob("model_*.pt"))
 
