@@ -79,6 +79,51 @@ class PaperAutoencoder(nn.Module):
         return nn.functional.mse_loss(self(x), x)
 
 
+class _MinPool(nn.Module):
+    """``(N, 1, H, W)`` -> ``(N, rows * cols)``: the smallest input of each cell of a ``rows x cols`` grid."""
+
+    def __init__(self, cell_h: int, cell_w: int) -> None:
+        super().__init__()
+        self.pool = nn.MaxPool2d((cell_h, cell_w))
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return -self.pool(-x).flatten(1)
+
+
+@ENCODERS.register("min_grid")
+class MinGrid(nn.Module):
+    """The nearest return of each cell of a coarse grid over the image: no weights, nothing to train.
+
+    z is the input's minimum (the nearest surface, as a fraction of the camera's range) over each of ``rows x
+    cols`` equal cells, row-major: what the teacher's range rays read, in the student's field of view, where an
+    autoencoder's reconstruction loss weighs a near obstacle no more than the far wall behind it.
+
+    Args:
+        height, width: image size in pixels (the camera's; each must divide by ``rows``, ``cols``).
+        rows, cols: the grid.
+    """
+
+    def __init__(self, height: int, width: int, rows: int = 6, cols: int = 8) -> None:
+        super().__init__()
+        if rows < 1 or cols < 1 or height % rows or width % cols:
+            raise ValueError(f"encoder.rows / encoder.cols: {rows} x {cols} cells must divide the camera's "
+                             f"{height} x {width} image")
+        self.height, self.width, self.rows, self.cols = int(height), int(width), int(rows), int(cols)
+        self.latent_dim = self.rows * self.cols
+        self.encoder = _MinPool(self.height // self.rows, self.width // self.cols)
+
+    def decode(self, z: torch.Tensor) -> torch.Tensor:
+        """``(N, rows * cols)`` -> ``(N, 1, H, W)``: each cell filled with its nearest return."""
+        cells = z.view(-1, 1, self.rows, self.cols)
+        return cells.repeat_interleave(self.height // self.rows, 2).repeat_interleave(self.width // self.cols, 3)
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.decode(self.encoder(x))
+
+    def loss(self, x: torch.Tensor) -> torch.Tensor:
+        return nn.functional.mse_loss(self(x), x)
+
+
 def build_encoder(spec: dict[str, Any], height: int, width: int) -> nn.Module:
     """``{"name": ..., **params}`` (no ``train`` key) -> an untrained encoder entry for ``height x width``."""
     return ENCODERS.build_section(spec, "encoder", height=height, width=width)
@@ -122,7 +167,9 @@ def train_autoencoder(model: nn.Module, frames: np.ndarray, max_range: float, ep
     n_val = max(1, int(round(val_fraction * len(data)))) if len(data) > 1 else 0
     train, val = data[: len(data) - n_val], data[len(data) - n_val:]
     g = torch.Generator().manual_seed(seed)
-    opt = torch.optim.Adam(model.parameters(), lr=lr)
+    params = [p for p in model.parameters() if p.requires_grad]
+    opt = torch.optim.Adam(params, lr=lr) if params else None
+    epochs = epochs if params else 0  # an encoder without weights (min_grid) has nothing to fit
     bar = tqdm(total=epochs, desc="autoencoder", disable=not progress, leave=False)
     for _ in range(epochs):
         model.train()

@@ -1,4 +1,5 @@
-"""The paper's autoencoder: shapes, the registry entry and its YAML, a tiny overfit, the PNG."""
+"""The paper's autoencoder: shapes, the registry entry and its YAML, a tiny overfit, the PNG; the weightless
+min_grid encoder."""
 
 from __future__ import annotations
 
@@ -9,6 +10,7 @@ import yaml
 
 from pafl.registry import ENCODERS, RegistryError
 from pafl.vision.autoencoder import (
+    MinGrid,
     PaperAutoencoder,
     build_encoder,
     depth_to_input,
@@ -60,3 +62,27 @@ def test_tiny_overfit_and_png(tmp_path):
     assert m["train_mse"] < 0.05 * float(((depth_to_input(torch.from_numpy(frames), 10.0) - 0.5) ** 2).mean())
     png = reconstruction_png(ae, frames, 10.0, tmp_path / "rec.png", count=3)
     assert png.is_file() and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_min_grid_reads_each_cells_nearest_return_and_trains_nothing(tmp_path):
+    """z is the minimum of each 8 x 8 cell, row-major (hand-placed obstacles), the decoder fills each cell with it;
+    the pipeline's training step leaves it unchanged; a grid that does not divide the image names its keys."""
+    spec = yaml.safe_load((CONFIGS / "encoder" / "min_grid.yaml").read_text())
+    spec.pop("train")
+    enc = build_encoder(spec, 48, 64)
+    assert isinstance(enc, MinGrid) and enc.latent_dim == 48 and not list(enc.parameters())
+    depth = np.full((3, 1, 48, 64), 10.0, dtype=np.float16)
+    depth[0, 0, 3, 5] = 2.0      # cell (0, 0)
+    depth[0, 0, 20, 60] = 4.0    # cell (2, 7): 20 // 8 = 2, 60 // 8 = 7
+    depth[1, 0, 47, 0] = 1.0     # cell (5, 0)
+    x = depth_to_input(torch.from_numpy(depth), 10.0)
+    z = enc.encoder(x)
+    expected = torch.ones(3, 48)
+    expected[0, 0], expected[0, 2 * 8 + 7], expected[1, 5 * 8] = 0.2, 0.4, 0.1
+    assert torch.allclose(z, expected)
+    rec = enc(x)
+    assert rec.shape == (3, 1, 48, 64) and float(rec[0, 0, :8, :8].max()) == pytest.approx(0.2)
+    m = train_autoencoder(enc, depth, 10.0, epochs=5, progress=False)
+    assert m["epochs"] == 0 and torch.allclose(enc.encoder(x), expected)
+    with pytest.raises(ValueError, match="encoder.rows / encoder.cols"):
+        MinGrid(48, 64, rows=5, cols=8)
