@@ -89,22 +89,27 @@ class PerceiveObservation:
         azimuths, elevations_deg, max_range, azimuth_span_deg: the ring (:class:`pafl.sensors.ranges.RingConfig`;
             a span under 360 keeps its rays inside a forward fan, e.g. the student camera's field of view).
         nearest: how many nearest obstacles' surface points (0: none).
+        path: the guiding path's γ - p, path point - p, tangent and progress (false: left out, 32 -> 22 numbers:
+            the teacher knows of its route only the next target, as its vision student does).
         frame: the env's ``obs_frame``, which this set does not read (it is always the body frame).
     """
 
     def __init__(self, geometry: Geometry, frame: str = "world", azimuths: int = 16,
                  elevations_deg: tuple[float, ...] = (-25.0, 0.0, 25.0), max_range: float = 5.0, nearest: int = 0,
-                 azimuth_span_deg: float = 360.0):
+                 azimuth_span_deg: float = 360.0, path: bool = True):
         if isinstance(nearest, bool) or not isinstance(nearest, int) or nearest < 0:
             raise ValueError(f"env.observation.nearest={nearest!r}: give an integer >= 0")
+        if not isinstance(path, bool):
+            raise ValueError(f"env.observation.path={path!r}: give true or false")
         self.ring = RangeRing(geometry, RingConfig(int(azimuths), tuple(elevations_deg), float(max_range),
                                                     float(azimuth_span_deg)))
-        self.geometry, self.nearest, self.max_range = geometry, nearest, float(max_range)
-        self.num_obs = 32 + self.ring.cfg.num_rays + 3 * nearest
+        self.geometry, self.nearest, self.max_range, self.path = geometry, nearest, float(max_range), path
+        self.num_obs = (32 if path else 22) + self.ring.cfg.num_rays + 3 * nearest
 
     def __call__(self, s: ObsState) -> torch.Tensor:
         rel = torch.cat((s.vel[:, None, :], s.rel), dim=1) @ s.rot  # (N, 5, 3) body frame
-        parts = [rel[:, 0], s.rot.reshape(-1, 9), s.omega, s.last_action, rel[:, 1:].reshape(-1, 12), s.progress,
+        route = [rel[:, 1:].reshape(-1, 12), s.progress] if self.path else [rel[:, 1]]
+        parts = [rel[:, 0], s.rot.reshape(-1, 9), s.omega, s.last_action, *route,
                  self.ring.measure(s.pos, s.quat, s.layout, rot=s.rot)]
         if self.nearest:
             pts, _ = self.geometry.nearest(s.pos, self.nearest, self.max_range, layout=s.layout)

@@ -53,6 +53,19 @@ def test_perceive_observation_has_no_world_position():
     torch.testing.assert_close(ranges, again)
 
 
+def test_perceive_without_the_path_keeps_only_the_next_target():
+    """env.observation.path=false: v, R, omega, last action, the next target (body frame) and the ranges; the same
+    numbers as the full set's, without γ, the path point, the tangent and the progress."""
+    full = build_env(_cfg("env.observation={name: perceive}"), num_envs=4)
+    bare = build_env(_cfg("env.observation={name: perceive}", "+env.observation.path=false"), num_envs=4)
+    a, b = full.get_observations()["teacher"], bare.get_observations()["teacher"]
+    assert b.shape == (4, 22 + 48) and bare.num_obs == 70
+    torch.testing.assert_close(b[:, :22], a[:, :22])   # v, R, omega, last action, next target
+    torch.testing.assert_close(b[:, 22:], a[:, 32:])   # the ranges
+    with pytest.raises(ValueError, match="env.observation.path='no'"):
+        build_env(_cfg("env.observation={name: perceive}", "+env.observation.path=no"), num_envs=2)
+
+
 def test_reruns_are_bit_identical():
     def roll():
         torch.manual_seed(0)
