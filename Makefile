@@ -12,11 +12,15 @@ TEST_WORKERS ?= 2
 
 .PHONY: install test test-trust test-all demo train results manifests train-table1 table1 train-racing-mw student student-racing-mw latency bench generalise ablation ablation-train camera-study lint clean
 
+# torch's wheel is unpacked without pip's serial byte-compiling (about 30 s here) and its files (and its dependencies')
+# compiled in the background while the rest downloads: with PYTHONDONTWRITEBYTECODE set, as on this machine, no .pyc
+# would be written later. compileall's errors are ignored as pip's are (torch ships a py312-only test file).
 $(STAMP): pyproject.toml requirements.lock plugins/pafl-example-plugin/pyproject.toml
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
 	$(BIN)/pip install -q --upgrade pip
-	$(BIN)/pip install -q torch==2.13.0
-	$(BIN)/pip install -q -r requirements.lock
+	$(BIN)/pip install -q --no-compile torch==2.13.0
+	$(BIN)/python -m compileall -q $$(ls -d $$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')/*) \
+	  > $(VENV)/compileall.log 2>&1 & $(BIN)/pip install -q -r requirements.lock; status=$$?; wait; exit $$status
 	$(BIN)/pip install -q --no-deps -e . -e plugins/pafl-example-plugin
 	touch $(STAMP)
 
