@@ -160,7 +160,7 @@ def _encoder(section: dict):
 @pytest.mark.parametrize("section", sections("encoder", ENCODERS))
 def test_encoder_contract(section):
     """An autoencoder maps ``(B, 1, H, W)`` images in [0, 1] to ``(B, latent_dim)`` and back, with a finite loss that
-    has gradients."""
+    has gradients where it has weights (one without, e.g. min_grid, is left as built)."""
     model = _encoder(section)
     if section["name"] == "none":
         assert model is None
@@ -170,8 +170,10 @@ def test_encoder_contract(section):
     y = model(x)
     assert y.shape == x.shape and ((y >= 0) & (y <= 1)).all()
     loss = model.loss(x)
-    loss.backward()
-    assert torch.isfinite(loss) and any(p.grad is not None for p in model.parameters())
+    assert torch.isfinite(loss)
+    if list(model.parameters()):
+        loss.backward()
+        assert any(p.grad is not None for p in model.parameters())
 
 
 @pytest.mark.parametrize("section", sections("student", STUDENTS))
