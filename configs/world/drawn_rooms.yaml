@@ -16,3 +16,5 @@ splits: {train: [0, 512], val: [100000, 100], test: [200000, 128]}
 split: train
 max_redraws: 20
 path: {}
+route_around: all        # all: guiding paths keep clear of every obstacle; structure: of the walls, floor and roof only
+                         # (the furniture must be seen to be avoided: pafl.worlds.bank.route_world)

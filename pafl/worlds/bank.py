@@ -112,7 +112,22 @@ def doorway_via(world: World, case: Case) -> tuple[tuple[float, float, float], .
                   float(np.clip(z, d.lo[2] + 0.5, d.hi[2] - 0.5))) for d in route)
 
 
-def _draw(name: str, params: dict, seed: int, prm: dict, max_redraws: int) -> tuple[World, list[GuidingPath], int]:
+ROUTE_AROUND = ("all", "structure")
+
+
+def route_world(world: World, around: str) -> World:
+    """The world a guiding path is planned in: ``world`` itself (``all``), or its ``structure`` alone (walls, floor
+    and roof: the path crosses the furniture, which teacher and student must then see to avoid)."""
+    if around == "all":
+        return world
+    if world.structure is None:
+        raise RegistryError(f"world.route_around=structure: {world.name} does not tell its structure from the rest "
+                            f"(a family that sets World.structure, e.g. office_rooms)")
+    return dataclasses.replace(world, geometry=world.structure, _bounds_cache={})
+
+
+def _draw(name: str, params: dict, seed: int, prm: dict, max_redraws: int,
+          around: str = "all") -> tuple[World, list[GuidingPath], int]:
     """Layout ``seed``: the first of its sub-seed draws that leaves room for every case and a path to every goal."""
     fn = GENERATORS.get(name)
     why = ""
@@ -121,7 +136,8 @@ def _draw(name: str, params: dict, seed: int, prm: dict, max_redraws: int) -> tu
         try:
             world = fn(rng, **params)
             world.name = f"{name}-{seed}"
-            paths = [cached_path(world, c, PRMConfig(**prm, via=doorway_via(world, c))) for c in world.cases]
+            plan = route_world(world, around)
+            paths = [cached_path(plan, c, PRMConfig(**prm, via=doorway_via(world, c))) for c in world.cases]
         except (NoRoom, PathError) as e:
             why = str(e)
             continue
@@ -132,7 +148,7 @@ def _draw(name: str, params: dict, seed: int, prm: dict, max_redraws: int) -> tu
 
 @WORLDS.register("drawn")
 def drawn_world(family: Mapping[str, Any], splits: Mapping[str, Any], split: str = "train", max_redraws: int = 20,
-                path: Mapping[str, Any] | None = None, device: str = "cpu") -> LayoutBank:
+                path: Mapping[str, Any] | None = None, route_around: str = "all", device: str = "cpu") -> LayoutBank:
     """A bank of drawn layouts (see the module docstring).
 
     Args:
@@ -141,6 +157,8 @@ def drawn_world(family: Mapping[str, Any], splits: Mapping[str, Any], split: str
         split: which split's layouts this bank holds.
         max_redraws: draws per seed before a layout that leaves no room for a case (or no path) is an error.
         path: guiding-path planner settings (:class:`pafl.path.prm.PRMConfig` fields) for every layout.
+        route_around: ``all`` (the guiding paths keep clear of every obstacle) or ``structure`` (of the layout's
+            walls, floor and roof only, :func:`route_world`).
     """
     if not isinstance(family, Mapping) or "name" not in family:
         raise RegistryError(f"world.family={family!r}: give {{name: <world generator>, ...}}; registered: "
@@ -153,13 +171,15 @@ def drawn_world(family: Mapping[str, Any], splits: Mapping[str, Any], split: str
         raise RegistryError(f"world.max_redraws={max_redraws!r}: give an integer >= 1")
     prm = dict(path or {})
     check_keys(prm, field_names(PRMConfig) - {"via"}, "world.path")
+    if route_around not in ROUTE_AROUND:
+        raise RegistryError(f"world.route_around={route_around!r}: choose from {', '.join(ROUTE_AROUND)}")
     try:  # the family's own parameter checks, before any layout is planned
-        GENERATORS.get(name)(np.random.default_rng([ranges[split][0], 0]), **params)
+        route_world(GENERATORS.get(name)(np.random.default_rng([ranges[split][0], 0]), **params), route_around)
     except NoRoom:
         pass  # that draw is redrawn like any other
-    key = json.dumps([name, params, ranges[split], max_redraws, prm], sort_keys=True, default=str)
+    key = json.dumps([name, params, ranges[split], max_redraws, prm, route_around], sort_keys=True, default=str)
     if key not in _BANKS:
-        _BANKS[key] = _build(name, params, split, ranges[split], max_redraws, prm)
+        _BANKS[key] = _build(name, params, split, ranges[split], max_redraws, prm, route_around)
     bank = _BANKS[key]
     if str(device) == "cpu":
         return bank
@@ -167,13 +187,14 @@ def drawn_world(family: Mapping[str, Any], splits: Mapping[str, Any], split: str
                                case_paths=[p.to(device) for p in bank.case_paths])
 
 
-def _build(name: str, params: dict, split: str, seeds: tuple[int, int], max_redraws: int, prm: dict) -> LayoutBank:
+def _build(name: str, params: dict, split: str, seeds: tuple[int, int], max_redraws: int, prm: dict,
+           around: str = "all") -> LayoutBank:
     first, count = seeds
     layouts, paths, redraws = [], [], 0
     bar = tqdm(range(first, first + count), desc=f"drawing {name} {split} layouts", file=sys.stderr,
                disable=count < 16, leave=False, mininterval=2.0)
     for seed in bar:
-        world, p, again = _draw(name, params, seed, prm, max_redraws)
+        world, p, again = _draw(name, params, seed, prm, max_redraws, around)
         layouts.append(world)
         paths.append(p)
         redraws += again

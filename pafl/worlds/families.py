@@ -169,6 +169,7 @@ def office_rooms(rng: np.random.Generator, length: float = 14.0, width: float = 
         boxes.append([x, 0.5 * (-hw + y0), 0.5 * height, t2, 0.5 * (y0 + hw), 0.5 * height, 0.0])
         boxes.append([x, 0.5 * (y1 + hw), 0.5 * height, t2, 0.5 * (hw - y1), 0.5 * height, 0.0])
         boxes.append([x, yc, 0.5 * (door_height + height), t2, 0.5 * dw, 0.5 * (height - door_height), 0.0])
+    structure = geometry_from_lists([], [list(b) for b in boxes], [])  # plates and walls: no furniture yet
     edges = [PLATE, *walls, length - PLATE]
     cyl = []
     for k in range(rooms):
@@ -198,8 +199,9 @@ def office_rooms(rng: np.random.Generator, length: float = 14.0, width: float = 
              _room_case(rng, geometry, room_list[-1], room_list[0], doors[-1], keep_out, "case1")]
     return World(name="office_rooms", geometry=geometry, bounds_min=(0.0, -hw, 0.0), bounds_max=(length, hw, height),
                  cases=cases, waypoint_radius=WAYPOINT_RADIUS, episode_time_s=episode_time_s, rooms=room_list,
-                 doorways=door_list, description=f"office_rooms: {rooms} rooms, {len(boxes) - 6} wall and furniture "
-                 f"boxes, {len(cyl)} pillars")
+                 doorways=door_list, structure=structure,
+                 description=f"office_rooms: {rooms} rooms, {len(boxes) - 6} wall and furniture boxes, {len(cyl)} "
+                 f"pillars")
 
 
 def _room_case(rng: np.random.Generator, geometry, a: Room, b: Room, door: tuple[float, float, float],

@@ -57,6 +57,29 @@ def test_bank_flattens_layouts_and_paths_pass_clear(family):
     assert {w.geometry.digest() for w in test.layouts}.isdisjoint({w.geometry.digest() for w in bank.layouts})
 
 
+def test_route_around_the_structure_only_crosses_furniture_never_walls():
+    """world.route_around=structure: office_rooms' structure is its 6 plates and 3 boxes per wall (no furniture); the
+    guiding paths keep the planner's clearance from it, the same draws and cases as the default bank, and some paths
+    now cross furniture (some of these 8 layouts' do); a family without a
+    structure, or another value, is one message naming the key."""
+    w = GENERATORS.get("office_rooms")(np.random.default_rng([3, 0]), rooms=3)
+    assert w.structure.num_primitives == 6 + 3 * 2 and len(w.structure.cylinders) == 0
+    splits = {"train": [0, 8], "val": [100, 2], "test": [200, 2]}
+    bank = _bank({"name": "office_rooms"}, splits=splits, route_around="structure")
+    full = _bank({"name": "office_rooms"}, splits=splits)
+    assert [c.start for c in bank.cases] == [c.start for c in full.cases]
+    crossing = 0
+    for c, path in enumerate(bank.case_paths):
+        v, layout = path.vertices, bank.layouts[bank.case_layout[c]]
+        assert layout.structure.segment_clear(v[:-1], v[1:], 0.45).all()  # the planner's clearance, walls only
+        crossing += int(not layout.geometry.segment_clear(v[:-1], v[1:], 0.15).all())
+    assert crossing > 0
+    with pytest.raises(RegistryError, match="world.route_around=structure: columns_forest"):
+        _bank({"name": "columns_forest"}, route_around="structure")
+    with pytest.raises(RegistryError, match="world.route_around='walls': choose from all, structure"):
+        _bank({"name": "office_rooms"}, route_around="walls")
+
+
 def test_splits_must_be_disjoint_and_non_empty():
     with pytest.raises(RegistryError, match=r"world.splits: the test seeds 2..3 overlap the train seeds 0..2"):
         check_splits({"train": [0, 3], "val": [100, 2], "test": [2, 2]})
