@@ -110,7 +110,7 @@ class World:
     spec: dict[str, Any] = field(default_factory=dict, repr=False)
     rooms: tuple[Room, ...] = ()
     doorways: tuple[Doorway, ...] = ()
-    structure: Geometry | None = field(default=None, repr=False)
+    structure: Geometry | None = field(default=None, repr=False, compare=False)
     _bounds_cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
     def case(self, index: int) -> Case:
