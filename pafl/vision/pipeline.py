@@ -13,6 +13,7 @@ Run dir layout (``pafl-vision experiment=columns_student``)::
 from __future__ import annotations
 
 import copy
+import inspect
 import json
 import time
 from pathlib import Path
@@ -128,6 +129,11 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     differ = [k for k in TEACHER_MUST_MATCH if _compared(run, k) != _compared(cfg, k)]
     if differ:
         k = differ[0]
+        mine, theirs = _compared(cfg, k), _compared(run, k)
+        if k == "world" and isinstance(mine, dict) and isinstance(theirs, dict) and mine.get("name") == "drawn":
+            sub = next(s for s in sorted(set(mine) | set(theirs)) if mine.get(s) != theirs.get(s))  # a drawn bank's key
+            raise ValueError(f"student.teacher: {checkpoint} was trained with other world.{sub} than this "
+                             f"experiment's (its: {theirs.get(sub)!r}; this experiment's: {mine.get(sub)!r})")
         what = {"world": lambda c: (c.get("world") or {}).get("file") or (c.get("world") or {}).get("name")
                 }.get(k, lambda c: "see its config.yaml")
         raise ValueError(f"student.teacher: {checkpoint} was trained with other {differ} than this experiment's "
@@ -163,7 +169,12 @@ def _compared(cfg: dict[str, Any], key: str) -> Any:
     layouts; the splits' disjointness is checked where the bank is built)."""
     sec = cfg.get(key)
     if key == "world" and isinstance(sec, dict) and sec.get("name") == "drawn":
-        return {k: v for k, v in sec.items() if k not in ("splits", "split", "max_redraws")}
+        from pafl.worlds.bank import drawn_world
+
+        # a key a run's config does not name (saved before it existed) holds its default
+        defaults = {k: p.default for k, p in inspect.signature(drawn_world).parameters.items()
+                    if p.default is not inspect.Parameter.empty}
+        return {k: v for k, v in {**defaults, **sec}.items() if k not in ("splits", "split", "max_redraws")}
     return sec
 
 

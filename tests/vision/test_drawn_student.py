@@ -85,5 +85,14 @@ def test_a_student_may_distil_on_fewer_training_layouts_than_its_teacher(tmp_pat
     cfg = copy.deepcopy(composed("experiment=drawn_student", "world.splits.train=[0,64]"))
     teacher_config(cfg, tmp_path / "model_0.pt")  # the family's settings match; the seeds need not
     other = copy.deepcopy(composed("experiment=drawn_student", "world.family.rooms=4"))
-    with pytest.raises(ValueError, match=r"trained with other \['world'\]"):
+    with pytest.raises(ValueError, match=r"trained with other world.family than this experiment's \(its: \{"):
         teacher_config(other, tmp_path / "model_0.pt")
+    # guiding paths planned around other obstacles give the teacher other γ(t): refused, naming the key
+    routed = copy.deepcopy(composed("experiment=drawn_student", "world.route_around=structure"))
+    with pytest.raises(ValueError, match=r"other world.route_around than this experiment's \(its: 'all'; this "
+                                         r"experiment's: 'structure'\)"):
+        teacher_config(routed, tmp_path / "model_0.pt")
+    # a teacher saved before world.route_around existed planned around everything: its default
+    del run["world"]["route_around"]
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
+    teacher_config(cfg, tmp_path / "model_0.pt")
