@@ -96,7 +96,7 @@ def check_from_run(cfg: dict[str, Any], src: Path, teacher: Path) -> None:
     if missing:
         raise FileNotFoundError(f"student.from_run: {src} is not a vision run (missing {missing})")
     run = yaml.safe_load((src / "config.yaml").read_text())
-    differ = [k for k in (*TEACHER_MUST_MATCH, "sensor", "encoder") if run.get(k) != cfg.get(k)]
+    differ = [k for k in (*TEACHER_MUST_MATCH, "sensor", "encoder") if _filled(run, k) != _filled(cfg, k)]
     if differ:
         raise ValueError(f"student.from_run: {src} was flown with other {differ} than this experiment's")
     if resolve_path(run["student"]["teacher"]).resolve() != teacher.resolve():
@@ -163,18 +163,26 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
     return out
 
 
-def _compared(cfg: dict[str, Any], key: str) -> Any:
-    """What of ``cfg[key]`` a student must share with its teacher: everything, but of a drawn world its family and
-    generator settings, not which seeds its splits hold (the student may distil on fewer or other training
-    layouts; the splits' disjointness is checked where the bank is built)."""
+def _filled(cfg: dict[str, Any], key: str) -> Any:
+    """``cfg[key]``; of a drawn world with its defaults filled in (a key a run's config does not name, saved before
+    the key existed, holds its default)."""
     sec = cfg.get(key)
     if key == "world" and isinstance(sec, dict) and sec.get("name") == "drawn":
         from pafl.worlds.bank import drawn_world
 
-        # a key a run's config does not name (saved before it existed) holds its default
         defaults = {k: p.default for k, p in inspect.signature(drawn_world).parameters.items()
                     if p.default is not inspect.Parameter.empty}
-        return {k: v for k, v in {**defaults, **sec}.items() if k not in ("splits", "split", "max_redraws")}
+        return {**defaults, **sec}
+    return sec
+
+
+def _compared(cfg: dict[str, Any], key: str) -> Any:
+    """What of ``cfg[key]`` a student must share with its teacher: everything, but of a drawn world its family and
+    generator settings, not which seeds its splits hold (the student may distil on fewer or other training
+    layouts; the splits' disjointness is checked where the bank is built)."""
+    sec = _filled(cfg, key)
+    if key == "world" and isinstance(sec, dict) and sec.get("name") == "drawn":
+        return {k: v for k, v in sec.items() if k not in ("splits", "split", "max_redraws")}
     return sec
 
 
