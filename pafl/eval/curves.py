@@ -1,6 +1,6 @@
 """Validation success against wall time: what a training setting buys per minute, not per iteration.
 
-``python -m pafl.cli.curves LABEL=RUN_DIR [LABEL=RUN_DIR ...] --out JSON --plot PNG`` reads each run's
+Its command (``curves`` of the CLI modules, docs/speed.md) ``LABEL=RUN_DIR ... --out JSON --plot PNG`` reads each run's
 ``validation.json`` (every record carries ``wall_s``, the seconds of training when its checkpoint was saved:
 :class:`pafl.runner.PaflRunner`) and ``stopped.json`` where the stopping rule ended the run, and writes the points
 (JSON) and a plot: overall and worst-case validation success against minutes of training, and the worst case's
