@@ -126,10 +126,11 @@ def teacher_config(cfg: dict[str, Any], checkpoint: Path) -> dict[str, Any]:
         raise FileNotFoundError(f"teacher: no config.yaml beside {checkpoint}")
     run = yaml.safe_load(f.read_text())
     _check_drawn_worlds(run.get("world") or {}, cfg.get("world") or {}, checkpoint)
-    differ = [k for k in TEACHER_MUST_MATCH if _compared(run, k) != _compared(cfg, k)]
+    pairs = {k: (_compared(cfg, k), _compared(run, k)) for k in TEACHER_MUST_MATCH}
+    differ = [k for k, (mine, theirs) in pairs.items() if mine != theirs]
     if differ:
         k = differ[0]
-        mine, theirs = _compared(cfg, k), _compared(run, k)
+        mine, theirs = pairs[k]
         if k == "world" and isinstance(mine, dict) and isinstance(theirs, dict) and mine.get("name") == "drawn":
             sub = next(s for s in sorted(set(mine) | set(theirs)) if mine.get(s) != theirs.get(s))  # a drawn bank's key
             raise ValueError(f"student.teacher: {checkpoint} was trained with other world.{sub} than this "

@@ -90,9 +90,8 @@ class World:
         bounds_min, bounds_max: corners of the flight volume, metres; leaving it ends an episode.
         waypoint_radius: metres within which a waypoint or the goal counts as reached.
         episode_time_s: time limit of an episode, seconds.
-        structure: optional, the obstacles that stay where a layout is drawn again (a drawn family's walls, floor
-            and roof, without its furniture): what a guiding path is planned around with ``world.route_around:
-            structure``. None: not told apart.
+        structure: optional, the layout's walls, floor and roof without its furniture (a drawn family's): what a
+            guiding path is planned around with ``world.route_around: structure``. None: not told apart.
         rooms, doorways: optional, for walled worlds (Office): the map's claim that free space passes between
             its rooms only through these doorways; the point-mass bound through doorways
             (:func:`pafl.eval.pmm.pmm_bound_through_doorways`) rests on it.
