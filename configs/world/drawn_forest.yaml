@@ -15,6 +15,6 @@ family:
 splits: {train: [0, 512], val: [100000, 100], test: [200000, 128]}   # [first seed, count] per split
 split: train
 max_redraws: 20            # draws of one seed (no room for a case, or no path) before an error
-path: {}
-route_around: all        # all: guiding paths keep clear of every obstacle (columns_forest tells no structure
-                         # from the rest, so `structure` is refused; pafl.worlds.bank.route_world)                   # guiding-path planner settings for every layout (configs/path/prm.yaml's fields)
+path: {}                   # guiding-path planner settings for every layout (configs/path/prm.yaml's fields)
+route_around: all        # all: guiding paths keep clear of every obstacle; structure: of the floor and roof only
+                         # (straight start-goal lines; pafl.worlds.bank.route_world)

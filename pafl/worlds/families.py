@@ -116,7 +116,8 @@ def columns_forest(rng: np.random.Generator, half_size: float = 10.0, height: fl
     boxes = [[0.0, 0.0, 0.5 * PLATE, s, s, 0.5 * PLATE, 0.0], [0.0, 0.0, height - 0.5 * PLATE, s, s, 0.5 * PLATE, 0.0]]
     return World(name="columns_forest", geometry=geometry_from_lists(cyl.tolist(), boxes, []),
                  bounds_min=(-s, -s, 0.0), bounds_max=(s, s, height), cases=drawn, waypoint_radius=WAYPOINT_RADIUS,
-                 episode_time_s=episode_time_s, description=f"columns_forest: {n} columns")
+                 episode_time_s=episode_time_s, description=f"columns_forest: {n} columns",
+                 structure=geometry_from_lists([], boxes, []))  # floor and roof: a path planned around them is straight
 
 
 @GENERATORS.register("office_rooms")

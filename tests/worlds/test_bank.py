@@ -6,7 +6,7 @@ import pytest
 import torch
 
 from pafl.registry import GENERATORS, WORLDS, RegistryError
-from pafl.worlds.bank import check_splits
+from pafl.worlds.bank import check_splits, route_world
 from pafl.worlds.families import GeneratorError, NoRoom
 from pafl.worlds.world import Case, World, geometry_from_lists
 
@@ -60,8 +60,9 @@ def test_bank_flattens_layouts_and_paths_pass_clear(family):
 def test_route_around_the_structure_only_crosses_furniture_never_walls():
     """world.route_around=structure: office_rooms' structure is its 6 plates and 3 boxes per wall (no furniture); the
     guiding paths keep the planner's clearance from it, the same draws and cases as the default bank, and some paths
-    now cross furniture (some of these 8 layouts' do); a family without a
-    structure, or another value, is one message naming the key."""
+    now cross furniture (some of these 8 layouts' do); columns_forest's structure is its floor and roof, so its paths
+    are the straight start-goal lines; a world without a structure, or another value, is one message naming the
+    key."""
     w = GENERATORS.get("office_rooms")(np.random.default_rng([3, 0]), rooms=3)
     assert w.structure.num_primitives == 6 + 3 * 2 and len(w.structure.cylinders) == 0
     splits = {"train": [0, 8], "val": [100, 2], "test": [200, 2]}
@@ -74,8 +75,13 @@ def test_route_around_the_structure_only_crosses_furniture_never_walls():
         assert layout.structure.segment_clear(v[:-1], v[1:], 0.45).all()  # the planner's clearance, walls only
         crossing += int(not layout.geometry.segment_clear(v[:-1], v[1:], 0.15).all())
     assert crossing > 0
-    with pytest.raises(RegistryError, match="world.route_around=structure: columns_forest"):
-        _bank({"name": "columns_forest"}, route_around="structure")
+    forest = _bank({"name": "columns_forest"}, route_around="structure")  # floor and roof: straight lines
+    for c, path in enumerate(forest.case_paths):
+        assert len(path.vertices) == 2
+        torch.testing.assert_close(path.vertices, torch.tensor([forest.cases[c].start, forest.cases[c].goal]))
+    bare = World(name="bare", geometry=w.geometry, bounds_min=w.bounds_min, bounds_max=w.bounds_max, cases=w.cases)
+    with pytest.raises(RegistryError, match="world.route_around=structure: bare does not tell its structure"):
+        route_world(bare, "structure")
     with pytest.raises(RegistryError, match="world.route_around='walls': choose from all, structure"):
         _bank({"name": "office_rooms"}, route_around="walls")
 
