@@ -25,6 +25,9 @@ from pafl.registry import OBSERVATIONS
 from pafl.sensors.ranges import RangeRing, RingConfig
 
 FRAMES = ("world", "body", "case", "case_rel")
+# perceive's numbers before its rays: v 3, R(q) 9, omega 3, last action 4, then with its path the four route vectors
+# 12 and the progress 1 (32), without it the next target 3 (22); the first 22 of both are the same numbers
+PERCEIVE_PATH_DIM, PERCEIVE_OWN_DIM = 32, 22
 
 
 @dataclass
@@ -104,7 +107,7 @@ class PerceiveObservation:
         self.ring = RangeRing(geometry, RingConfig(int(azimuths), tuple(elevations_deg), float(max_range),
                                                     float(azimuth_span_deg)))
         self.geometry, self.nearest, self.max_range, self.path = geometry, nearest, float(max_range), path
-        self.num_obs = (32 if path else 22) + self.ring.cfg.num_rays + 3 * nearest
+        self.num_obs = (PERCEIVE_PATH_DIM if path else PERCEIVE_OWN_DIM) + self.ring.cfg.num_rays + 3 * nearest
 
     def __call__(self, s: ObsState) -> torch.Tensor:
         rel = torch.cat((s.vel[:, None, :], s.rel), dim=1) @ s.rot  # (N, 5, 3) body frame

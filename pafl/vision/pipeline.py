@@ -25,7 +25,7 @@ import yaml
 from pafl.experiment import build_world, check_root
 from pafl.registry import DISTILLERS, STUDENTS, RegistryError, check_keys, from_section, split_section
 from pafl.settings import CollectConfig
-from pafl.worlds.bank import bank_of
+from pafl.worlds.bank import bank_of, drawn_world
 
 # student.*: the pipeline's keys; the rest are the registered model's parameters
 PIPELINE_KEYS = {"name", "teacher", "collect", "threads", "from_run", "init_checkpoint"}
@@ -169,8 +169,6 @@ def _filled(cfg: dict[str, Any], key: str) -> Any:
     the key existed, holds its default)."""
     sec = cfg.get(key)
     if key == "world" and isinstance(sec, dict) and sec.get("name") == "drawn":
-        from pafl.worlds.bank import drawn_world
-
         defaults = {k: p.default for k, p in inspect.signature(drawn_world).parameters.items()
                     if p.default is not inspect.Parameter.empty}
         return {**defaults, **sec}

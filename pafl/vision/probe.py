@@ -29,11 +29,11 @@ from typing import Any
 import numpy as np
 import torch
 
+from pafl.env.observations import PERCEIVE_OWN_DIM, PERCEIVE_PATH_DIM
 from pafl.vision.data import FrameStore
 from pafl.vision.fit import split_vehicles
 
-PATH_PART = 32  # perceive with its path: v 3, R 9, omega 3, last action 4, four route vectors 12, progress 1
-OWN_PART = 22   # the same without the path: ... last action, the next target
+PATH_PART, OWN_PART = PERCEIVE_PATH_DIM, PERCEIVE_OWN_DIM  # where perceive's path part and rays begin
 SETS = ("teacher", "teacher_path", "teacher_ranges", "student_ranges", "student")
 
 
