@@ -95,10 +95,13 @@ def run(args: argparse.Namespace) -> None:
             policies.update(fixed_map_rows(entry.get("fixed_map")))
         for name, where in policies.items():
             ckpt = run_checkpoint(where)
-            cfg = gen.flight_config(load_run_config(ckpt.parent), base["world"], args.runs)
+            run_cfg = load_run_config(ckpt.parent)
+            world = gen.policy_world(base["world"], run_cfg)  # the same layouts, on the paths it learnt on
+            own = bank if world == base["world"] else gen.heldout_bank(world, count=args.layouts)
+            cfg = gen.flight_config(run_cfg, world, args.runs)
             loader, _ = student_or_teacher(ckpt, None, "teacher")
-            flights, cases = gen.fly_policy(cfg, bank, ckpt, loader, args.runs)
-            rows.append(gen.summarise(fam, name, where, bank, flights, cases, bounds))
+            flights, cases = gen.fly_policy(cfg, own, ckpt, loader, args.runs)
+            rows.append(gen.summarise(fam, name, where, own, flights, cases, bounds))
             gen.log(f"  {name}: {100 * rows[-1].success_rate:.1f} % of {rows[-1].flights}")
         if not args.no_classical:
             ccfg = compose([f"world={entry['world']}", "policy=classical"])

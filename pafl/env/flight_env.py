@@ -165,9 +165,10 @@ class FlightEnv(VecEnv):
 
     # ------------------------------------------------------------------ VecEnv API
     def get_observations(self) -> TensorDict:
-        groups = {OBS_GROUP: self._teacher_obs()}
+        route = self._path_here()  # one path search serves both groups
+        groups = {OBS_GROUP: self._teacher_obs(route)}
         if self.sensor is not None:  # vision runs only: a teacher run carries no images
-            groups.update(self._sensor_obs())
+            groups.update(self._sensor_obs(route))
         return TensorDict(groups, batch_size=[self.num_envs], device=self.device)
 
     def attach_sensor(self, sensor: Sensor) -> None:
@@ -422,34 +423,41 @@ class FlightEnv(VecEnv):
             hit[unsure] = ~geo.segment_clear(a[unsure], b[unsure], c, layout=None if layout is None else layout[unsure])
         return hit
 
-    def _teacher_obs(self) -> torch.Tensor:
+    def _teacher_obs(self, route: tuple[torch.Tensor, ...] | None = None) -> torch.Tensor:
         """``(N, num_obs)``: the observation set's (``env.observation``, :mod:`pafl.env.observations`); the default
         ``state`` set is ``(N, 35)``: p, v, R(q) (9), omega, last action (4), next target - p, γ - p, path point
         - p, path tangent at s, progress fraction, in ``env.obs_frame``; SI units."""
         st = self.dyn.state
         p = st.pos
-        case = self.case_arg
-        pts, tan = self.path.point_and_tangent_at(torch.stack((self.gamma_s, self.s), 1), case)  # one search, (N, 2, 3)
-        gamma, on_path, tangent = pts[:, 0], pts[:, 1], tan[:, 1]
+        gamma, on_path, tangent, progress = self._path_here() if route is None else route
         rel = torch.stack((self.next_target() - p, gamma - p, on_path - p, tangent), dim=1)  # (N, 4, 3)
         return self.observation(ObsState(
             pos=p, vel=st.vel, quat=st.quat, rot=quat_to_matrix(st.quat), omega=st.omega,
-            last_action=self.last_action, rel=rel, progress=(self.s / self._path_length())[:, None],
+            last_action=self.last_action, rel=rel, progress=progress,
             case_frame=self._case_frames[self.slot], case_start=self._starts[self.slot], layout=self.layout))
 
-    def _sensor_obs(self) -> dict[str, torch.Tensor]:
-        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 22)``: what a vehicle
+    def _path_here(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The guiding path where each vehicle is: γ(t), the path point at its progress s, the tangent there
+        ``(N, 3)`` each (world frame) and the progress fraction s / length ``(N, 1)``."""
+        pts, tan = self.path.point_and_tangent_at(torch.stack((self.gamma_s, self.s), 1), self.case_arg)  # (N, 2, 3)
+        return pts[:, 0], pts[:, 1], tan[:, 1], (self.s / self._path_length())[:, None]
+
+    def _sensor_obs(self, route: tuple[torch.Tensor, ...] | None = None) -> dict[str, torch.Tensor]:
+        """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 32)``: what a vehicle
         knows without a map: v (world frame, m/s), R(q) row-major, omega (body frame, rad/s), last action, and
         what a navigation stack gives it: the next waypoint/gate (the goal once all are passed) relative to the
-        vehicle, world frame, m (never the obstacles or the guiding path; in drawn rooms the next doorway,
-        :meth:`next_route`)."""
+        vehicle, world frame, m (in drawn rooms the next doorway, :meth:`next_route`); then the route (10): γ - p,
+        path point - p, tangent (world frame) and progress fraction of the guiding path. A student may select
+        the route only where that path is a floor plan's (``world.route_around=structure``, checked by the vision
+        pipeline): elsewhere it was planned around the obstacles and would tell them."""
         st = self.dyn.state
         # a bank's vehicles each see their own layout (a sensor of one map is called as it always was)
         frames = (self.sensor.render(st.pos, st.quat) if self._slot_layout is None
                   else self.sensor.render(st.pos, st.quat, layout=self.layout))
         depth = torch.as_tensor(frames, device=self.device, dtype=torch.float32)
+        gamma, on_path, tangent, progress = self._path_here() if route is None else route
         own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action,
-                         self.next_route() - st.pos), -1)
+                         self.next_route() - st.pos, gamma - st.pos, on_path - st.pos, tangent, progress), -1)
         return {"depth": depth.unsqueeze(1), "student": own}
 
     def _episode_stats(self, ids, success, crashed, out, missed, time_out) -> dict[str, torch.Tensor]:

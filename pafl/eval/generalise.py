@@ -67,6 +67,17 @@ def heldout_bank(world_section: Mapping[str, Any], device: str = "cpu", count: i
     return bank
 
 
+def policy_world(world_section: Mapping[str, Any], run_cfg: Mapping[str, Any]) -> dict[str, Any]:
+    """The family's world section as a policy flies it: on the guiding paths it learnt on (``world.route_around``
+    of a drawn-world run: a student told its route must be told a floor plan's); a fixed-map run keeps the
+    family's."""
+    sec = copy.deepcopy(dict(world_section))
+    run_world = run_cfg.get("world") or {}
+    if run_world.get("name") == "drawn" and "route_around" in run_world:
+        sec["route_around"] = run_world["route_around"]
+    return sec
+
+
 def flight_config(run_cfg: Mapping[str, Any], world_section: Mapping[str, Any], runs: int,
                   split: str = "test") -> dict[str, Any]:
     """A policy's own run config, flown on a held-out split (``test``; ``val``): its world replaced, the planner's

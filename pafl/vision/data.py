@@ -7,8 +7,9 @@ so a field of every shard opens as a memory map. One record per vehicle and cont
 field              shape          dtype       meaning
 =================  =============  ==========  ==================================================
 ``depth``          ``(1, H, W)``  float16     z-depth the vehicle saw, metres (what it acted on)
-``student``        ``(22,)``      float32     v (m/s, world), R(q) row-major, omega (rad/s, body), last action,
-                                              next waypoint/goal minus position (m, world)
+``student``        ``(32,)``      float32     v (m/s, world), R(q) row-major, omega (rad/s, body), last action,
+                                              next waypoint/goal minus position (m, world), the route (γ - p,
+                                              path point - p, tangent, progress; world frame)
 ``teacher``        ``(35,)``      float32     the teacher's observation (privileged state)
 ``pose``           ``(7,)``       float32     position (m, world) and quaternion ``(w, x, y, z)``
 ``teacher_action`` ``(4,)``       float32     the teacher's deterministic action: the label

@@ -65,6 +65,7 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
         raise RegistryError(f"student: the vision pipeline needs a student (registered: "
                             f"{', '.join(STUDENTS.names())})")
     STUDENTS.check_params(name, student_params(st), provided=("encoder", "latent_dim", "max_range"))
+    check_route_input(cfg)
     col = collect_config(st)
     check_keys((cfg.get("encoder") or {}).get("train"), ENCODER_TRAIN_KEYS, "encoder.train")
     noise = col.action_noise or 0.0
@@ -88,6 +89,20 @@ def check_vision_config(cfg: dict[str, Any]) -> None:
             raise ValueError(f"student.init_checkpoint: {st['init_checkpoint']} is a '{kind}' student, not '{name}'")
 
 
+def check_route_input(cfg: dict[str, Any]) -> None:
+    """A student may be told the guiding path (``student.inputs`` with ``route``) only where that path is a floor
+    plan's: on a drawn bank routed around its structure. Elsewhere it was planned around every obstacle and would
+    tell the student where they are."""
+    if "route" not in ((cfg.get("student") or {}).get("inputs") or ()):
+        return
+    world = _filled(cfg, "world") or {}
+    if world.get("name") != "drawn" or world.get("route_around") != "structure":
+        raise ValueError("student.inputs: 'route' tells the student the guiding path, which this world plans around "
+                         "every obstacle; it needs a drawn world whose paths keep clear of its structure only "
+                         f"(world.route_around=structure; this world: {world.get('name')!r}, route_around "
+                         f"{world.get('route_around')!r})")
+
+
 def check_from_run(cfg: dict[str, Any], src: Path, teacher: Path) -> None:
     """``student.from_run``: a vision run dir with frames and an autoencoder, flown in this experiment's world,
     drone, dynamics and camera and labelled by the same teacher."""
@@ -95,6 +110,12 @@ def check_from_run(cfg: dict[str, Any], src: Path, teacher: Path) -> None:
     missing = [str(p) for p in need if not p.is_file()]
     if missing:
         raise FileNotFoundError(f"student.from_run: {src} is not a vision run (missing {missing})")
+    from pafl.vision.student import STATE_DIM
+
+    width = json.loads((src / "data" / "index.json").read_text())["fields"]["student"]["shape"]
+    if list(width) != [STATE_DIM]:
+        raise ValueError(f"student.from_run: {src}'s frames hold a state of {width} numbers, saved before the route "
+                         f"joined it; this version records {STATE_DIM} (collect them again)")
     run = yaml.safe_load((src / "config.yaml").read_text())
     differ = [k for k in (*TEACHER_MUST_MATCH, "sensor", "encoder") if _filled(run, k) != _filled(cfg, k)]
     if differ:

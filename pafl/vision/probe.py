@@ -32,6 +32,7 @@ import torch
 from pafl.env.observations import PERCEIVE_OWN_DIM, PERCEIVE_PATH_DIM
 from pafl.vision.data import FrameStore
 from pafl.vision.fit import split_vehicles
+from pafl.vision.student import STATE_LAYOUT
 
 PATH_PART, OWN_PART = PERCEIVE_PATH_DIM, PERCEIVE_OWN_DIM  # where perceive's path part and rays begin
 SETS = ("teacher", "teacher_path", "teacher_ranges", "student_ranges", "student")
@@ -43,6 +44,7 @@ def input_sets(teacher: torch.Tensor, own: torch.Tensor, observation: Mapping[st
             or int(observation.get("nearest", 0) or 0):
         raise ValueError(f"env.observation={dict(observation)!r}: the probe reads a teacher observing 'perceive' "
                          f"with its path and no nearest points")
+    own = own[:, :STATE_LAYOUT["next_target"][1]]  # what a student knows without a floor plan (never its route)
     rays = teacher[:, PATH_PART:]
     return {"teacher": teacher, "teacher_path": teacher[:, :PATH_PART],
             "teacher_ranges": torch.cat((teacher[:, :OWN_PART], rays), 1),

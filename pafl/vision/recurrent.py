@@ -63,7 +63,7 @@ class RecurrentStudentPolicy(StudentPolicy):
         return torch.zeros(self.rnn_num_layers, n, self.rnn_hidden_dim, device=device)
 
     def step(self, z: torch.Tensor, state: torch.Tensor, h: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Raw z ``(N, latent)``, state ``(N, 22)``, hidden ``(layers, N, H)`` -> actions ``(N, 4)``, next hidden."""
+        """Raw z ``(N, latent)``, state ``(N, 32)``, hidden ``(layers, N, H)`` -> actions ``(N, 4)``, next hidden."""
         out, h_next = self.rnn(self.features(z, state).unsqueeze(0), h)
         return self.mlp(out.squeeze(0)), h_next
 
@@ -72,7 +72,7 @@ class RecurrentStudentPolicy(StudentPolicy):
                         "sequence(...) or actor()")
 
     def forward(self, x: torch.Tensor, state: torch.Tensor, h: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
-        """Inputs in [0, 1] ``(N, 1, H, W)``, state ``(N, 22)``, hidden ``(layers, N, H)`` -> ``(action, h_next)``."""
+        """Inputs in [0, 1] ``(N, 1, H, W)``, state ``(N, 32)``, hidden ``(layers, N, H)`` -> ``(action, h_next)``."""
         return self.step(self.encoder(x), state, h)
 
     def act(self, obs) -> torch.Tensor:
@@ -80,7 +80,7 @@ class RecurrentStudentPolicy(StudentPolicy):
 
     def sequence(self, z: torch.Tensor, state: torch.Tensor, starts: torch.Tensor,
                  h: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
-        """Raw z ``(T, B, latent)``, state ``(T, B, 22)``, episode starts ``(T, B)`` (bool), hidden ``(layers, B, H)``
+        """Raw z ``(T, B, latent)``, state ``(T, B, 32)``, episode starts ``(T, B)`` (bool), hidden ``(layers, B, H)``
         (None: zeros) -> actions ``(T, B, 4)`` and the hidden state after the last step. The hidden state is
         zeroed before each step flagged in ``starts``."""
         t_len, b = starts.shape

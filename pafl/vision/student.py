@@ -1,13 +1,15 @@
 """The vision student: frozen encoder -> normalised z ⊕ vehicle state -> MLP -> the teacher's 4 actions.
 
-Inputs are the env's groups ``depth`` ``(N, 1, H, W)`` (z-depth, metres) and ``student`` ``(N, 22)``:
+Inputs are the env's groups ``depth`` ``(N, 1, H, W)`` (z-depth, metres) and ``student`` ``(N, 32)``:
 what the vehicle knows without a map (:data:`STATE_LAYOUT`). ``inputs`` picks the parts the MLP sees:
 the paper's ``(velocity, rotation)`` (v, R(q)), optionally ``body_rates`` (gyro), ``last_action``
 (the policy's own previous command) and ``next_target`` (the next waypoint or gate, else the goal, relative
 to the vehicle: what a navigation stack gives a student that flies several cases of a world; a departure
-from the paper's per-case students, docs/vision.md). ``z``, v and omega are normalised with statistics fitted once on
-teacher-flown frames (:meth:`StudentPolicy.fit_normaliser`); R(q) and the last action enter as they are.
-The output lives in the teacher's action space (the env clamps it to [-1, 1]).
+from the paper's per-case students, docs/vision.md) and ``route`` (where a floor plan's guiding path runs: γ(t),
+the path point and tangent, the progress; only with ``world.route_around=structure``, checked by the vision
+pipeline, since a path planned around every obstacle would tell them). ``z``, v and omega are normalised with
+statistics fitted once on teacher-flown frames (:meth:`StudentPolicy.fit_normaliser`); R(q) and the last
+action enter as they are. The output lives in the teacher's action space (the env clamps it to [-1, 1]).
 
 Students are registry entries (``STUDENTS``: ``mlp`` here, ``gru`` in :mod:`pafl.vision.recurrent`), built
 from ``encoder, latent_dim, max_range`` and their YAML parameters. A recurrent one carries a hidden state
@@ -43,8 +45,9 @@ STATE_LAYOUT = {  # part of the "student" group -> (start, stop, normalised)
     "body_rates": (12, 15, True),  # rad/s, body frame
     "last_action": (15, 19, False),
     "next_target": (19, 22, True),  # m, world frame: next waypoint/gate (else the goal) minus the position
+    "route": (22, 32, True),  # world frame: γ(t) - p, path point - p (m), tangent, progress fraction
 }
-STATE_DIM = 22
+STATE_DIM = 32
 PAPER_INPUTS = ("velocity", "rotation")
 
 
@@ -127,7 +130,7 @@ class StudentPolicy(nn.Module):
 
     @torch.no_grad()
     def fit_normaliser(self, z: torch.Tensor, state: torch.Tensor, min_std: float = 1e-3) -> None:
-        """Set the statistics from ``(M, latent_dim)`` embeddings and ``(M, 22)`` states (only the
+        """Set the statistics from ``(M, latent_dim)`` embeddings and ``(M, 32)`` states (only the
         parts marked normalised in :data:`STATE_LAYOUT` get them; the others keep mean 0, std 1)."""
         self.z_mean.copy_(z.mean(0))
         self.z_std.copy_(z.std(0).clamp(min=min_std))
@@ -142,17 +145,17 @@ class StudentPolicy(nn.Module):
             return self.encoder(x)
 
     def features(self, z: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
-        """Raw z ``(N, latent_dim)`` and state ``(N, 22)`` -> the MLP's input."""
+        """Raw z ``(N, latent_dim)`` and state ``(N, 32)`` -> the MLP's input."""
         zn = (z - self.z_mean) / self.z_std
         sn = ((state - self.s_mean) / self.s_std).index_select(1, self.columns)
         return torch.cat((zn, sn), dim=-1)
 
     def head(self, z: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
-        """Raw z ``(N, latent_dim)`` and state ``(N, 22)`` -> actions ``(N, 4)``."""
+        """Raw z ``(N, latent_dim)`` and state ``(N, 32)`` -> actions ``(N, 4)``."""
         return self.mlp(self.features(z, state))
 
     def forward(self, x: torch.Tensor, state: torch.Tensor) -> torch.Tensor:
-        """Inputs in [0, 1] ``(N, 1, H, W)`` and state ``(N, 22)`` -> actions ``(N, 4)``."""
+        """Inputs in [0, 1] ``(N, 1, H, W)`` and state ``(N, 32)`` -> actions ``(N, 4)``."""
         return self.head(self.encoder(x), state)
 
     def act(self, obs: TensorDict) -> torch.Tensor:
@@ -161,29 +164,29 @@ class StudentPolicy(nn.Module):
 
     def sequence(self, z: torch.Tensor, state: torch.Tensor, starts: torch.Tensor,
                  h: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor | None]:
-        """Raw z ``(T, B, latent)``, state ``(T, B, 22)``, episode starts ``(T, B)`` -> actions ``(T, B, 4)``
+        """Raw z ``(T, B, latent)``, state ``(T, B, 32)``, episode starts ``(T, B)`` -> actions ``(T, B, 4)``
         and the carried state (None here: a feed-forward student acts on each step alone)."""
         return self.head(z, state), None
 
     def preprocess(self, depth_m: torch.Tensor, vel: torch.Tensor, quat: torch.Tensor,
                    omega: torch.Tensor | None = None, last_action: torch.Tensor | None = None,
-                   next_target: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
+                   next_target: torch.Tensor | None = None,
+                   route: torch.Tensor | None = None) -> tuple[torch.Tensor, torch.Tensor]:
         """One camera frame and vehicle state -> network inputs (the deployment pre-processing).
 
         Args:
             depth_m: ``(H, W)`` z-depth in metres. vel: ``(3,)`` m/s, world frame. quat: ``(4,)`` ``(w, x, y, z)``.
             omega: ``(3,)`` rad/s body rates (None: zeros). last_action: ``(4,)`` (None: zeros).
             next_target: ``(3,)`` m, the next waypoint/goal minus the position, world frame (None: zeros).
+            route: ``(10,)``: γ(t) - p, path point - p, tangent (world frame), progress fraction (None: zeros).
 
         Returns:
-            ``x (1, 1, H, W)`` in [0, 1] and ``state (1, 22)``.
+            ``x (1, 1, H, W)`` in [0, 1] and ``state (1, 32)``.
         """
         x = depth_to_input(depth_m, self.max_range).view(1, 1, *depth_m.shape)
-        omega = torch.zeros(3) if omega is None else omega
-        last_action = torch.zeros(4) if last_action is None else last_action
-        next_target = torch.zeros(3) if next_target is None else next_target
-        state = torch.cat((vel.view(1, 3), quat_to_matrix(quat.view(1, 4)).view(1, 9), omega.view(1, 3),
-                           last_action.view(1, 4), next_target.view(1, 3)), dim=-1)
+        parts = [(omega, 3), (last_action, 4), (next_target, 3), (route, 10)]
+        state = torch.cat((vel.view(1, 3), quat_to_matrix(quat.view(1, 4)).view(1, 9),
+                           *(torch.zeros(1, k) if v is None else v.view(1, k) for v, k in parts)), dim=-1)
         return x, state
 
 
@@ -219,17 +222,18 @@ class StudentActor:
 
 def preprocess_numpy(depth_m: np.ndarray, vel: np.ndarray, quat: np.ndarray, max_range: float,
                      omega: np.ndarray | None = None, last_action: np.ndarray | None = None,
-                     next_target: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+                     next_target: np.ndarray | None = None,
+                     route: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """:meth:`StudentPolicy.preprocess` in numpy (for exported policies run outside torch)."""
     x = np.nan_to_num(depth_m / np.float32(max_range), nan=1.0).clip(0.0, 1.0).astype(np.float32)
     w, qx, qy, qz = (float(v) for v in quat)
     rot = np.array([1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - w * qz), 2 * (qx * qz + w * qy),
                     2 * (qx * qy + w * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - w * qx),
                     2 * (qx * qz - w * qy), 2 * (qy * qz + w * qx), 1 - 2 * (qx * qx + qy * qy)], dtype=np.float32)
+    parts = [(omega, 3), (last_action, 4), (next_target, 3), (route, 10)]
     state = np.concatenate((np.asarray(vel, dtype=np.float32), rot,
-                            np.zeros(3, np.float32) if omega is None else np.asarray(omega, dtype=np.float32),
-                            np.zeros(4, np.float32) if last_action is None else np.asarray(last_action, np.float32),
-                            np.zeros(3, np.float32) if next_target is None else np.asarray(next_target, np.float32)))
+                            *(np.zeros(k, np.float32) if v is None else np.asarray(v, np.float32).reshape(k)
+                              for v, k in parts)))
     return x.reshape(1, 1, *depth_m.shape), state[None]
 
 
@@ -269,8 +273,8 @@ def is_student_checkpoint(path: str | Path) -> bool:
 
 
 def _with_full_state_stats(state_dict: dict[str, torch.Tensor]) -> dict[str, torch.Tensor]:
-    """Students saved before ``next_target`` joined the state (19 parts) get its statistics as mean 0, std 1:
-    they never select it, so their actions do not change."""
+    """Students saved before ``next_target`` (19 numbers) or ``route`` (22) joined the state get the statistics of
+    the missing parts as mean 0, std 1: they never select them, so their actions do not change."""
     out = dict(state_dict)
     for key, fill in (("s_mean", 0.0), ("s_std", 1.0)):
         v = out.get(key)

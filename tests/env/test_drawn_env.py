@@ -119,3 +119,21 @@ def test_a_forest_has_no_route_but_its_targets():
     env = build_env(_cfg(), num_envs=3)
     assert env._route is None
     torch.testing.assert_close(env.next_route(), env.next_target())
+
+
+def test_the_students_route_is_the_teachers_guiding_path_in_the_world_frame():
+    """The student group's route (γ - p, path point - p, tangent, progress) holds the numbers of the state teacher's
+    path part, world frame, with the same path search; the tangent is a unit vector."""
+    from pafl.sensors import attach_camera
+
+    cfg = _cfg("world=drawn_rooms", "world.route_around=structure", "sensor=depth", "env.obs_frame=world")
+    env = build_env(cfg, num_envs=4)
+    attach_camera(env, cfg)
+    env.reset()
+    for _ in range(3):
+        env.step(env.dyn.hover_action(4))
+    obs = env.get_observations()
+    teacher, route = obs["teacher"], obs["student"][:, 22:]
+    torch.testing.assert_close(route, teacher[:, 25:35])  # state: p v R omega action target, then these
+    torch.testing.assert_close(route[:, 6:9].norm(dim=-1), torch.ones(4))
+    assert ((route[:, 9] >= 0) & (route[:, 9] <= 1)).all()

@@ -46,3 +46,16 @@ def test_more_layouts_than_the_split_holds_is_refused():
 
     with pytest.raises(ValueError, match=r"--layouts 500: the test split holds 128 layouts"):
         heldout_bank(compose(["world=drawn_forest"])["world"], count=500)
+
+
+def test_a_policy_flies_the_test_layouts_on_the_paths_it_learnt_on():
+    """A drawn-world run routed around its structure flies the family's test layouts with paths around the walls
+    only; a run of the family's default and a fixed-map run keep the family's section."""
+    from pafl.cli.common import compose
+    from pafl.eval.generalise import policy_world
+
+    family = compose(["world=drawn_rooms"])["world"]
+    routed = policy_world(family, compose(["world=drawn_rooms", "world.route_around=structure"]))
+    assert routed == {**family, "route_around": "structure"} and family["route_around"] == "all"
+    assert policy_world(family, compose(["world=drawn_rooms"])) == family
+    assert policy_world(family, compose(["world=office"])) == family

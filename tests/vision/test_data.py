@@ -40,8 +40,8 @@ def test_store_round_trip(tmp_path):
 
 
 def test_size_estimate():
-    # depth 1*48*64*2 + (22 + 35 + 7 + 4 + 4)*4 + 2 bytes
-    assert bytes_per_record(record_fields(48, 64)) == 6144 + 288 + 2
+    # depth 1*48*64*2 + (32 + 35 + 7 + 4 + 4)*4 + 2 bytes
+    assert bytes_per_record(record_fields(48, 64)) == 6144 + 328 + 2
     assert human_bytes(512) == "512 B" and human_bytes(6422) == "6.3 KB" and human_bytes(3 * 1024 ** 2) == "3.0 MB"
 
 

@@ -96,3 +96,17 @@ def test_a_student_may_distil_on_fewer_training_layouts_than_its_teacher(tmp_pat
     del run["world"]["route_around"]
     (tmp_path / "config.yaml").write_text(yaml.safe_dump(run))
     teacher_config(cfg, tmp_path / "model_0.pt")
+
+
+@pytest.mark.parametrize("world", [("world=drawn_rooms",), ("world=columns",)])
+def test_a_student_is_told_the_route_only_of_a_floor_plan(world):
+    """student.inputs with route: refused where the guiding path was planned around every obstacle (a fixed map, a
+    drawn bank's default), taken on a bank routed around its structure."""
+    from pafl.vision.pipeline import check_route_input
+
+    route = "student=mlp", "student.inputs=[velocity,rotation,next_target,route]"
+    with pytest.raises(ValueError, match=r"student.inputs: 'route' tells the student the guiding path.*"
+                                         r"world.route_around=structure"):
+        check_route_input(copy.deepcopy(composed(*world, *route)))
+    if world == ("world=drawn_rooms",):
+        check_route_input(copy.deepcopy(composed(*world, *route, "world.route_around=structure")))

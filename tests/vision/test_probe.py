@@ -11,6 +11,7 @@ import yaml
 from pafl.cli import probe as probe_cli
 from pafl.vision.data import FrameStore, record_fields
 from pafl.vision.probe import PATH_PART, input_sets, probe_inputs
+from pafl.vision.student import STATE_DIM
 
 RAYS, VEHICLES, STEPS = 8, 32, 64
 PERCEIVE = {"name": "perceive", "azimuths": RAYS, "elevations_deg": [0.0]}
@@ -22,7 +23,7 @@ def _store(root):
     teacher = rng.normal(size=(n, PATH_PART + RAYS)).astype(np.float32)
     label = np.tanh(teacher[:, 22:26])  # the labels read γ(t) - p and the path point: the path only
     store = FrameStore.create(root / "data", record_fields(4, 4, PATH_PART + RAYS))
-    store.write_shard({"depth": np.zeros((n, 1, 4, 4)), "student": rng.normal(size=(n, 22)), "teacher": teacher,
+    store.write_shard({"depth": np.zeros((n, 1, 4, 4)), "student": rng.normal(size=(n, STATE_DIM)), "teacher": teacher,
                        "pose": np.zeros((n, 7)), "teacher_action": label, "action": label,
                        "from_student": np.zeros(n), "done": np.zeros(n)},
                       meta={"collection": 0, "num_envs": VEHICLES})

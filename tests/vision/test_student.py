@@ -83,11 +83,13 @@ def test_preprocess_torch_and_numpy_agree(tiny_student):
     assert np.allclose(x.numpy(), xn) and np.allclose(s.numpy(), sn, atol=1e-6)
     assert xn[0, 0, 0, 0] == 1.0 and xn.min() >= 0.0 and xn.max() <= 1.0
     assert np.array_equal(sn[0, 12:19], np.concatenate((w, a)))
-    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0)[1][0, 12:], np.zeros(10))
+    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0)[1][0, 12:], np.zeros(STATE_DIM - 12))
     tgt = np.array([4.0, -1.0, 0.5], np.float32)  # the next waypoint relative to the vehicle
-    _, st = student.preprocess(*(torch.from_numpy(v) for v in (depth, vel, q, w, a, tgt)))
-    assert np.array_equal(st.numpy()[0, 19:], tgt)
-    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0, w, a, tgt)[1][0, 19:], tgt)
+    route = np.arange(10, dtype=np.float32)  # γ - p, path point - p, tangent, progress
+    _, st = student.preprocess(*(torch.from_numpy(v) for v in (depth, vel, q, w, a, tgt, route)))
+    assert np.array_equal(st.numpy()[0, 19:], np.concatenate((tgt, route)))
+    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0, w, a, tgt, route)[1][0, 19:], st.numpy()[0, 19:])
+    assert np.array_equal(preprocess_numpy(depth, vel, q, 10.0, w, a, tgt)[1][0, 22:], np.zeros(10))
 
 
 def test_checkpoint_round_trip_and_kind(tiny_student, tiny_env, tmp_path):
