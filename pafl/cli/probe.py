@@ -17,14 +17,15 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(prog="python -m pafl.cli.probe", description=__doc__.splitlines()[0])
     ap.add_argument("run", help="a pafl-vision run dir (its data/ and config.yaml)")
     ap.add_argument("--epochs", type=int, default=5, help="passes of each probe over the training records")
-    ap.add_argument("--sets", nargs="+", default=list(SETS), help=f"input sets (default: all of {', '.join(SETS)})")
+    ap.add_argument("--sets", nargs="+", default=None,
+                    help=f"input sets (default: every one of {', '.join(SETS)} the run's frames give)")
     ap.add_argument("--out", default=None, help="write the probes as JSON here")
     args = ap.parse_args(argv)
     run = Path(args.run)
     try:
         store = FrameStore(run / "data")
         observation = (load_run_config(run).get("env") or {}).get("observation") or {}
-        probes = probe_inputs(store, observation, tuple(args.sets), args.epochs)
+        probes = probe_inputs(store, observation, None if args.sets is None else tuple(args.sets), args.epochs)
     except USER_ERRORS as e:
         raise report_error("probe", e) from None
     results = run / "results.json"

@@ -37,6 +37,7 @@ def test_labels_of_the_path_are_predicted_by_the_path_alone(tmp_path):
     assert p["teacher_path"]["heldout_mse"] < 0.3 * p["student"]["heldout_mse"]
     assert p["teacher"]["heldout_mse"] < 0.3 * p["student_ranges"]["heldout_mse"]
     assert p["teacher_ranges"]["heldout_mse"] > 2 * p["teacher_path"]["heldout_mse"]  # no path: no labels
+    assert p["student_route"]["inputs"] == STATE_DIM  # the frames hold the route: the student's state with it
 
 
 def test_the_cli_prints_and_writes_the_probes(tmp_path, capsys):
@@ -56,5 +57,6 @@ def test_bad_input_is_one_message(tmp_path):
         probe_inputs(store, PERCEIVE, sets=("rays",))
     with pytest.raises(ValueError, match="env.observation=.*'perceive' with its path"):
         input_sets(torch.zeros(2, 35), torch.zeros(2, 22), {"name": "state"})
+    assert "student_route" not in input_sets(torch.zeros(2, PATH_PART + RAYS), torch.zeros(2, 22), PERCEIVE)
     with pytest.raises(ValueError, match="env.observation=.*'perceive' with its path"):
         input_sets(torch.zeros(2, 30), torch.zeros(2, 22), {**PERCEIVE, "path": False})
