@@ -25,7 +25,7 @@ table1:
       pafl's own, and Office is a stand-in map (docs/worlds.md).
 generalise:
   title: Policies on layouts they have never seen (drawn worlds)
-  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 9 min 22 s wall here beside one distillation (test paths cached)"
+  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 12 min 25 s wall here beside one training (test paths cached)"
   notes:
     - >-
       The test layouts (seeds 200000-200127 of each family) are never trained on; the teachers trained on seeds
@@ -37,12 +37,11 @@ generalise:
       polish stage: 93 % on validation) and 86.3 % (k_pa = 0) at 1.54 and 1.48 x (configs/recipe/forest/). The rooms
       teachers pass the second family's bar (90 %): 95.7 % (PA), 94.9 % (k_pa = 0), and the hard-wired yaw teacher
       (env.action=yaw_to_velocity, recipe rooms/teacher_yaw) 91.4 %. Rooms' time / PMM is against the straight-line
-      bound, which passes through the walls.
-    - >-
-      The rooms vision students (recipes rooms/student_pa, rooms/student_nonpa: DAgger over the 512 training
+      bound, which passes through the walls. The rooms vision students (recipes rooms/student_pa, rooms/student_nonpa: DAgger over the 512 training
       layouts, 256 vehicles a round, the best of 10 rounds on the validation layouts kept) fly 66.8 % (PA) and
-      68.4 % (k_pa = 0) of the unseen rooms, short of the issue's 85 %; no forest student is shipped (findings.md). Table III over 3
-      distillation seeds per row is the next section.
+      68.4 % (k_pa = 0) of the unseen rooms. Told the floor plan's route (rooms/student_route, from teacher_route,
+      whose guiding paths keep clear of the walls only, world.route_around=structure) the PA student flies 89.8 %,
+      past the issue's 85 %. No forest student is shipped (findings.md). Table III is the next section.
     - >-
       The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here with
       one training beside it, 28-55 s beside two distillations),
