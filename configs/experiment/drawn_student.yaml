@@ -3,8 +3,9 @@
 # that perceives (configs/recipe/<family>/teacher_pa.yaml) over the training layouts of world.splits (a new layout
 # at every reset), validated after every round and evaluated on the validation layouts; pafl-generalise flies it on
 # the test layouts. It sees what the Table I students see (depth, v, R(q), body rates, last action and the next
-# target relative to the vehicle), never the obstacles, the path or its world position. Its recipes:
-# configs/recipe/<family>/student_pa.yaml, student_nonpa.yaml (`pafl-vision recipe=rooms/student_pa`).
+# target relative to the vehicle), never the obstacles, the path or its world position; rooms/student_route adds the
+# route of a floor plan's path (input `route`, world.route_around=structure only). Its recipes:
+# configs/recipe/<family>/student_*.yaml (`pafl-vision recipe=rooms/student_pa`).
 defaults:
   - override /world: drawn_rooms
   - override /quad: planner
