@@ -442,7 +442,7 @@ class FlightEnv(VecEnv):
         pts, tan = self.path.point_and_tangent_at(torch.stack((self.gamma_s, self.s), 1), self.case_arg)  # (N, 2, 3)
         return pts[:, 0], pts[:, 1], tan[:, 1], (self.s / self._path_length())[:, None]
 
-    def _sensor_obs(self, route: tuple[torch.Tensor, ...] | None = None) -> dict[str, torch.Tensor]:
+    def _sensor_obs(self, route: tuple[torch.Tensor, ...]) -> dict[str, torch.Tensor]:
         """``"depth"`` ``(N, 1, H, W)`` z-depth (m) of the sensor; ``"student"`` ``(N, 32)``: what a vehicle
         knows without a map: v (world frame, m/s), R(q) row-major, omega (body frame, rad/s), last action, and
         what a navigation stack gives it: the next waypoint/gate (the goal once all are passed) relative to the
@@ -455,7 +455,7 @@ class FlightEnv(VecEnv):
         frames = (self.sensor.render(st.pos, st.quat) if self._slot_layout is None
                   else self.sensor.render(st.pos, st.quat, layout=self.layout))
         depth = torch.as_tensor(frames, device=self.device, dtype=torch.float32)
-        gamma, on_path, tangent, progress = self._path_here() if route is None else route
+        gamma, on_path, tangent, progress = route  # :meth:`_path_here`, shared with the teacher's group
         own = torch.cat((st.vel, quat_to_matrix(st.quat).reshape(-1, 9), st.omega, self.last_action,
                          self.next_route() - st.pos, gamma - st.pos, on_path - st.pos, tangent, progress), -1)
         return {"depth": depth.unsqueeze(1), "student": own}

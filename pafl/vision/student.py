@@ -48,6 +48,8 @@ STATE_LAYOUT = {  # part of the "student" group -> (start, stop, normalised)
     "route": (22, 32, True),  # world frame: γ(t) - p, path point - p (m), tangent, progress fraction
 }
 STATE_DIM = 32
+# the parts after v and R(q), in layout order: what preprocess takes as optional arguments (None: zeros)
+OPTIONAL_PARTS = ("body_rates", "last_action", "next_target", "route")
 PAPER_INPUTS = ("velocity", "rotation")
 
 
@@ -184,7 +186,7 @@ class StudentPolicy(nn.Module):
             ``x (1, 1, H, W)`` in [0, 1] and ``state (1, 32)``.
         """
         x = depth_to_input(depth_m, self.max_range).view(1, 1, *depth_m.shape)
-        parts = [(omega, 3), (last_action, 4), (next_target, 3), (route, 10)]
+        parts = zip((omega, last_action, next_target, route), _widths())
         state = torch.cat((vel.view(1, 3), quat_to_matrix(quat.view(1, 4)).view(1, 9),
                            *(torch.zeros(1, k) if v is None else v.view(1, k) for v, k in parts)), dim=-1)
         return x, state
@@ -230,11 +232,16 @@ def preprocess_numpy(depth_m: np.ndarray, vel: np.ndarray, quat: np.ndarray, max
     rot = np.array([1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - w * qz), 2 * (qx * qz + w * qy),
                     2 * (qx * qy + w * qz), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - w * qx),
                     2 * (qx * qz - w * qy), 2 * (qy * qz + w * qx), 1 - 2 * (qx * qx + qy * qy)], dtype=np.float32)
-    parts = [(omega, 3), (last_action, 4), (next_target, 3), (route, 10)]
+    parts = zip((omega, last_action, next_target, route), _widths())
     state = np.concatenate((np.asarray(vel, dtype=np.float32), rot,
                             *(np.zeros(k, np.float32) if v is None else np.asarray(v, np.float32).reshape(k)
                               for v, k in parts)))
     return x.reshape(1, 1, *depth_m.shape), state[None]
+
+
+def _widths() -> list[int]:
+    """The widths of :data:`OPTIONAL_PARTS` in the ``student`` group."""
+    return [STATE_LAYOUT[k][1] - STATE_LAYOUT[k][0] for k in OPTIONAL_PARTS]
 
 
 def build_student(name: str, encoder: nn.Module, latent_dim: int, max_range: float, **params: Any) -> StudentPolicy:
