@@ -21,6 +21,11 @@ import matplotlib.pyplot as plt
 from pafl.eval.stats import t_interval, wilson_interval
 from pafl.eval.table3 import TEACHER_ROWS, Job, plan_jobs
 
+# the rows of the study's tables, in order: each camera's students and teachers, then the route rows
+STUDY_ORDER = ("student_nonpa", "student_pa", "state_nonpa", "teacher_pa", "student_yaw", "teacher_yaw",
+               "student_nonpa_route", "student_route", "state_nonpa_route", "teacher_route", "student_yaw_route",
+               "teacher_yaw_route")
+
 HFOVS = (60.0, 90.0, 120.0)
 PITCHES = (0.0, 45.0)
 
@@ -60,7 +65,7 @@ def study_rows(rows: list[dict[str, Any]], cameras: dict[str, tuple[float, float
     the per-seed rates (t interval)."""
     out = []
     for variant in dict.fromkeys(r["variant"] for r in rows):
-        for policy in ("student_nonpa", "student_pa", "state_nonpa", "teacher_pa", "student_yaw", "teacher_yaw"):
+        for policy in STUDY_ORDER:
             group = [r for r in rows if r["variant"] == variant and r["policy"] == policy]
             if not group:
                 continue
@@ -91,14 +96,27 @@ def markdown(srows: list[dict[str, Any]]) -> str:
     return "\n".join(lines) + "\n"
 
 
+# (colour, label) of each student's line and each teacher's reference line; the route rows (told the floor plan's
+# route, on walls-only guiding paths) in colours of their own
+STUDENT_STYLES = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student"),
+                  "student_yaw": ("tab:green", "hard-wired yaw student"),
+                  "student_route": ("tab:purple", "PA route student"),
+                  "student_nonpa_route": ("tab:red", "k_pa = 0 route student"),
+                  "student_yaw_route": ("tab:olive", "hard-wired yaw route student")}
+TEACHER_STYLES = {"teacher_pa": ("tab:blue", "PA teacher"), "state_nonpa": ("tab:orange", "k_pa = 0 teacher"),
+                  "teacher_yaw": ("tab:green", "hard-wired yaw teacher"),
+                  "teacher_route": ("tab:purple", "PA route teacher"),
+                  "state_nonpa_route": ("tab:red", "k_pa = 0 route teacher"),
+                  "teacher_yaw_route": ("tab:olive", "hard-wired yaw route teacher")}
+
+
 def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
     """Student success against horizontal field of view: PA and k_pa = 0, one line per mount pitch, with the
     pooled flights' Wilson interval as error bars."""
     matplotlib.use("Agg")
 
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    styles = {"student_pa": ("tab:blue", "PA student"), "student_nonpa": ("tab:orange", "k_pa = 0 student"),
-              "student_yaw": ("tab:green", "hard-wired yaw student")}
+    styles = {p: v for p, v in STUDENT_STYLES.items() if any(r["policy"] == p for r in srows)}
     pitches = sorted({r["pitch_deg"] for r in srows})
     n_series = len(styles) * len(pitches)
     lows = [100.0]
@@ -118,9 +136,7 @@ def plot(srows: list[dict[str, Any]], path: Path, title: str) -> Path:
             ax.errorbar(x, y, yerr=[[a - b for a, b in zip(y, lo)], [b - a for a, b in zip(y, hi)]], color=colour,
                         marker=marker, linestyle=dash, capsize=3, label=f"{label}, pitch {pitch:g}°")
     # the state teachers see no camera: one rate each, drawn as a reference
-    for policy, colour, label in (("teacher_pa", "tab:blue", "PA teacher"), ("state_nonpa", "tab:orange",
-                                                                           "k_pa = 0 teacher"),
-                                  ("teacher_yaw", "tab:green", "hard-wired yaw teacher")):
+    for policy, (colour, label) in TEACHER_STYLES.items():
         group = [r for r in srows if r["policy"] == policy]
         if group:
             rate = 100 * sum(r["successes"] for r in group) / sum(r["flights"] for r in group)

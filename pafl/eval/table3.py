@@ -37,12 +37,28 @@ STUDENT_EXPERIMENTS = {"columns": "columns_student_all", "office": "office_stude
 TEACHER_ROWS = ("state_nonpa", "teacher_pa")
 # drawn families (assets/generalise.yaml): their students distil by the recipe configs/recipe/<family>/<student>.yaml
 DRAWN_FAMILIES = ("forest", "rooms")
-DRAWN_ROWS = (*TEACHER_ROWS, "teacher_yaw")  # the hard-wired yaw baseline's teacher, where shipped
-STUDENT_OF = {"state_nonpa": "student_nonpa", "teacher_pa": "student_pa", "teacher_yaw": "student_yaw"}
+# the hard-wired yaw baseline's teacher, and the three teachers on guiding paths planned around the walls only
+# (world.route_around=structure), whose students are also told that route (student input ``route``), where shipped
+ROUTE_ROWS = ("state_nonpa_route", "teacher_route", "teacher_yaw_route")
+DRAWN_ROWS = (*TEACHER_ROWS, "teacher_yaw", *ROUTE_ROWS)
+STUDENT_OF = {"state_nonpa": "student_nonpa", "teacher_pa": "student_pa", "teacher_yaw": "student_yaw",
+              "state_nonpa_route": "student_nonpa_route", "teacher_route": "student_route",
+              "teacher_yaw_route": "student_yaw_route"}
 PAPER_NAMES = {"state_nonpa": "non-PA state (teacher)", "student_nonpa": "non-PA vision (student)",
                "teacher_pa": "PA state (teacher)", "student_pa": "PA vision (student)",
-               "teacher_yaw": "hard-wired yaw state (teacher)", "student_yaw": "hard-wired yaw vision (student)"}
-POLICY_ORDER = ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa", "teacher_yaw", "student_yaw")
+               "teacher_yaw": "hard-wired yaw state (teacher)", "student_yaw": "hard-wired yaw vision (student)",
+               "state_nonpa_route": "non-PA state, route (teacher)",
+               "student_nonpa_route": "non-PA vision, route (student)",
+               "teacher_route": "PA state, route (teacher)", "student_route": "PA vision, route (student)",
+               "teacher_yaw_route": "hard-wired yaw state, route (teacher)",
+               "student_yaw_route": "hard-wired yaw vision, route (student)"}
+POLICY_ORDER = ("state_nonpa", "student_nonpa", "teacher_pa", "student_pa", "teacher_yaw", "student_yaw",
+                "state_nonpa_route", "student_nonpa_route", "teacher_route", "student_route",
+                "teacher_yaw_route", "student_yaw_route")
+ROUTE_STUDENTS = tuple(STUDENT_OF[r] for r in ROUTE_ROWS)
+# each PA student and the students it is set against in world_summary: (its k_pa = 0 one, its hard-wired yaw one)
+COMPARISONS = {"student_pa": ("student_nonpa", "student_yaw"),
+               "student_route": ("student_nonpa_route", "student_yaw_route")}
 
 
 @dataclass(frozen=True)
@@ -99,8 +115,8 @@ def plan_jobs(manifest: dict[str, dict[str, Path]], worlds: Iterable[str], seeds
             raise ValueError(f"table3: world {world!r} has no student experiment; choose from "
                              f"{', '.join((*STUDENT_EXPERIMENTS, *DRAWN_FAMILIES))}")
         if not drawn and set(rows) - set(TEACHER_ROWS):
-            raise ValueError(f"table3: {world}: the hard-wired yaw row (teacher_yaw) is a drawn family's "
-                             f"({', '.join(DRAWN_FAMILIES)})")
+            raise ValueError(f"table3: {world}: the rows {' '.join(r for r in rows if r not in TEACHER_ROWS)} are a "
+                             f"drawn family's ({', '.join(DRAWN_FAMILIES)})")
         shipped = manifest.get(world, {})
         missing = [r for r in (*TEACHER_ROWS, *rows) if r not in shipped]
         if missing:
@@ -366,8 +382,9 @@ def markdown(rows: list[dict[str, Any]]) -> str:
 def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
     """A line per (variant, world) and policy with every case pooled: ``successes``/``flights`` and their Wilson
     interval, the mean over seeds of each seed's success over the cases with its t interval; and, per
-    (variant, world), ``pa_minus_nonpa``: the PA student's pooled rate minus the non-PA student's, with Newcombe's
-    interval (flights treated as independent, which seeds only approximate)."""
+    (variant, world) and PA student (:data:`COMPARISONS`), ``pa_minus_nonpa``: its pooled rate minus its non-PA
+    student's, with Newcombe's interval (flights treated as independent, which seeds only approximate), and
+    ``pa_minus_yaw`` likewise against its hard-wired yaw student."""
     out = []
     groups = list(dict.fromkeys((r["variant"], r["world"]) for r in rows))
     for variant, world in groups:
@@ -385,13 +402,13 @@ def world_summary(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
                               "cases": len(rs), "seeds": seeds, "success_per_seed": per_seed, "success_mean": mean,
                               "success_ci95_seeds": [lo, hi], "successes": k, "flights": n,
                               "success_ci95_pooled": [round(wl, 4), round(wh, 4)]}
-        pa, nonpa, yaw = pooled.get("student_pa"), pooled.get("student_nonpa"), pooled.get("student_yaw")
-        if pa and nonpa:
-            pa["pa_minus_nonpa"] = list(difference_interval(pa["successes"], pa["flights"],
-                                                            nonpa["successes"], nonpa["flights"]))
-        if pa and yaw:  # learnt against hard-wired perception awareness
-            pa["pa_minus_yaw"] = list(difference_interval(pa["successes"], pa["flights"],
-                                                          yaw["successes"], yaw["flights"]))
+        for pa_name, others in COMPARISONS.items():
+            pa = pooled.get(pa_name)
+            # the k_pa = 0 student, then learnt against hard-wired perception awareness
+            for key, other in zip(("pa_minus_nonpa", "pa_minus_yaw"), (pooled.get(o) for o in others), strict=True):
+                if pa and other:
+                    pa[key] = list(difference_interval(pa["successes"], pa["flights"],
+                                                       other["successes"], other["flights"]))
         out += pooled.values()
     return out
 
@@ -409,17 +426,18 @@ def summary_markdown(summary: list[dict[str, Any]]) -> str:
         wl, wh = r["success_ci95_pooled"]
         diff = "–"
         where = r["world"] + (f" ({r['variant']})" if r["variant"] else "")
+        told = " told the route" if r["policy"] in ROUTE_STUDENTS else ""
         if "pa_minus_nonpa" in r:
             d, dl, dh = (100 * v for v in r["pa_minus_nonpa"])
             diff = f"{d:+.1f} [{dl:+.1f}, {dh:+.1f}]"
             verdict = ("PA better: reproduced" if dl > 0 else "non-PA better: refuted" if dh < 0
                        else "not distinguishable")
-            verdicts.append(f"{where}: PA student {100 * r['successes'] / r['flights']:.1f} % vs non-PA, {diff} "
+            verdicts.append(f"{where}: PA student{told} {100 * r['successes'] / r['flights']:.1f} % vs non-PA, {diff} "
                             f"points: {verdict} at {r['flights']} flights each.")
         if "pa_minus_yaw" in r:
             d, dl, dh = (100 * v for v in r["pa_minus_yaw"])
             verdict = ("learnt better" if dl > 0 else "hard-wired better" if dh < 0 else "not distinguishable")
-            verdicts.append(f"{where}: learnt PA vs hard-wired yaw student, {d:+.1f} [{dl:+.1f}, {dh:+.1f}] "
+            verdicts.append(f"{where}: learnt PA vs hard-wired yaw student{told}, {d:+.1f} [{dl:+.1f}, {dh:+.1f}] "
                             f"points: {verdict}.")
         seeds = ", ".join(f"{100 * v:.0f}" for v in r["success_per_seed"])
         lines.append(f"| {where} | {r['name']} | {r['cases']} | {seeds} | {100 * r['success_mean']:.1f} "

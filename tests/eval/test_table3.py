@@ -173,7 +173,7 @@ def test_run_study_clears_an_unfinished_run_dir_before_running_it_again(tmp_path
 def _drawn_manifest(tmp_path):
     """A family's shipped teachers: one checkpoint per row."""
     out = {}
-    for row in ("state_nonpa", "teacher_pa", "teacher_yaw"):
+    for row in ("state_nonpa", "teacher_pa", "teacher_yaw", "state_nonpa_route", "teacher_route"):
         d = tmp_path / "assets" / row
         d.mkdir(parents=True)
         (d / "model_10.pt").write_bytes(b"")
@@ -216,8 +216,10 @@ def test_bad_study_input_is_named_before_work(tmp_path):
 
     with pytest.raises(ValueError, match=r"--hfov 180: a horizontal field of view lies in \(0, 180\) degrees"):
         camera_variants([60.0, 180.0], config_dir())
-    with pytest.raises(ValueError, match="the hard-wired yaw row .* is a drawn family's"):
+    with pytest.raises(ValueError, match="the rows teacher_yaw are a drawn family's"):
         plan_jobs({}, ["office"], [0], tmp_path, ["teacher_yaw"])
+    with pytest.raises(ValueError, match="no shipped teacher_yaw_route teacher"):
+        plan_jobs(_drawn_manifest(tmp_path), ["rooms"], [0], tmp_path, ["teacher_route", "teacher_yaw_route"])
 
 
 def test_a_drawn_familys_pooled_case_aggregates_with_the_yaw_row(tmp_path):
@@ -279,3 +281,33 @@ def test_a_drawn_study_ships_its_evaluations_and_plots_against_the_field_of_view
                       )["cases"][0]["success_rate"] == 0.5
     shipped = [Job("rooms", j.row, 0, Path("t.pt"), tmp_path / "ship" / "rooms" / j.run_dir.name) for j in jobs]
     assert aggregate(shipped)[0] == rows  # the shipped folder aggregates to the same table
+
+
+def test_the_route_rows_distil_by_their_recipes_and_are_compared_among_themselves(tmp_path):
+    """The route students (told the floor plan's route, from teachers on walls-only paths) take their recipes'
+    route settings, and world_summary sets the PA route student against the k_pa = 0 route student, never against
+    a student of today's inputs."""
+    jobs = plan_jobs(_drawn_manifest(tmp_path / "m"), ["rooms"], [0, 1, 2], tmp_path / "out",
+                     ["teacher_pa", "state_nonpa", "teacher_route", "state_nonpa_route"])
+    route = next(j for j in jobs if j.row == "state_nonpa_route" and j.seed == 1)
+    assert route.run_dir == tmp_path / "out" / "rooms" / "state_nonpa_route_s1"
+    assert "world.route_around=structure" in route.overrides and route.teacher.name == "model_10.pt"
+    assert any(o.startswith("student.inputs=") and "route" in o for o in route.overrides)
+    today = next(j for j in jobs if j.row == "teacher_pa")
+    assert not any("route" in o for o in today.overrides)
+    rates = {"teacher_pa": 0.6, "state_nonpa": 0.6, "teacher_route": 0.9, "state_nonpa_route": 0.7}
+    for job in jobs:
+        for who, rate in (("teacher", 0.95), ("student", rates[job.row])):
+            d = job.run_dir / "eval" / who
+            d.mkdir(parents=True, exist_ok=True)
+            (d / "results.json").write_text(json.dumps({"split": "test", "cases": [{
+                "case": "test", "success_rate": rate, "runs": 1, "flights": 200, "time_mean_s": 2.0, "time_std_s": 0.1,
+                "yaw_error_deg_median": 10.0, "pmm_bound_s": None}]}))
+    summary = world_summary(aggregate(jobs)[0])
+    by = {r["policy"]: r for r in summary}
+    assert by["student_pa"]["pa_minus_nonpa"][0] == pytest.approx(0.0)
+    assert by["student_route"]["pa_minus_nonpa"][0] == pytest.approx(0.2)  # 540/600 - 420/600
+    assert "pa_minus_nonpa" not in by["student_nonpa_route"]
+    md = summary_markdown(summary)
+    assert "rooms: PA student told the route 90.0 % vs non-PA, +20.0 [" in md
+    assert "| rooms | PA vision, route (student) | 1 |" in md
