@@ -94,16 +94,18 @@ generalise: $(STAMP)
 # every student and teacher flown RUNS times per case (default 50; on a drawn family, WORLDS=forest or rooms, once
 # per case of its unseen test layouts); comparison.md/json (mean over seeds with its t interval, pooled Wilson
 # interval) and a wandb Table run in runs/ablation/seeds_<worlds>. Finished seeds are kept (resumes). On a drawn
-# family ROWS may add teacher_yaw (the hard-wired yaw baseline) and HFOV="60 90" a student per field of view
-# (for the rows of HFOV_ROWS only, where given).
+# family ROWS may add teacher_yaw (the hard-wired yaw baseline) and the route rows (state_nonpa_route teacher_route
+# teacher_yaw_route: walls-only guiding paths, students told that route), HFOV="60 90" a student per field of view
+# (for the rows of HFOV_ROWS only, where given); OUT: the study's folder instead.
 SEEDS   ?= 3
 WORLDS  ?= racing_mw
 RUNS    ?=
 ROWS    ?= state_nonpa teacher_pa
 HFOV    ?=
 HFOV_ROWS ?=
+OUT     ?=
 ablation: $(STAMP)
-	$(BIN)/pafl-ablation --seeds $(SEEDS) --worlds $(WORLDS) $(if $(RUNS),--runs $(RUNS)) --rows $(ROWS) $(if $(HFOV),--hfov $(HFOV)) $(if $(HFOV_ROWS),--hfov-rows $(HFOV_ROWS)) --profile $(PROFILE) --launcher $(LAUNCHER)
+	$(BIN)/pafl-ablation --seeds $(SEEDS) --worlds $(WORLDS) $(if $(RUNS),--runs $(RUNS)) --rows $(ROWS) $(if $(HFOV),--hfov $(HFOV)) $(if $(HFOV_ROWS),--hfov-rows $(HFOV_ROWS)) $(if $(OUT),--out $(OUT)) --profile $(PROFILE) --launcher $(LAUNCHER)
 
 # The teachers too: PA teacher vs k_pa = 0 teacher on Racing MW trained in one Hydra multirun, a student from each,
 # then a comparison table. PROFILE=smoke shrinks the budget to minutes; LAUNCHER=joblib trains them side by side.
