@@ -25,7 +25,7 @@ table1:
       pafl's own, and Office is a stand-in map (docs/worlds.md).
 generalise:
   title: Policies on layouts they have never seen (drawn worlds)
-  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 12 min 25 s wall here beside one training (test paths cached)"
+  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 21 min wall here beside two distillations (test paths cached; 12 min 25 s beside one training with four rows fewer)"
   notes:
     - >-
       The test layouts (seeds 200000-200127 of each family) are never trained on; the teachers trained on seeds
@@ -41,7 +41,10 @@ generalise:
       layouts, 256 vehicles a round, the best of 10 rounds on the validation layouts kept) fly 66.8 % (PA) and
       68.4 % (k_pa = 0) of the unseen rooms. Told the floor plan's route (rooms/student_route, from teacher_route,
       whose guiding paths keep clear of the walls only, world.route_around=structure) the PA student flies 89.8 %,
-      past the issue's 85 %. No forest student is shipped (findings.md). Table III is the next section.
+      past the issue's 85 %. On the same walls-only paths the k_pa = 0 and hard-wired yaw teachers (recipes
+      rooms/state_nonpa_route, rooms/teacher_yaw_route; neither met its rule of 3 validations >= 88 %, both ended at
+      1000 iterations) fly 84.4 and 80.1 %, their students told the route 86.7 and 77.7 %. No forest student is
+      shipped (findings.md). Table III is the next sections.
     - >-
       The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here with
       one training beside it, 28-55 s beside two distillations),
