@@ -81,6 +81,21 @@ table3_unseen:
       The hard-wired yaw row (env.action=yaw_to_velocity, its teacher trained by recipe rooms/teacher_yaw) sets
       the yaw rate to turn the camera towards the direction of flight, as DiffPhysDrone and DiffAero do, instead
       of learning it from r_pa.
+table3_route:
+  title: Table III among students told the route
+  folder: table3_route
+  command: "`make ablation SEEDS=3 WORLDS=rooms ROWS=\"state_nonpa_route teacher_route teacher_yaw_route\" OUT=runs/ablation/route` (`pafl-ablation --seeds 3 --worlds rooms --rows state_nonpa_route teacher_route teacher_yaw_route --out runs/ablation/route --ship assets/table3_route`): 3 distillation seeds per teacher row, each student (its recipe, configs/recipe/rooms/student_*_route.yaml) and its teacher flown once on every case of the 128 test layouts"
+  summary_title: Every case pooled
+  notes:
+    - >-
+      The teachers fly guiding paths planned around the walls only (world.route_around=structure), so they must see
+      the furniture the paths cross, and their students are told that route (student input `route`) beside today's
+      inputs; the recipes' camera only (86 degrees wide, tilted up 15 degrees). Each seed-0 student is its recipe's
+      shipped run; seeds 1 and 2 distilled in the study.
+    - >-
+      The PA student's lead is its teacher's: the k_pa = 0 and hard-wired yaw teachers on these paths met no rule
+      of 3 validations >= 88 % in their 1000 iterations, and each student flies within 3 points of its teacher
+      (findings.md).
 camera:
   title: The camera study, Racing MW
   command: "`make camera-study` (`pafl-camera-study --world racing_mw --hfov 60 90 120 --pitch 0 45 --seeds 1 --runs 50`): one student per camera and teacher row, seed 0, 50 flights each"

@@ -22,8 +22,8 @@ tables as a wandb (offline) run grouped by the study's folder. Finished seeds ar
 On a drawn family (``--worlds rooms`` or ``forest``: the shipped teachers of its ``kind: generalise`` manifests) the
 students distil by their recipes and fly the family's unseen test layouts (``--runs`` flights per test case, default
 1); ``--rows`` may add ``teacher_yaw`` (the hard-wired yaw baseline), the route rows (``state_nonpa_route``,
-``teacher_route``, ``teacher_yaw_route``: teachers on walls-only guiding paths, students told that route) and ``--hfov 60 90`` adds a camera per
-horizontal field of view beside the recipe's.
+``teacher_route``, ``teacher_yaw_route``: teachers on walls-only guiding paths, students told that route) and
+``--hfov 60 90`` adds a camera per horizontal field of view beside the recipe's.
 """
 
 from __future__ import annotations
@@ -124,8 +124,9 @@ def main(argv: list[str] | None = None) -> None:
                                                            "drawn family)")
     ap.add_argument("--rows", nargs="+", default=["state_nonpa", "teacher_pa"], metavar="ROW",
                     help="with --seeds: the teacher rows to distil from (state_nonpa, teacher_pa; on a drawn family "
-                         "also teacher_yaw and the route rows state_nonpa_route, teacher_route, teacher_yaw_route); two processes with one row each and the same --out split a study, a "
-                         "last call with both aggregates it")
+                         "also teacher_yaw and the route rows state_nonpa_route, teacher_route, teacher_yaw_route); "
+                         "two processes with one row each and the same --out split a study, a last call with both "
+                         "aggregates it")
     ap.add_argument("--hfov", nargs="+", type=float, default=None, metavar="DEG",
                     help="with --seeds: also a student per horizontal field of view (degrees, in (0, 180)), beside "
                          "the current camera")
