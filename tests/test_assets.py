@@ -21,9 +21,9 @@ MANIFESTS = manifests(ASSETS)
 POLICY_DIRS = [m.parent for m in MANIFESTS if load_manifest(m)["kind"] != "study"]
 
 
-def test_the_tree_ships_the_table1_rows_the_demo_and_the_studies():  # Table III, Table III on unseen layouts, camera
+def test_the_tree_ships_the_table1_rows_the_demo_and_the_studies():  # Table III, on unseen layouts, route, camera
     kinds = [load_manifest(m)["kind"] for m in MANIFESTS]
-    assert kinds.count("table1") == 16 and kinds.count("demo") == 2 and kinds.count("study") == 3
+    assert kinds.count("table1") == 16 and kinds.count("demo") == 2 and kinds.count("study") == 4
 
 
 @pytest.mark.parametrize("manifest", MANIFESTS, ids=lambda p: str(p.parent.relative_to(ASSETS)))
