@@ -43,7 +43,8 @@ generalise:
       whose guiding paths keep clear of the walls only, world.route_around=structure) the PA student flies 89.8 %,
       past the issue's 85 %. On the same walls-only paths the k_pa = 0 and hard-wired yaw teachers (recipes
       rooms/state_nonpa_route, rooms/teacher_yaw_route; neither met its rule of 3 validations >= 88 %, both ended at
-      1000 iterations) fly 84.4 and 80.1 %, their students told the route 86.7 and 77.7 %. No forest student is
+      1000 iterations) fly 84.4 % [79.4-88.3] and 80.1 % [74.8-84.5] of 256 flights, their students told the route
+      86.7 % [82.0-90.3] and 77.7 % [72.2-82.4]. No forest student is
       shipped (findings.md). Table III is the next sections.
     - >-
       The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here with
