@@ -120,11 +120,17 @@ class PathStarts(Curriculum):
             follow the failures as they move on. 0 (the default) draws nothing more.
         focus_lead: a focused start lies a path fraction drawn in [0, focus_lead) before a failure's end.
         focus_memory: failures remembered per case (the newest).
+        clearance: m; a path start whose point lies nearer than this to an obstacle of its layout starts from
+            its case start instead (the env checks it with the world's SDF). Why: a guiding path that keeps
+            clear of the floor and roof only (``world.route_around=structure``) crosses columns and furniture,
+            and a start inside one is a crash no policy can avoid. 0 (the default) checks nothing, as paths
+            planned around every obstacle keep their own clearance.
     """
 
     def __init__(self, fraction: float = 0.5, decay: float = 0.5, min_fraction: float = 0.05,
                  success_to_advance: float = 0.7, window: int = 2000, max_progress: float = 0.9,
-                 speed: float = 0.0, focus: float = 0.0, focus_lead: float = 0.05, focus_memory: int = 1000):
+                 speed: float = 0.0, focus: float = 0.0, focus_lead: float = 0.05, focus_memory: int = 1000,
+                 clearance: float = 0.0):
         if not 0.0 <= min_fraction <= fraction <= 1.0 or not 0.0 < decay <= 1.0:
             raise ValueError("path_starts: need 0 <= min_fraction <= fraction <= 1 and 0 < decay <= 1")
         if not speed >= 0.0:
@@ -135,7 +141,9 @@ class PathStarts(Curriculum):
         self.focus, self.focus_lead, self.focus_memory = float(focus), float(focus_lead), int(focus_memory)
         self.fraction, self.decay, self.min_fraction = fraction, decay, min_fraction
         self.success_to_advance, self.window, self.max_progress = success_to_advance, window, max_progress
-        self.speed = float(speed)
+        if not clearance >= 0.0:
+            raise ValueError(f"path_starts: clearance={clearance} must be >= 0 m")
+        self.speed, self.clearance = float(speed), float(clearance)
         self.setup(1)
 
     def setup(self, num_cases: int) -> None:

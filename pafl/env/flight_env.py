@@ -373,12 +373,18 @@ class FlightEnv(VecEnv):
         along, frac = self.curriculum.along_path(m, g, dev, group) if self.multi_case else \
             self.curriculum.along_path(m, g, dev)
         length = self.path.length_of(case, m)
+        layout = None if self._slot_layout is None else self._slot_layout[slot]
         s0 = torch.zeros(m, device=dev)
         vel = None
         if along.any():
             s_along = frac[along] * length[along]
             c_along = case[along] if case is not None else None
-            pos[along], tan = self.path.point_and_tangent_at(s_along, c_along)
+            p_along, tan = self.path.point_and_tangent_at(s_along, c_along)
+            clear = self._path_start_clear(p_along, layout[along] if layout is not None else None)
+            if clear is not None:  # a path start too near an obstacle starts from its case start instead
+                along[along.clone()] = clear
+                p_along, tan, s_along = p_along[clear], tan[clear], s_along[clear]
+            pos[along] = p_along
             yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
             s0[along] = s_along
             speed = self._along_path_speed(int(along.sum()), group[along])
@@ -387,7 +393,6 @@ class FlightEnv(VecEnv):
                 vel[along] = tan * speed[:, None]
         s0, _ = self.path.project(pos, s0, case=case)
         self.dyn.reset(ids, pos, quat_from_yaw(yaw), vel)
-        layout = None if self._slot_layout is None else self._slot_layout[slot]
         self._sdf_pos[ids] = self.world.geometry.sdf(pos, layout=layout)
         self.s[ids] = s0
         self.gamma_s[ids] = torch.minimum(s0 + self.cfg.gamma.start, length)
@@ -396,6 +401,17 @@ class FlightEnv(VecEnv):
         self.episode_length_buf[ids] = 0
         self.last_action[ids] = self.dyn.hover_action(m)
         self.from_case_start[ids] = ~along
+
+    def _path_start_clear(self, points: torch.Tensor, layout: torch.Tensor | None) -> torch.Tensor | None:
+        """``(K,)`` bool: the path start points at least the curriculum's ``clearance`` m from every obstacle, or
+        None where the curriculum asks for none (0, the default, or a plugin without the attribute: nothing is
+        computed, so the run's numbers are those of the code before the check). Why: a guiding path that keeps
+        clear of the structure only (``world.route_around=structure``) crosses obstacles, and a start inside one
+        is a crash the policy cannot avoid."""
+        clearance = float(getattr(self.curriculum, "clearance", 0.0))
+        if clearance <= 0.0:
+            return None
+        return self.world.geometry.sdf(points, layout=layout) >= clearance
 
     def _along_path_speed(self, n: int, slot: torch.Tensor) -> torch.Tensor | None:
         """The curriculum's speeds for ``n`` path starts, or None (at hover; also for a plugin curriculum

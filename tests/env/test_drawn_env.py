@@ -137,3 +137,24 @@ def test_the_students_route_is_the_teachers_guiding_path_in_the_world_frame():
     torch.testing.assert_close(route, teacher[:, 25:35])  # state: p v R omega action target, then these
     torch.testing.assert_close(route[:, 6:9].norm(dim=-1), torch.ones(4))
     assert ((route[:, 9] >= 0) & (route[:, 9] <= 1)).all()
+
+
+@pytest.mark.parametrize("clearance", [0.0, 0.3])
+def test_path_starts_keep_their_clearance_on_straight_forest_lines(clearance):
+    """Straight start-goal lines (``world.route_around=structure``) cross columns: with the curriculum's
+    ``clearance`` every path start lies that far from its own layout's obstacles (the rest start from their case
+    start); without it some start in or against a column."""
+    cfg = _cfg("world.route_around=structure", "curriculum=path_starts", "curriculum.fraction=1.0",
+               "curriculum.max_progress=0.99", f"+curriculum.clearance={clearance}")
+    env = build_env(cfg, num_envs=4096)
+    env.reset_envs(torch.arange(4096))
+    pos = env.dyn.state.pos
+    sdf = env.world.geometry.sdf(pos, layout=env.layout)
+    along = ~env.from_case_start
+    if clearance > 0:
+        assert 0.8 < along.float().mean() < 1.0, "most path starts are clear of the columns, some are not"
+        assert (sdf[along] >= clearance).all()
+        back = env.from_case_start  # turned back to their case start, within its spread
+        assert (pos[back] - env._starts[env.slot[back]]).abs().max() <= env.cfg.start_spread + 1e-6
+    else:
+        assert along.all() and (sdf < 0.3).any()
