@@ -25,7 +25,7 @@ table1:
       pafl's own, and Office is a stand-in map (docs/worlds.md).
 generalise:
   title: Policies on layouts they have never seen (drawn worlds)
-  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 21 min wall here beside two distillations (test paths cached; 12 min 25 s beside one training with four rows fewer)"
+  command: "`make generalise` (`pafl-generalise --classical-layouts 8 --out runs/generalise`): every test case flown once from a start drawn around it, 12 min 15 s wall here beside one training (test paths cached; 21 min beside two distillations)"
   notes:
     - >-
       The test layouts (seeds 200000-200127 of each family) are never trained on; the teachers trained on seeds
@@ -44,8 +44,11 @@ generalise:
       past the issue's 85 %. On the same walls-only paths the k_pa = 0 and hard-wired yaw teachers (recipes
       rooms/state_nonpa_route, rooms/teacher_yaw_route; neither met its rule of 3 validations >= 88 %, both ended at
       1000 iterations) fly 84.4 % [79.4-88.3] and 80.1 % [74.8-84.5] of 256 flights, their students told the route
-      86.7 % [82.0-90.3] and 77.7 % [72.2-82.4]. No forest student is
-      shipped (findings.md). Table III is the next sections.
+      86.7 % [82.0-90.3] and 77.7 % [72.2-82.4]. In the forest, told the straight start-goal line (forest/student_route,
+      from forest/teacher_route: a teacher on straight lines reading 64 level ranges across the camera's 86 deg),
+      the PA student flies 83.6 % [78.6-87.6] and its teacher 88.3 % [83.8-91.7], the student 0.9 % slower; short of
+      the forest student bar (90 %). No forest student with today's inputs ships (findings.md). Table III is the next
+      sections.
     - >-
       The classical row flies only the first 8 layouts (one trajectory optimisation per case, 10-26 s each here with
       one training beside it, 28-55 s beside two distillations),
