@@ -158,3 +158,8 @@ def test_path_starts_keep_their_clearance_on_straight_forest_lines(clearance):
         assert (pos[back] - env._starts[env.slot[back]]).abs().max() <= env.cfg.start_spread + 1e-6
     else:
         assert along.all() and (sdf < 0.3).any()
+
+
+def test_a_negative_path_start_clearance_is_refused():
+    with pytest.raises(ValueError, match="clearance=-0.1"):
+        build_env(_cfg("curriculum=path_starts", "+curriculum.clearance=-0.1"), num_envs=2)
