@@ -382,7 +382,7 @@ class FlightEnv(VecEnv):
             p_along, tan = self.path.point_and_tangent_at(s_along, c_along)
             clear = self._path_start_clear(p_along, layout[along] if layout is not None else None)
             if clear is not None:  # a path start too near an obstacle starts from its case start instead
-                along[along.clone()] = clear
+                along[along.nonzero().squeeze(-1)[~clear]] = False
                 p_along, tan, s_along = p_along[clear], tan[clear], s_along[clear]
             pos[along] = p_along
             yaw[along] = torch.atan2(tan[:, 1], tan[:, 0])
